@@ -1,0 +1,9 @@
+"""demwarp: a data-parallel discrete element method for dry granular matter on NVIDIA Warp.
+
+``import demwarp`` is light: it loads no Warp module and initialises no device. The pieces:
+``demwarp.config`` (scene files), ``demwarp.model`` (static model), ``demwarp.state`` (device arrays),
+``demwarp.contacts`` (neighbour list and contact history), ``demwarp.solver`` (time stepping),
+``demwarp.simulation`` (building all of them from a scene), ``demwarp.scenario`` (the command line).
+"""
+
+__version__ = "0.1.0"

@@ -1,0 +1,167 @@
+"""Persistent contacts: the Verlet neighbour list and the springs it carries (DESIGN §4, physics.md §7).
+
+Row i of the list holds grain i's neighbours within R_i + R_j + skin, sorted by the partner's
+stable id, with the pair's tangential spring ξ and rolling history M seen from i. A rebuild
+finds every old spring again by partner id, so histories survive rebuilds and reordering.
+Walls keep one spring pair per (grain, wall).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+import warp as wp
+
+from demwarp.kernels.grid import make_gather, make_grid_kernels
+
+log = logging.getLogger(__name__)
+
+#: initial slots per grain; rows grow by this factor over the largest count when they overflow
+MIN_CAPACITY = 8
+GROWTH = 1.25
+#: hash-grid cells per axis at most (the grid wraps, so this bounds memory, not the domain)
+MAX_GRID_DIM = 128
+
+
+class Contacts:
+    """Neighbour list and contact history of a scene.
+
+    Attributes:
+        capacity: slots per grain row K.
+        nbr_index: (N*K,) int32, current index of each row's partners.
+        nbr_partner: (N*K,) int32, stable id of each partner (rows sorted by it).
+        nbr_count: (N,) int32, partners in each row.
+        spring_t: (N*K,) vec3, tangential spring ξ [m] of each pair, grain i's view.
+        spring_r: (N*K,) vec3, EPSD2 rolling torque history [N m], grain i's view.
+        wall_spring_t, wall_spring_r: (N*W,) vec3, the same for each (grain, wall).
+        x_at_build: (N,) vec3, positions at the last build [m].
+        rebuilds: number of builds so far.
+    """
+
+    def __init__(self, model, state, device, *, origin=None, extent=None):
+        self.device = device
+        self.scalar = state.scalar
+        self.vec3 = state.vec3
+        self.kernels = make_grid_kernels(self.scalar)
+        n = state.grain_count
+        self.grain_count = n
+        self.skin = model.skin
+        self.radius_max = model.radius_max
+        self.cell = max(2.0 * model.radius_max + model.skin, 1e-12)
+        self.wall_count = len(model.walls)
+        self.capacity = 0
+        self.rebuilds = 0
+        self.nbr_index = self.nbr_partner = self.spring_t = self.spring_r = None
+        self._allocate_rows(MIN_CAPACITY)
+        self.nbr_count = wp.zeros(n, dtype=wp.int32, device=device)
+        self.wall_spring_t = wp.zeros(n * self.wall_count, dtype=self.vec3, device=device)
+        self.wall_spring_r = wp.zeros(n * self.wall_count, dtype=self.vec3, device=device)
+        self.x_at_build = wp.zeros(n, dtype=self.vec3, device=device)
+        self.flag = wp.zeros(1, dtype=wp.int32, device=device)
+        self._count = wp.zeros(n, dtype=wp.int32, device=device)
+        self._count_max = wp.zeros(1, dtype=wp.int32, device=device)
+        # grid box: origin and extent of the domain, for the hash dimensions and the reordering keys
+        if origin is None or extent is None:
+            x = state.x.numpy().astype(np.float64) if n else np.zeros((1, 3))
+            lo, hi = x.min(axis=0), x.max(axis=0)
+            origin, extent = lo - self.cell, (hi - lo) + 2 * self.cell
+        self.origin = np.asarray(origin, dtype=np.float64)
+        self.dims = [int(min(MAX_GRID_DIM, max(1, math.ceil(e / self.cell)))) for e in extent]
+        self.grid = wp.HashGrid(*self.dims, device=device, dtype=self.scalar)
+        if n:
+            self.grid.reserve(n)
+
+    def _allocate_rows(self, capacity):
+        n = self.grain_count
+        self.capacity = capacity
+        self.nbr_index = wp.zeros(n * capacity, dtype=wp.int32, device=self.device)
+        self.nbr_partner = wp.zeros(n * capacity, dtype=wp.int32, device=self.device)
+        self.spring_t = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
+        self.spring_r = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
+
+    def check_displacement(self, state):
+        """Set ``flag`` (on the device) when some grain moved more than skin/2 since the last build."""
+        self.flag.zero_()
+        wp.launch(self.kernels.displacement_exceeds, dim=self.grain_count,
+                  inputs=[state.x, self.x_at_build, self.scalar((0.5 * self.skin) ** 2)],
+                  outputs=[self.flag], device=self.device)
+
+    def rebuild(self, state, *, overlapping_only=False):
+        """Rebuild the list from the current positions and carry every pair's springs over.
+
+        One host read per rebuild (the largest row), to grow the rows before they overflow.
+        """
+        n = self.grain_count
+        if n == 0:
+            return
+        k = self.kernels
+        cut_args = [self.scalar(self.radius_max), self.scalar(self.skin)]
+        self.grid.build(state.x, self.cell)
+        self._count_max.zero_()
+        wp.launch(k.count_neighbors, dim=n, inputs=[self.grid.id, state.x, state.radius, *cut_args],
+                  outputs=[self._count, self._count_max], device=self.device)
+        largest = int(self._count_max.numpy()[0])
+        capacity = self.capacity
+        if largest > capacity:
+            capacity = max(MIN_CAPACITY, int(math.ceil(largest * GROWTH)))
+            log.debug("neighbour rows grow from %d to %d slots", self.capacity, capacity)
+        old = (self.nbr_partner, self.nbr_count, self.capacity, self.spring_t, self.spring_r)
+        new_index = wp.empty(n * capacity, dtype=wp.int32, device=self.device)
+        new_partner = wp.empty(n * capacity, dtype=wp.int32, device=self.device)
+        new_count = wp.empty(n, dtype=wp.int32, device=self.device)
+        wp.launch(k.fill_neighbors, dim=n,
+                  inputs=[self.grid.id, state.x, state.radius, state.grain_id, *cut_args, capacity],
+                  outputs=[new_index, new_partner, new_count], device=self.device)
+        new_t = wp.empty(n * capacity, dtype=self.vec3, device=self.device)
+        new_r = wp.empty(n * capacity, dtype=self.vec3, device=self.device)
+        wp.launch(k.remap_history, dim=n,
+                  inputs=[*old, new_partner, new_index, new_count, capacity, state.x, state.radius,
+                          int(overlapping_only)],
+                  outputs=[new_t, new_r], device=self.device)
+        self.nbr_index, self.nbr_partner, self.nbr_count = new_index, new_partner, new_count
+        self.spring_t, self.spring_r, self.capacity = new_t, new_r, capacity
+        wp.copy(self.x_at_build, state.x)
+        self.rebuilds += 1
+
+    def reorder_permutation(self, state):
+        """A permutation (device int32) that sorts the grains by hash-grid cell (z-major)."""
+        n = self.grain_count
+        keys = wp.empty(2 * n, dtype=wp.int32, device=self.device)
+        values = wp.empty(2 * n, dtype=wp.int32, device=self.device)
+        # linear cell keys over the domain box (clamped at its faces), so neighbours in space sit near in memory
+        wp.launch(self.kernels.cell_keys, dim=n,
+                  inputs=[state.x, self.vec3(*self.origin), self.scalar(1.0 / self.cell), *self.dims],
+                  outputs=[keys, values], device=self.device)
+        wp.utils.radix_sort_pairs(keys, values, n)
+        return values[:n]
+
+    def permute(self, perm):
+        """Move the rows of the history with the grains (``perm[i]``: old index of new grain i)."""
+        n = self.grain_count
+        for name, width in (("nbr_partner", self.capacity), ("nbr_count", 1), ("spring_t", self.capacity),
+                            ("spring_r", self.capacity), ("wall_spring_t", self.wall_count),
+                            ("wall_spring_r", self.wall_count), ("x_at_build", 1)):
+            src = getattr(self, name)
+            if width == 0 or n == 0:
+                continue
+            setattr(self, name, permuted(src, perm, width))
+
+    def arrays(self) -> dict:
+        """The history arrays by name (for checkpoints and restore points)."""
+        return {name: getattr(self, name) for name in
+                ("nbr_index", "nbr_partner", "nbr_count", "spring_t", "spring_r", "wall_spring_t",
+                 "wall_spring_r", "x_at_build")}
+
+
+def permuted(src, perm, width=1):
+    """A new device array whose row i (``width`` slots) is row perm[i] of ``src``."""
+    n = perm.shape[0]
+    gather, gather_rows = make_gather(src.dtype)
+    dst = wp.empty_like(src)
+    if width == 1:
+        wp.launch(gather, dim=n, inputs=[src, perm], outputs=[dst], device=src.device)
+    else:
+        wp.launch(gather_rows, dim=(n, width), inputs=[src, perm, width], outputs=[dst], device=src.device)
+    return dst

@@ -1,0 +1,276 @@
+"""The static model: materials, per-pair coefficient tables, walls, time step and kernel variant.
+
+A :class:`Model` never changes during a run (DESIGN §2). It is built from a validated scene and
+its grains by :func:`build_model`, which also performs the checks that need both (a material pair
+with no interaction, the time step against the Rayleigh time).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+from enum import IntEnum
+
+import numpy as np
+
+from .errors import ConfigError
+
+log = logging.getLogger(__name__)
+
+#: Hard limit on Δt as a fraction of the smallest Rayleigh time. Above it the coupled tangential-
+#: rotational mode of a study-like collision (ω_t Δt ≈ 0.34 at Δt = 0.096 T_R, physics.md §8.3)
+#: reaches ω_t Δt ≈ 1.8, close to velocity Verlet's limit of 2.
+RAYLEIGH_FRACTION_LIMIT = 0.5
+#: Above this fraction of the Rayleigh time the model warns (DESIGN §3).
+RAYLEIGH_FRACTION_WARN = 0.1
+#: Fewer steps than this per Hertz contact time warns (DESIGN §3).
+MIN_STEPS_PER_CONTACT = 20
+
+
+class RollingModel(IntEnum):
+    """Rolling resistance (physics.md §4); values match ``demwarp.kernels.contact.ROLLING_*``."""
+
+    NONE = 0
+    EPSD2 = 1
+    CDT = 2
+
+
+class WallKind(IntEnum):
+    """Analytic wall primitives (physics.md §5); values match ``demwarp.kernels.walls.WALL_*``."""
+
+    PLANE = 0
+    CYLINDER = 1
+
+
+@dataclass(frozen=True)
+class Wall:
+    """One analytic wall: a plane through ``point`` with unit normal ``axis``, or a cylinder of
+    ``radius`` [m] about the line through ``point`` along ``axis``; ``material`` is an index."""
+
+    kind: WallKind
+    point: tuple
+    axis: tuple
+    radius: float
+    material: int
+    name: str
+
+
+def effective_modulus(e1, nu1, e2, nu2):
+    """E* [Pa]: 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ (physics.md §1.2)."""
+    return 1.0 / ((1 - nu1 * nu1) / e1 + (1 - nu2 * nu2) / e2)
+
+
+def effective_shear_modulus(e1, nu1, e2, nu2):
+    """G* [Pa]: 1/G* = 2(2−ν₁)(1+ν₁)/E₁ + 2(2−ν₂)(1+ν₂)/E₂ (physics.md §1.2, the study's Eq. A8)."""
+    return 1.0 / (2 * (2 - nu1) * (1 + nu1) / e1 + 2 * (2 - nu2) * (1 + nu2) / e2)
+
+
+def damping_beta(restitution):
+    """β = ln e/√(ln²e + π²) ≤ 0 (physics.md §1.2); 0 for e = 1."""
+    le = math.log(restitution)
+    return le / math.sqrt(le * le + math.pi * math.pi)
+
+
+def rayleigh_time(radius, density, youngs_modulus, poisson_ratio):
+    """Rayleigh time T_R = π r √(ρ/G)/(0.1631ν + 0.8766) [s], r the radius (physics.md §8.1)."""
+    g = youngs_modulus / (2 * (1 + poisson_ratio))
+    return math.pi * radius * math.sqrt(density / g) / (0.1631 * poisson_ratio + 0.8766)
+
+
+def hertz_time(m_eff, r_eff, e_eff, v):
+    """Elastic Hertz contact duration t_c = 2.87 (m*²/(R* E*² v))^{1/5} [s] (physics.md §8.2)."""
+    return 2.87 * (m_eff * m_eff / (r_eff * e_eff * e_eff * v)) ** 0.2
+
+
+@dataclass(frozen=True)
+class Model:
+    """Everything static about a run.
+
+    Attributes:
+        precision: "float32" or "float64" (the scalar of every device array and kernel).
+        material_names: material names; their index is the ``material`` of a grain or wall.
+        pair_e, pair_g, pair_beta, pair_mu, pair_mu_r: (M, M) float64 tables of E* [Pa], G* [Pa], β,
+            μ and μ_r for every material pair (0 where no interaction is given).
+        pair_defined: (M, M) bool, where an interaction is given.
+        walls: the analytic walls.
+        gravity: [m/s²], 3 floats.
+        time_step: Δt [s].
+        rayleigh_time: smallest Rayleigh time over the grains [s].
+        rolling_model: the rolling code compiled (NONE when every used μ_r is 0).
+        friction: whether tangential code is compiled (False when every used μ is 0).
+        limit_force, tangential_damping, cap_total, keep_separated: runtime switches (physics.md §11).
+        skin: Verlet skin [m]; radius_max: largest grain radius [m].
+        max_overlap_ratio: δ/min(R) that stops the run as unstable.
+    """
+
+    precision: str
+    material_names: tuple
+    pair_e: np.ndarray
+    pair_g: np.ndarray
+    pair_beta: np.ndarray
+    pair_mu: np.ndarray
+    pair_mu_r: np.ndarray
+    pair_defined: np.ndarray
+    walls: tuple
+    gravity: tuple
+    time_step: float
+    rayleigh_time: float
+    rolling_model: RollingModel
+    friction: bool
+    limit_force: bool
+    tangential_damping: bool
+    cap_total: bool
+    keep_separated: bool
+    skin: float
+    radius_max: float
+    max_overlap_ratio: float
+
+    @property
+    def material_count(self) -> int:
+        return len(self.material_names)
+
+    @property
+    def variant(self) -> str:
+        """A short description of the kernel variant compiled for this model."""
+        parts = [self.precision, f"rolling={self.rolling_model.name.lower()}",
+                 "friction" if self.friction else "frictionless", f"walls={len(self.walls)}"]
+        return ", ".join(parts)
+
+
+def container_walls(scene, material_names) -> tuple:
+    """The walls of ``scene.container`` (floor z = 0, axis x = y = 0; DESIGN §3)."""
+    c = scene.container
+    if c.shape == "none":
+        return ()
+    mat = material_names.index(c.material)
+    floor = Wall(WallKind.PLANE, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), 0.0, mat, "floor")
+    if c.shape == "floor":
+        return (floor,)
+    if c.shape == "cylinder":
+        return (floor, Wall(WallKind.CYLINDER, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), 0.5 * c.diameter, mat, "cylinder"))
+    lx, ly = c.size
+    return (
+        floor,
+        Wall(WallKind.PLANE, (-0.5 * lx, 0.0, 0.0), (1.0, 0.0, 0.0), 0.0, mat, "x_min"),
+        Wall(WallKind.PLANE, (0.5 * lx, 0.0, 0.0), (-1.0, 0.0, 0.0), 0.0, mat, "x_max"),
+        Wall(WallKind.PLANE, (0.0, -0.5 * ly, 0.0), (0.0, 1.0, 0.0), 0.0, mat, "y_min"),
+        Wall(WallKind.PLANE, (0.0, 0.5 * ly, 0.0), (0.0, -1.0, 0.0), 0.0, mat, "y_max"),
+    )
+
+
+def build_model(scene, grains) -> Model:
+    """Build the :class:`Model` of a validated scene and its grains (a :class:`demwarp.grains.GrainSet`).
+
+    Raises ConfigError for a material pair that can touch but has no interaction, and for a time
+    step above the stability limit; warns (logging) above 10 % of the Rayleigh time.
+    """
+    names = tuple(scene.materials)
+    m = len(names)
+    mats = [scene.materials[k] for k in names]
+    pair_e = np.zeros((m, m))
+    pair_g = np.zeros((m, m))
+    pair_beta = np.zeros((m, m))
+    pair_mu = np.zeros((m, m))
+    pair_mu_r = np.zeros((m, m))
+    defined = np.zeros((m, m), dtype=bool)
+    for a in range(m):
+        for b in range(m):
+            ma, mb = mats[a], mats[b]
+            pair_e[a, b] = effective_modulus(ma.youngs_modulus, ma.poisson_ratio, mb.youngs_modulus, mb.poisson_ratio)
+            pair_g[a, b] = effective_shear_modulus(ma.youngs_modulus, ma.poisson_ratio,
+                                                   mb.youngs_modulus, mb.poisson_ratio)
+    for inter in scene.interactions:
+        a, b = names.index(inter.between[0]), names.index(inter.between[1])
+        for p, q in ((a, b), (b, a)):
+            pair_beta[p, q] = damping_beta(inter.restitution)
+            pair_mu[p, q] = inter.friction
+            pair_mu_r[p, q] = inter.rolling_friction
+            defined[p, q] = True
+
+    walls = container_walls(scene, names)
+    grain_mats = sorted(set(int(k) for k in grains.material)) if grains.count else []
+    per_material = {a: int(np.sum(grains.material == a)) for a in grain_mats}
+    touching = set()
+    for a in grain_mats:
+        for b in grain_mats:
+            if a < b or (a == b and per_material[a] > 1):
+                touching.add((a, b))
+        for wall in walls:
+            touching.add((min(a, wall.material), max(a, wall.material)))
+    problems = []
+    for a, b in sorted(touching):
+        if not defined[a, b]:
+            problems.append((scene.line_of("interactions"),
+                             f"no interaction between {names[a]} and {names[b]}, which can touch "
+                             f"(add - {{between: [{names[a]}, {names[b]}], restitution: …}})"))
+    if problems:
+        raise ConfigError(problems)
+
+    used = sorted(touching)
+    friction = any(pair_mu[a, b] > 0 for a, b in used)
+    rolling = RollingModel[scene.contact.rolling_model.upper()]
+    if not any(pair_mu_r[a, b] > 0 for a, b in used):
+        rolling = RollingModel.NONE
+
+    # time step against the Rayleigh time of every grain material at its smallest radius
+    t_r = math.inf
+    for a in grain_mats:
+        r_min = float(np.min(grains.radius[grains.material == a]))
+        ma = mats[a]
+        t_r = min(t_r, rayleigh_time(r_min, ma.density, ma.youngs_modulus, ma.poisson_ratio))
+    if scene.time_step.seconds is not None:
+        dt = scene.time_step.seconds
+    else:
+        if not math.isfinite(t_r):
+            raise ConfigError([(scene.line_of("time_step"), "rayleigh_fraction needs grains; give time_step in s")])
+        dt = scene.time_step.rayleigh_fraction * t_r
+    if math.isfinite(t_r):
+        frac = dt / t_r
+        if frac > RAYLEIGH_FRACTION_LIMIT:
+            raise ConfigError([(scene.line_of("time_step"),
+                                f"{dt:.3g} s is {frac:.2f} of the Rayleigh time {t_r:.3g} s, above the stability "
+                                f"limit {RAYLEIGH_FRACTION_LIMIT}; use at most {RAYLEIGH_FRACTION_WARN * t_r:.3g} s")])
+        if frac > RAYLEIGH_FRACTION_WARN:
+            log.warning("time_step %.3g s is %.1f %% of the Rayleigh time %.3g s (above %.0f %%)",
+                        dt, 100 * frac, t_r, 100 * RAYLEIGH_FRACTION_WARN)
+    _warn_hertz_resolution(grains, mats, pair_e, dt)
+
+    radius_max = float(np.max(grains.radius)) if grains.count else 0.0
+    skin = scene.solver.skin if scene.solver.skin is not None else 0.5 * radius_max
+    return Model(
+        precision=scene.precision,
+        material_names=names,
+        pair_e=pair_e, pair_g=pair_g, pair_beta=pair_beta, pair_mu=pair_mu, pair_mu_r=pair_mu_r,
+        pair_defined=defined,
+        walls=walls,
+        gravity=tuple(scene.gravity),
+        time_step=float(dt),
+        rayleigh_time=float(t_r),
+        rolling_model=rolling,
+        friction=bool(friction),
+        limit_force=scene.contact.limit_force,
+        tangential_damping=scene.contact.tangential_damping,
+        cap_total=scene.contact.friction_cap == "total",
+        keep_separated=scene.contact.pair_history == "keep_until_rebuild",
+        skin=float(skin),
+        radius_max=radius_max,
+        max_overlap_ratio=scene.solver.max_overlap_ratio,
+    )
+
+
+def _warn_hertz_resolution(grains, mats, pair_e, dt):
+    """Warn when a same-material grain collision at twice the fastest initial speed lasts < 20 steps."""
+    if grains.count == 0:
+        return
+    speed = float(np.max(np.linalg.norm(grains.velocity, axis=1)))
+    if speed <= 0:
+        return
+    k = int(np.argmin(grains.radius))
+    r = float(grains.radius[k])
+    a = int(grains.material[k])
+    mass = mats[a].density * 4.0 / 3.0 * math.pi * r**3
+    t_c = hertz_time(0.5 * mass, 0.5 * r, pair_e[a, a], 2 * speed)
+    if t_c / dt < MIN_STEPS_PER_CONTACT:
+        log.warning("a Hertz contact at %.3g m/s lasts %.3g s, only %.1f time steps (fewer than %d)",
+                    2 * speed, t_c, t_c / dt, MIN_STEPS_PER_CONTACT)

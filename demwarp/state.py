@@ -1,0 +1,83 @@
+"""The dynamic state of the grains on the device (DESIGN §2).
+
+Arrays are in the current memory order, which the solver may change (spatial reordering);
+``grain_id`` gives each grain's stable id, and :meth:`State.to_host` returns stable-id order.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import warp as wp
+
+# per-grain arrays permuted together when grains are reordered
+PER_GRAIN = ("x", "v", "w", "f", "t", "radius", "mass", "inv_mass", "inv_inertia", "material", "grain_id")
+
+
+def scalar_type(precision: str):
+    """The Warp scalar of a precision name ("float32" or "float64")."""
+    return wp.float64 if precision == "float64" else wp.float32
+
+
+class State:
+    """Grain arrays on the device.
+
+    Attributes:
+        x: position [m], (N,) vec3.
+        v: velocity [m/s], (N,) vec3 (half-step between the two kicks of a step).
+        w: angular velocity [rad/s], (N,) vec3.
+        f: total force [N], (N,) vec3, of the last force evaluation.
+        t: total torque [N m], (N,) vec3.
+        radius: [m], (N,); mass: [kg]; inv_mass: [1/kg]; inv_inertia: 1/(0.4 m R²) [1/(kg m²)].
+        material: material index, (N,) int32.
+        grain_id: stable id, (N,) int32.
+    """
+
+    def __init__(self, grains, model, material_density, device):
+        self.device = device
+        self.scalar = scalar_type(model.precision)
+        self.vec3 = wp.types.vector(3, self.scalar)
+        np_scalar = np.float64 if self.scalar == wp.float64 else np.float32
+        n = grains.count
+        self.grain_count = n
+        r = grains.radius
+        density = np.asarray(material_density, dtype=np.float64)[grains.material] if n else np.zeros(0)
+        mass = density * (4.0 / 3.0) * math.pi * r**3
+        inertia = 0.4 * mass * r * r
+
+        def vec(a):
+            return wp.array(np.asarray(a, dtype=np_scalar).reshape(n, 3), dtype=self.vec3, device=device)
+
+        def sca(a):
+            return wp.array(np.asarray(a, dtype=np_scalar).reshape(n), dtype=self.scalar, device=device)
+
+        self.x = vec(grains.position)
+        self.v = vec(grains.velocity)
+        self.w = vec(grains.angular_velocity)
+        self.f = vec(np.zeros((n, 3)))
+        self.t = vec(np.zeros((n, 3)))
+        self.radius = sca(r)
+        self.mass = sca(mass)
+        self.inv_mass = sca(1.0 / mass if n else mass)
+        self.inv_inertia = sca(1.0 / inertia if n else inertia)
+        self.material = wp.array(grains.material.astype(np.int32), dtype=wp.int32, device=device)
+        self.grain_id = wp.array(np.arange(n, dtype=np.int32), dtype=wp.int32, device=device)
+
+    def order(self) -> np.ndarray:
+        """For each stable id, the grain's current index: (N,) int."""
+        ids = self.grain_id.numpy()
+        inv = np.empty_like(ids)
+        inv[ids] = np.arange(ids.size)
+        return inv
+
+    def to_host(self, names=("x", "v", "w")) -> dict:
+        """Copies of the named arrays, in stable-id order, as float64 numpy arrays."""
+        ids = self.grain_id.numpy()
+        out = {}
+        for name in names:
+            a = getattr(self, name).numpy()
+            b = np.empty_like(a, dtype=np.float64 if a.dtype.kind == "f" else a.dtype)
+            b[ids] = a
+            out[name] = b
+        return out

@@ -1,0 +1,150 @@
+"""Hertz-Mindlin contact law with tangential history and rolling resistance (physics.md §2-4).
+
+One ``@wp.func`` evaluates one contact seen from grain *i*; grain-grain pairs and grain-wall
+contacts share it (a wall is a partner of infinite radius and mass, physics.md §1.3, §5).
+
+The law is built by :func:`make_contact_law` for one scalar type and one set of compile-time
+switches (rolling model, friction on/off), so that a scene compiles only the code it uses
+(DESIGN §4). Runtime switches (``limit_force``, ``tangential_damping``, ``friction_cap``, history
+update) are plain integer arguments: they cost one branch, not a kernel variant.
+"""
+
+import warp as wp
+
+# Rolling-resistance models (physics.md §4); mirrored by demwarp.model.RollingModel.
+ROLLING_NONE = wp.constant(0)
+ROLLING_EPSD2 = wp.constant(1)
+ROLLING_CDT = wp.constant(2)
+
+_laws = {}
+
+
+def make_contact_law(scalar, rolling_model: int, friction: bool):
+    """Return the contact-law ``wp.func`` for one scalar type and one set of switches.
+
+    Args:
+        scalar: ``wp.float32`` or ``wp.float64``.
+        rolling_model: ``ROLLING_NONE``, ``ROLLING_EPSD2`` or ``ROLLING_CDT``.
+        friction: False compiles no tangential force, spring or torque (every μ is 0).
+    """
+    key = (scalar, int(rolling_model), bool(friction))
+    if key in _laws:
+        return _laws[key]
+    vec3 = wp.types.vector(3, scalar)
+    rolling = int(rolling_model)
+    # 2*sqrt(5/6): the damping prefactor of LIGGGHTS' Hertz model (physics.md §2.1)
+    # (a closure float keeps full precision in float64; an expression inside scalar() would not)
+    damp_c = scalar(1.8257418583505538)
+    four_thirds = 4.0 / 3.0
+
+    @wp.func
+    def contact_law(
+        n: vec3,
+        delta: scalar,
+        r_eff: scalar,
+        m_eff: scalar,
+        e_eff: scalar,
+        g_eff: scalar,
+        beta: scalar,
+        mu: scalar,
+        mu_r: scalar,
+        v_rel: vec3,
+        w_lever: vec3,
+        w_rel: vec3,
+        lever_i: scalar,
+        spring_t: vec3,
+        spring_r: vec3,
+        dt: scalar,
+        update_history: int,
+        limit_force: int,
+        tangential_damping: int,
+        cap_total: int,
+    ):
+        """Hertz-Mindlin force and torque on grain i from one contact (physics.md §2.1, §3, §4).
+
+        Args (SI):
+            n: unit normal pointing from the partner (or the wall) to grain i.
+            delta: overlap δ > 0 [m].
+            r_eff, m_eff: R* [m] and m* [kg] (§1.3; walls: R_i, m_i).
+            e_eff, g_eff, beta: E* [Pa], G* [Pa], β = ln e/sqrt(ln²e + π²) of the material pair (§1.2).
+            mu, mu_r: sliding and rolling friction of the pair.
+            v_rel: v_i - v_j [m/s] (half-step velocities, §6.1).
+            w_lever: cr_i ω_i + cr_j ω_j [m/s], lever arms cr = R - δ/2 (walls: cr_i ω_i) (§3.1).
+            w_rel: relative angular velocity of the rolling models [rad/s] (§4.0).
+            lever_i: cr_i = R_i - δ/2 [m], lever arm of the torque on i (§3.4).
+            spring_t: tangential spring ξ [m], grain i's view (§3.3).
+            spring_r: EPSD2 rolling torque history M_hist [N m], grain i's view (§4.1).
+            dt: time step [s]; update_history: 0 in the setup call (§6.1).
+            limit_force: clamp F_n ≥ 0 (§2.2); tangential_damping: γ_t on (§3.2);
+            cap_total: 1 caps |F_t| ≤ μ|F_n| after the dashpot (`friction_cap: total`, §11).
+
+        Returns:
+            (force on i [N], torque on i [N m], new ξ, new M_hist, F_n [N]).
+        """
+        sqrt_rd = wp.sqrt(r_eff * delta)
+        k_n = scalar(four_thirds) * e_eff * sqrt_rd
+        s_n = scalar(2.0) * e_eff * sqrt_rd  # tangent stiffness, not k_n
+        gamma_n = -damp_c * beta * wp.sqrt(s_n * m_eff)
+        v_n = wp.dot(v_rel, n)  # negative on approach
+        f_n = k_n * delta - gamma_n * v_n
+        if limit_force != 0:
+            f_n = wp.max(f_n, scalar(0.0))
+        force = f_n * n
+        torque = vec3(scalar(0.0))
+        new_spring_t = spring_t
+        new_spring_r = spring_r
+        abs_f_n = wp.abs(f_n)
+        k_t = scalar(8.0) * g_eff * sqrt_rd
+        if wp.static(friction):
+            v_t = v_rel - v_n * n
+            v_rel_t = v_t - wp.cross(w_lever, n)
+            xi = spring_t
+            if update_history != 0:
+                xi = xi + v_rel_t * dt
+                xi = xi - wp.dot(xi, n) * n  # projection only: the length is not restored (§3.3)
+            f_t = -k_t * xi
+            f_t_len = wp.length(f_t)
+            f_cap = mu * abs_f_n
+            if f_t_len > f_cap:
+                # sliding: Coulomb on the spring alone, no dashpot; the spring follows the cap
+                if f_t_len > scalar(0.0):
+                    f_t = f_t * (f_cap / f_t_len)
+                else:
+                    f_t = vec3(scalar(0.0))
+                xi = -f_t / k_t
+            else:
+                if tangential_damping != 0:
+                    gamma_t = -damp_c * beta * wp.sqrt(k_t * m_eff)
+                    f_t = f_t - gamma_t * v_rel_t  # sticking dashpot, uncapped in LIGGGHTS (§10.3)
+                    if cap_total != 0:
+                        f_t_len2 = wp.length(f_t)
+                        if f_t_len2 > f_cap:
+                            f_t = f_t * (f_cap / f_t_len2)
+            if update_history != 0:
+                new_spring_t = xi
+            force = force + f_t
+            torque = -lever_i * wp.cross(n, f_t)
+        if wp.static(rolling == 1):
+            # EPSD2: elastic-plastic spring, k_r = k_t R*², |M| ≤ μ_r R*|F_n|, no dashpot (§4.1)
+            w_rel_t = w_rel - wp.dot(w_rel, n) * n
+            m_roll = spring_r
+            if update_history != 0:
+                m_roll = m_roll + (k_t * r_eff * r_eff * dt) * w_rel_t
+            m_max = mu_r * r_eff * abs_f_n
+            m_len = wp.length(m_roll)
+            if m_len > m_max:
+                m_roll = m_roll * (m_max / m_len)
+            if update_history != 0:
+                new_spring_r = m_roll
+            torque = torque - m_roll
+        if wp.static(rolling == 2):
+            # CDT: constant directional torque from the elastic normal force k_n δ (§4.2)
+            w_len = wp.length(w_rel)
+            if w_len > scalar(0.0):
+                m_roll = (mu_r * k_n * delta * r_eff / w_len) * w_rel
+                m_roll = m_roll - wp.dot(m_roll, n) * n  # torsion removed after scaling
+                torque = torque - m_roll
+        return force, torque, new_spring_t, new_spring_r, f_n
+
+    _laws[key] = contact_law
+    return contact_law

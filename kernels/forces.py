@@ -1,0 +1,209 @@
+"""Force and torque on every grain: grain-grain contacts, walls and gravity (physics.md §2-6).
+
+Gather style: one thread per grain walks its own row of the neighbour list (a full list: each
+pair appears in both rows) and sums the force on itself, so no atomics are needed and the sum
+runs in the order of the partners' stable ids (the neighbour rows are sorted by id). The result is
+the same bit for bit after a neighbour rebuild or a reordering of the grains. Each row owns its
+view of the pair's springs; the two views stay opposite (physics.md §7.2) because every operation
+on them is antisymmetric in i and j.
+
+Order of the sum as LIGGGHTS (physics.md §6.2): pair forces, then walls (`post_force`), then gravity.
+"""
+
+import warp as wp
+
+from .contact import make_contact_law
+from .walls import make_wall_geometry
+
+# error word slots (read by demwarp.solver once per step block)
+ERROR_NONFINITE = wp.constant(0)
+ERROR_OVERLAP = wp.constant(1)
+
+_kernels = {}
+
+
+def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: bool):
+    """Return the grain force kernel specialised for one scene (DESIGN §4).
+
+    Args:
+        scalar: ``wp.float32`` or ``wp.float64``.
+        rolling_model: a ``ROLLING_*`` constant of :mod:`demwarp.kernels.contact`.
+        friction: compile the tangential force and its spring.
+        walls: compile the wall loop.
+    """
+    key = (scalar, int(rolling_model), bool(friction), bool(walls))
+    if key in _kernels:
+        return _kernels[key]
+    vec3 = wp.types.vector(3, scalar)
+    law = make_contact_law(scalar, rolling_model, friction)
+    wall_distance = make_wall_geometry(scalar)
+    has_walls = bool(walls)
+
+    @wp.kernel(module="unique")
+    def grain_forces(
+        x: wp.array(dtype=vec3),
+        v: wp.array(dtype=vec3),
+        w: wp.array(dtype=vec3),
+        radius: wp.array(dtype=scalar),
+        mass: wp.array(dtype=scalar),
+        material: wp.array(dtype=wp.int32),
+        nbr_index: wp.array(dtype=wp.int32),
+        nbr_count: wp.array(dtype=wp.int32),
+        nbr_capacity: int,
+        wall_kind: wp.array(dtype=wp.int32),
+        wall_point: wp.array(dtype=vec3),
+        wall_axis: wp.array(dtype=vec3),
+        wall_radius: wp.array(dtype=scalar),
+        wall_material: wp.array(dtype=wp.int32),
+        wall_count: int,
+        pair_e: wp.array(dtype=scalar),
+        pair_g: wp.array(dtype=scalar),
+        pair_beta: wp.array(dtype=scalar),
+        pair_mu: wp.array(dtype=scalar),
+        pair_mu_r: wp.array(dtype=scalar),
+        material_count: int,
+        gravity: vec3,
+        dt: scalar,
+        update_history: int,
+        limit_force: int,
+        tangential_damping: int,
+        cap_total: int,
+        keep_separated: int,
+        overlap_limit: scalar,
+        measure: int,
+        # outputs (springs are read and written)
+        spring_t: wp.array(dtype=vec3),
+        spring_r: wp.array(dtype=vec3),
+        wall_spring_t: wp.array(dtype=vec3),
+        wall_spring_r: wp.array(dtype=vec3),
+        f: wp.array(dtype=vec3),
+        t: wp.array(dtype=vec3),
+        max_overlap_ratio: wp.array(dtype=scalar),
+        contact_count: wp.array(dtype=wp.int32),
+        error: wp.array(dtype=wp.int32),
+    ):
+        """Total force F_i [N] and torque T_i [N m] on grain i (physics.md §2-5), and its springs.
+
+        Pair tables ``pair_*`` are flattened [material_count²] (E*, G*, β, μ, μ_r; physics.md §1.2).
+        Springs of pairs that no longer overlap are zeroed unless ``keep_separated`` (LIGGGHTS keeps
+        them until the next rebuild, physics.md §7.2); wall springs are zeroed at once (§5).
+        With ``measure``, ``max_overlap_ratio`` gets max δ/min(R_i, R_j) and ``contact_count`` the number of
+        touching pairs and wall contacts; error[ERROR_OVERLAP] is set above ``overlap_limit`` on every step.
+        """
+        i = wp.tid()
+        xi = x[i]
+        vi = v[i]
+        wi = w[i]
+        ri = radius[i]
+        mi = mass[i]
+        mat_i = material[i]
+        zero = scalar(0.0)
+        fi = vec3(zero)
+        ti = vec3(zero)
+        worst = zero
+        touching = int(0)
+        row = i * nbr_capacity
+        for k in range(nbr_count[i]):
+            s = row + k
+            j = nbr_index[s]
+            d = xi - x[j]
+            dist = wp.length(d)
+            rj = radius[j]
+            delta = ri + rj - dist
+            if delta <= zero:
+                if update_history != 0 and keep_separated == 0:
+                    spring_t[s] = vec3(zero)
+                    spring_r[s] = vec3(zero)
+                continue
+            n = d / dist
+            mj = mass[j]
+            p = mat_i * material_count + material[j]
+            half_delta = scalar(0.5) * delta
+            lever_i = ri - half_delta
+            lever_j = rj - half_delta
+            wj = w[j]
+            fc, tc, st, sr, fn = law(
+                n,
+                delta,
+                ri * rj / (ri + rj),
+                mi * mj / (mi + mj),
+                pair_e[p],
+                pair_g[p],
+                pair_beta[p],
+                pair_mu[p],
+                pair_mu_r[p],
+                vi - v[j],
+                lever_i * wi + lever_j * wj,
+                wi - wj,
+                lever_i,
+                spring_t[s],
+                spring_r[s],
+                dt,
+                update_history,
+                limit_force,
+                tangential_damping,
+                cap_total,
+            )
+            fi = fi + fc
+            ti = ti + tc
+            if update_history != 0:
+                spring_t[s] = st
+                spring_r[s] = sr
+            worst = wp.max(worst, delta / wp.min(ri, rj))
+            if i < j:
+                touching += 1
+        if wp.static(has_walls):
+            for k in range(wall_count):
+                s = i * wall_count + k
+                dw, n = wall_distance(wall_kind[k], wall_point[k], wall_axis[k], wall_radius[k], xi)
+                delta = ri - dw
+                if delta <= zero:
+                    if update_history != 0:
+                        wall_spring_t[s] = vec3(zero)
+                        wall_spring_r[s] = vec3(zero)
+                    continue
+                p = mat_i * material_count + wall_material[k]
+                lever_i = ri - scalar(0.5) * delta
+                fc, tc, st, sr, fn = law(
+                    n,
+                    delta,
+                    ri,
+                    mi,
+                    pair_e[p],
+                    pair_g[p],
+                    pair_beta[p],
+                    pair_mu[p],
+                    pair_mu_r[p],
+                    vi,
+                    lever_i * wi,
+                    wi * (lever_i / (ri - delta)),
+                    lever_i,
+                    wall_spring_t[s],
+                    wall_spring_r[s],
+                    dt,
+                    update_history,
+                    limit_force,
+                    tangential_damping,
+                    cap_total,
+                )
+                fi = fi + fc
+                ti = ti + tc
+                if update_history != 0:
+                    wall_spring_t[s] = st
+                    wall_spring_r[s] = sr
+                worst = wp.max(worst, delta / ri)
+                touching += 1
+        fi = fi + mi * gravity
+        f[i] = fi
+        t[i] = ti
+        if worst > overlap_limit:
+            error[ERROR_OVERLAP] = 1
+        if measure != 0:
+            # (atomics on one address: only on the steps where the observables are sampled)
+            if touching > 0:
+                wp.atomic_add(contact_count, 0, touching)
+            if worst > zero:
+                wp.atomic_max(max_overlap_ratio, 0, worst)
+
+    _kernels[key] = grain_forces
+    return grain_forces

@@ -1,0 +1,226 @@
+"""Neighbour search for polydisperse grains: hash grid, Verlet skin and history remapping (physics.md §7).
+
+The list is full (a pair sits in both grains' rows) and each row is sorted by the partner's stable
+id, so a rebuild or a reordering of the grains does not change the order of any force sum, and the
+history of a pair is found again by merging two sorted rows (DEM-Engine's history mapping, done
+per grain). A pair is listed when |x_i − x_j| ≤ R_i + R_j + skin (LIGGGHTS' criterion with cdf = 1).
+"""
+
+import warp as wp
+
+_kernels = {}
+
+
+def make_grid_kernels(scalar):
+    """Return the neighbour-search kernels for one scalar type (a namespace of kernels)."""
+    if scalar in _kernels:
+        return _kernels[scalar]
+    vec3 = wp.types.vector(3, scalar)
+
+    @wp.kernel(module="unique")
+    def displacement_exceeds(
+        x: wp.array(dtype=vec3),
+        x_at_build: wp.array(dtype=vec3),
+        limit_sq: scalar,
+        # outputs
+        flag: wp.array(dtype=wp.int32),
+    ):
+        """Sets flag[0] = 1 when some grain moved more than half the skin since the last build (§7.1)."""
+        i = wp.tid()
+        d = x[i] - x_at_build[i]
+        if wp.dot(d, d) > limit_sq:
+            flag[0] = 1
+
+    @wp.kernel(module="unique")
+    def count_neighbors(
+        grid: wp.uint64,
+        x: wp.array(dtype=vec3),
+        radius: wp.array(dtype=scalar),
+        radius_max: scalar,
+        skin: scalar,
+        # outputs
+        count: wp.array(dtype=wp.int32),
+        count_max: wp.array(dtype=wp.int32),
+    ):
+        """count[i] = number of grains j ≠ i with |x_i − x_j| ≤ R_i + R_j + skin; count_max[0] = max count."""
+        i = wp.tid()
+        xi = x[i]
+        ri = radius[i]
+        query = wp.hash_grid_query(grid, xi, ri + radius_max + skin)
+        j = int(0)
+        c = int(0)
+        while wp.hash_grid_query_next(query, j):
+            if j != i:
+                cut = ri + radius[j] + skin
+                d = xi - x[j]
+                if wp.dot(d, d) <= cut * cut:
+                    c += 1
+        count[i] = c
+        wp.atomic_max(count_max, 0, c)
+
+    @wp.kernel(module="unique")
+    def fill_neighbors(
+        grid: wp.uint64,
+        x: wp.array(dtype=vec3),
+        radius: wp.array(dtype=scalar),
+        grain_id: wp.array(dtype=wp.int32),
+        radius_max: scalar,
+        skin: scalar,
+        capacity: int,
+        # outputs
+        nbr_index: wp.array(dtype=wp.int32),
+        nbr_partner: wp.array(dtype=wp.int32),
+        nbr_count: wp.array(dtype=wp.int32),
+    ):
+        """Row i of the list: partners' current index and stable id, sorted by stable id (insertion sort)."""
+        i = wp.tid()
+        xi = x[i]
+        ri = radius[i]
+        row = i * capacity
+        query = wp.hash_grid_query(grid, xi, ri + radius_max + skin)
+        j = int(0)
+        c = int(0)
+        while wp.hash_grid_query_next(query, j):
+            if j != i:
+                cut = ri + radius[j] + skin
+                d = xi - x[j]
+                if wp.dot(d, d) <= cut * cut and c < capacity:
+                    pid = grain_id[j]
+                    # insertion: shift larger ids one slot up
+                    # (Warp's `and` does not short-circuit, so the bound test is a separate branch)
+                    k = c
+                    while k > 0:
+                        if nbr_partner[row + k - 1] > pid:
+                            nbr_partner[row + k] = nbr_partner[row + k - 1]
+                            nbr_index[row + k] = nbr_index[row + k - 1]
+                            k -= 1
+                        else:
+                            break
+                    nbr_partner[row + k] = pid
+                    nbr_index[row + k] = j
+                    c += 1
+        nbr_count[i] = c
+
+    @wp.kernel(module="unique")
+    def remap_history(
+        old_partner: wp.array(dtype=wp.int32),
+        old_count: wp.array(dtype=wp.int32),
+        old_capacity: int,
+        old_spring_t: wp.array(dtype=vec3),
+        old_spring_r: wp.array(dtype=vec3),
+        new_partner: wp.array(dtype=wp.int32),
+        new_index: wp.array(dtype=wp.int32),
+        new_count: wp.array(dtype=wp.int32),
+        new_capacity: int,
+        x: wp.array(dtype=vec3),
+        radius: wp.array(dtype=scalar),
+        overlapping_only: int,
+        # outputs
+        new_spring_t: wp.array(dtype=vec3),
+        new_spring_r: wp.array(dtype=vec3),
+    ):
+        """Carries each pair's springs from the old row to the new one (both sorted by partner id).
+
+        A pair absent from the old row starts at zero. With ``overlapping_only`` (LIGGGHTS'
+        keep-until-rebuild emulation) only pairs overlapping now keep their history (physics.md §7.2).
+        """
+        i = wp.tid()
+        a = i * old_capacity
+        a_end = a + old_count[i]
+        b = i * new_capacity
+        b_end = b + new_count[i]
+        zero = vec3(scalar(0.0))
+        while b < b_end:
+            pid = new_partner[b]
+            while a < a_end:
+                if old_partner[a] < pid:
+                    a += 1
+                else:
+                    break
+            st = zero
+            sr = zero
+            found = int(0)
+            if a < a_end:
+                if old_partner[a] == pid:
+                    found = 1
+            if found != 0:
+                keep = int(1)
+                if overlapping_only != 0:
+                    j = new_index[b]
+                    d = x[i] - x[j]
+                    if wp.length(d) >= radius[i] + radius[j]:
+                        keep = 0
+                if keep != 0:
+                    st = old_spring_t[a]
+                    sr = old_spring_r[a]
+            new_spring_t[b] = st
+            new_spring_r[b] = sr
+            b += 1
+
+    @wp.kernel(module="unique")
+    def cell_keys(
+        x: wp.array(dtype=vec3),
+        origin: vec3,
+        inv_cell: scalar,
+        dim_x: int,
+        dim_y: int,
+        dim_z: int,
+        # outputs
+        keys: wp.array(dtype=wp.int32),
+        values: wp.array(dtype=wp.int32),
+    ):
+        """Sort key of a grain for spatial reordering: its cell's linear index (z-major), clamped to the box."""
+        i = wp.tid()
+        c = (x[i] - origin) * inv_cell
+        cx = wp.clamp(int(wp.floor(c[0])), 0, dim_x - 1)
+        cy = wp.clamp(int(wp.floor(c[1])), 0, dim_y - 1)
+        cz = wp.clamp(int(wp.floor(c[2])), 0, dim_z - 1)
+        keys[i] = (cz * dim_y + cy) * dim_x + cx
+        values[i] = i
+
+    class _GridKernels:
+        pass
+
+    g = _GridKernels()
+    g.displacement_exceeds = displacement_exceeds
+    g.count_neighbors = count_neighbors
+    g.fill_neighbors = fill_neighbors
+    g.remap_history = remap_history
+    g.cell_keys = cell_keys
+    _kernels[scalar] = g
+    return g
+
+
+_gathers = {}
+
+
+def make_gather(dtype):
+    """Return the kernels that permute a per-grain array, and a per-grain row of ``width`` slots, by ``perm``."""
+    if dtype in _gathers:
+        return _gathers[dtype]
+
+    @wp.kernel(module="unique")
+    def gather(
+        src: wp.array(dtype=dtype),
+        perm: wp.array(dtype=wp.int32),
+        # outputs
+        dst: wp.array(dtype=dtype),
+    ):
+        """dst[i] = src[perm[i]]: grain i of the new order is grain perm[i] of the old one."""
+        i = wp.tid()
+        dst[i] = src[perm[i]]
+
+    @wp.kernel(module="unique")
+    def gather_rows(
+        src: wp.array(dtype=dtype),
+        perm: wp.array(dtype=wp.int32),
+        width: int,
+        # outputs
+        dst: wp.array(dtype=dtype),
+    ):
+        """Row i (``width`` slots) of dst = row perm[i] of src."""
+        i, k = wp.tid()
+        dst[i * width + k] = src[perm[i] * width + k]
+
+    _gathers[dtype] = (gather, gather_rows)
+    return _gathers[dtype]

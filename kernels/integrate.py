@@ -1,0 +1,66 @@
+"""Velocity-Verlet integration of translation and rotation, as LIGGGHTS ``fix nve/sphere`` (physics.md §6.1).
+
+Forces are evaluated between the two half kicks, so they see x(t+Δt) and the half-step
+velocities v(t+Δt/2), ω(t+Δt/2). Sphere orientation is not integrated.
+"""
+
+import warp as wp
+
+_kernels = {}
+
+
+def make_integrators(scalar):
+    """Return ``(integrate_initial, integrate_final)`` kernels for one scalar type."""
+    if scalar in _kernels:
+        return _kernels[scalar]
+    vec3 = wp.types.vector(3, scalar)
+
+    @wp.kernel(module="unique")
+    def integrate_initial(
+        f: wp.array(dtype=vec3),
+        t: wp.array(dtype=vec3),
+        inv_mass: wp.array(dtype=scalar),
+        inv_inertia: wp.array(dtype=scalar),
+        dt: scalar,
+        # outputs
+        x: wp.array(dtype=vec3),
+        v: wp.array(dtype=vec3),
+        w: wp.array(dtype=vec3),
+    ):
+        """``initial_integrate``: v += Δt/2 F/m; x += Δt v; ω += Δt/2 T/I, I = 0.4 m R² (physics.md §6.1)."""
+        i = wp.tid()
+        half = scalar(0.5) * dt
+        vi = v[i] + (half * inv_mass[i]) * f[i]
+        v[i] = vi
+        x[i] = x[i] + dt * vi
+        w[i] = w[i] + (half * inv_inertia[i]) * t[i]
+
+    @wp.kernel(module="unique")
+    def integrate_final(
+        f: wp.array(dtype=vec3),
+        t: wp.array(dtype=vec3),
+        inv_mass: wp.array(dtype=scalar),
+        inv_inertia: wp.array(dtype=scalar),
+        x: wp.array(dtype=vec3),
+        dt: scalar,
+        # outputs
+        v: wp.array(dtype=vec3),
+        w: wp.array(dtype=vec3),
+        error: wp.array(dtype=wp.int32),
+    ):
+        """``final_integrate``: v += Δt/2 F/m; ω += Δt/2 T/I (physics.md §6.1); flags a non-finite state.
+
+        error[0] is set to 1 when a position, velocity or angular velocity is not finite.
+        """
+        i = wp.tid()
+        half = scalar(0.5) * dt
+        vi = v[i] + (half * inv_mass[i]) * f[i]
+        wi = w[i] + (half * inv_inertia[i]) * t[i]
+        v[i] = vi
+        w[i] = wi
+        s = wp.dot(vi, vi) + wp.dot(wi, wi) + wp.dot(x[i], x[i])
+        if not wp.isfinite(s):
+            error[0] = 1
+
+    _kernels[scalar] = (integrate_initial, integrate_final)
+    return _kernels[scalar]
