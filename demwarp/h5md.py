@@ -1,0 +1,121 @@
+"""HDF5 output in H5MD 1.1 (DESIGN §7): grain time series, scalar observables, the scene, the stages.
+
+The file is flushed after every frame and sample, so a run stopped at any moment leaves a
+readable file. Grain arrays are written in stable-id order, chunked by about 65536 grains.
+"""
+
+from __future__ import annotations
+
+import h5py
+import numpy as np
+
+import demwarp
+
+CHUNK_GRAINS = 65536
+UNITS = {"position": "m", "velocity": "m s-1", "angular_velocity": "rad s-1", "radius": "m",
+         "kinetic_energy": "J", "kinetic_energy_translational": "J", "kinetic_energy_rotational": "J",
+         "max_overlap": "1", "contacts": "1", "time": "s"}
+
+
+def _series(group, name, shape_tail, dtype, unit=None):
+    """An H5MD time series: ``value`` [frames, *shape_tail], ``step`` [frames], ``time`` [frames]."""
+    g = group.create_group(name)
+    chunk = (1, *[min(max(s, 1), CHUNK_GRAINS) if k == 0 else s for k, s in enumerate(shape_tail)])
+    if not shape_tail:
+        chunk = (1024,)
+    v = g.create_dataset("value", shape=(0, *shape_tail), maxshape=(None, *shape_tail), dtype=dtype, chunks=chunk)
+    if unit:
+        v.attrs["unit"] = unit
+    g.create_dataset("step", shape=(0,), maxshape=(None,), dtype=np.int64, chunks=(1024,))
+    t = g.create_dataset("time", shape=(0,), maxshape=(None,), dtype=np.float64, chunks=(1024,))
+    t.attrs["unit"] = "s"
+    return g
+
+
+def _append(series, step, time, value):
+    v = series["value"]
+    k = v.shape[0]
+    v.resize(k + 1, axis=0)
+    v[k] = value
+    for name, x in (("step", step), ("time", time)):
+        d = series[name]
+        d.resize(k + 1, axis=0)
+        d[k] = x
+
+
+class WriterH5MD:
+    """Writes ``result.h5``. Use as a context manager, or call :meth:`close`."""
+
+    def __init__(self, path, scene_yaml: str, *, author: str = "demwarp"):
+        import warp
+
+        self.file = h5py.File(path, "w")
+        h = self.file.create_group("h5md")
+        h.attrs["version"] = np.array([1, 1], dtype=np.int32)
+        h.create_group("author").attrs["name"] = author
+        creator = h.create_group("creator")
+        creator.attrs["name"] = "demwarp"
+        creator.attrs["version"] = demwarp.__version__
+        creator.attrs["warp_version"] = warp.config.version
+        self.file.create_group("parameters").attrs["scene_yaml"] = scene_yaml
+        self.file.create_group("particles")
+        self.file.create_group("observables")
+        self.file.create_group("stages")
+        self.file.flush()
+
+    def particles(self, group: str, radius, species, ids, species_names):
+        """Create ``/particles/<group>``: box, radius, species, id and the position/velocity/
+        angular_velocity time series, for ``len(radius)`` grains in stable-id order."""
+        n = len(radius)
+        g = self.file["particles"].create_group(group)
+        box = g.create_group("box")
+        box.attrs["dimension"] = 3
+        box.attrs["boundary"] = np.array([b"none", b"none", b"none"])
+        chunk = (min(max(n, 1), CHUNK_GRAINS),)
+        r = g.create_dataset("radius", data=np.asarray(radius, dtype=np.float64), chunks=chunk if n else None)
+        r.attrs["unit"] = "m"
+        s = g.create_dataset("species", data=np.asarray(species, dtype=np.int32), chunks=chunk if n else None,
+                             compression="gzip" if n else None)
+        s.attrs["names"] = np.array([x.encode() for x in species_names])
+        g.create_dataset("id", data=np.asarray(ids, dtype=np.int32), chunks=chunk if n else None,
+                         compression="gzip" if n else None)
+        for name in ("position", "velocity", "angular_velocity"):
+            _series(g, name, (n, 3), np.float64, UNITS[name])
+        self.file.flush()
+
+    def frame(self, group: str, step: int, time: float, position, velocity, angular_velocity):
+        """Append one grain snapshot (arrays (N, 3) in stable-id order)."""
+        g = self.file["particles"][group]
+        for name, a in (("position", position), ("velocity", velocity), ("angular_velocity", angular_velocity)):
+            _append(g[name], step, time, a)
+        self.file.flush()
+
+    def observable(self, name: str, step: int, time: float, value):
+        """Append one sample of the scalar (or vector) observable ``/observables/<name>``."""
+        obs = self.file["observables"]
+        if name not in obs:
+            shape = np.shape(value)
+            _series(obs, name, shape, np.float64 if np.asarray(value).dtype.kind == "f" else np.int64,
+                    UNITS.get(name))
+        _append(obs[name], step, time, value)
+
+    def stage(self, name: str, **attrs):
+        """Record a finished stage: ``/stages/<name>`` with attributes (t_start, t_end, steps, wall_seconds…)."""
+        g = self.file["stages"].require_group(name)
+        for k, v in attrs.items():
+            g.attrs[k] = v
+        self.file.flush()
+
+    def flush(self):
+        self.file.flush()
+
+    def close(self):
+        if self.file.id.valid:
+            self.file.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False

@@ -1,0 +1,136 @@
+"""Runs a scene's stages on a :class:`demwarp.simulation.Simulation` and writes the output.
+
+The :class:`Runner` advances the solver between sample points (observables every
+``output.observables_every`` steps, grain snapshots every ``output.snapshot_every`` seconds),
+shows one progress bar per stage and logs a periodic line. Stages ask it to advance; they never
+call a kernel (DESIGN §2).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time as _time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .config import dump_yaml, scene_to_dict
+from .h5md import WriterH5MD
+
+log = logging.getLogger(__name__)
+
+LOG_EVERY_SECONDS = 30.0
+
+
+@dataclass
+class StageRecord:
+    """What one stage did: steps, simulated start and end [s], wall time [s]."""
+
+    name: str
+    steps: int
+    t_start: float
+    t_end: float
+    wall_seconds: float
+    info: dict = field(default_factory=dict)
+
+
+class Runner:
+    """Drives the solver for the stages and feeds the writer."""
+
+    def __init__(self, sim, out_dir, *, quiet=False):
+        self.sim = sim
+        self.solver = sim.solver
+        self.out_dir = Path(out_dir)
+        self.quiet = quiet
+        self.records = []
+        scene = sim.scene
+        self.observables_every = scene.output.observables_every
+        dt = sim.model.time_step
+        self.snapshot_steps = max(1, int(round(scene.output.snapshot_every / dt))) if scene.output.snapshot_every else 0
+        self.resolved = scene_to_dict(scene, time_step_seconds=dt, skin=sim.model.skin, device=sim.device)
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        (self.out_dir / "scene.yaml").write_text(dump_yaml(self.resolved))
+        self.writer = WriterH5MD(self.out_dir / "result.h5", dump_yaml(self.resolved))
+        g = sim.grains
+        self.writer.particles("grains", g.radius, g.material, range(g.count), sim.model.material_names)
+        self._last_frame_step = None
+
+    # ---------------------------------------------------------------- sampling
+    def sample(self):
+        """Write the scalar observables of the current step."""
+        o = self.solver.observables()
+        w = self.writer
+        w.observable("kinetic_energy", o.step, o.time, o.kinetic_energy)
+        w.observable("kinetic_energy_translational", o.step, o.time, o.kinetic_translational)
+        w.observable("kinetic_energy_rotational", o.step, o.time, o.kinetic_rotational)
+        w.observable("contacts", o.step, o.time, o.contacts)
+        w.observable("max_overlap", o.step, o.time, o.max_overlap_ratio)
+        w.flush()
+        return o
+
+    def frame(self):
+        """Write a grain snapshot of the current step (once per step)."""
+        s = self.solver
+        if self._last_frame_step == s.step_count:
+            return
+        h = self.sim.state.to_host(("x", "v", "w"))
+        self.writer.frame("grains", s.step_count, s.time, h["x"], h["v"], h["w"])
+        self._last_frame_step = s.step_count
+
+    def start(self):
+        """Set up the forces (if not yet) and write the initial sample and frame."""
+        if not self.solver.forces_valid:
+            self.solver.setup()
+        self.sample()
+        self.frame()
+
+    # ---------------------------------------------------------------- advancing
+    def advance(self, steps: int, label: str):
+        """Advance ``steps`` steps, sampling on schedule, with a progress bar for ``label``."""
+        from tqdm.auto import tqdm
+
+        s = self.solver
+        dt = self.sim.model.time_step
+        end = s.step_count + int(steps)
+        t_wall0 = _time.perf_counter()
+        next_log = t_wall0 + LOG_EVERY_SECONDS
+        bar = tqdm(total=int(steps), desc=label, unit="step", disable=True if self.quiet else None, leave=False,
+                   mininterval=0.5)
+        try:
+            while s.step_count < end:
+                k = end - s.step_count
+                k = min(k, self.observables_every - s.step_count % self.observables_every)
+                if self.snapshot_steps:
+                    k = min(k, self.snapshot_steps - s.step_count % self.snapshot_steps)
+                s.advance(k)
+                bar.update(k)
+                if s.step_count % self.observables_every == 0 or s.step_count == end:
+                    o = self.sample()
+                    now = _time.perf_counter()
+                    if now >= next_log:
+                        rate = (s.step_count - (end - steps)) / (now - t_wall0)
+                        eta = (end - s.step_count) / rate if rate > 0 else math.inf
+                        log.info("%s: t = %.6g s, %.0f steps/s, ETA %.0f s, kinetic energy %.4g J", label,
+                                 s.time, rate, eta, o.kinetic_energy)
+                        next_log = now + LOG_EVERY_SECONDS
+                if self.snapshot_steps and s.step_count % self.snapshot_steps == 0:
+                    self.frame()
+                bar.set_postfix_str(f"t={s.time:.4g}s", refresh=False)
+        finally:
+            bar.close()
+        return _time.perf_counter() - t_wall0
+
+    def record(self, name, steps, t_start, wall, **info):
+        rec = StageRecord(name, steps, t_start, self.solver.time, wall, info)
+        self.records.append(rec)
+        self.writer.stage(name, t_start=t_start, t_end=rec.t_end, steps=steps, wall_seconds=wall, **info)
+        return rec
+
+    def finish(self):
+        """Write the last frame and close the file."""
+        if self.writer.file.id.valid:
+            self.frame()
+            self.writer.close()
+
+    def close(self):
+        self.writer.close()
