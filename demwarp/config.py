@@ -59,15 +59,21 @@ class _Loader(yaml.SafeLoader):
     """SafeLoader with the YAML 1.2 core-schema float rule and line-tracking containers."""
 
 
-# replace the YAML 1.1 float resolver by YAML 1.2's (ints stay ints)
+_BOOL_12 = re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$")
+
+# replace YAML 1.1's float, int and bool resolvers by the YAML 1.2 core schema's
+# (1.1 reads 1e-6 as a string, 1_000 as an int and `on`/`yes` as booleans)
+_REPLACED = {"tag:yaml.org,2002:float", "tag:yaml.org,2002:int", "tag:yaml.org,2002:bool"}
 _Loader.yaml_implicit_resolvers = {
-    k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:float"]
+    k: [(tag, rx) for tag, rx in v if tag not in _REPLACED]
     for k, v in yaml.SafeLoader.yaml_implicit_resolvers.copy().items()
 }
+_Loader.add_implicit_resolver("tag:yaml.org,2002:bool", _BOOL_12, list("tTfF"))
 _Loader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT_12, list("-+0123456789."))
 
 
 def _construct_float(loader, node):
+    # the 1.2 float pattern also matches plain integers: those stay ints
     text = loader.construct_scalar(node)
     if _INT_12.match(text):
         return int(text)
@@ -576,9 +582,10 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
             c.fail(f"stages[{k}]", line, f"unknown stage '{kind}'{extra} (known: {', '.join(STAGE_KINDS)})")
             continue
         bd = c.mapping(body, path, line, ("time", "steps"))
+        before = len(c.problems)
         t = c.number(bd, "time", path, None, lo=0.0, lo_open=True)
         n = c.number(bd, "steps", path, None, integer=True, lo=1)
-        if (t is None) == (n is None):
+        if len(c.problems) == before and (t is None) == (n is None):
             c.fail(path, line, "give exactly one of time (s) or steps")
         stages.append(StageRun(time=t, steps=n))
 

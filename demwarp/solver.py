@@ -210,7 +210,7 @@ class Solver:
         self.step_count = point["step"]
 
     def _raise_on_error(self, restore):
-        err = self.error.numpy()
+        err = self.error.numpy().copy()  # (on the CPU .numpy() is a view: zero_() below would clear it)
         if not err.any():
             return
         bad_step = self.step_count

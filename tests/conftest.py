@@ -98,3 +98,52 @@ def collide(sim: Simulation, normal, *, max_steps=200000, wall=False):
 
 def build(scene_obj, device):
     return Simulation.from_scene(scene_obj, device=device)
+
+
+BED_SCENE = """
+name: test-bed
+precision: {precision}
+gravity: [0.0, 0.0, {gravity}]
+time_step: 2.0e-6
+materials:
+  sand:  {{youngs_modulus: 1.0e7, poisson_ratio: 0.3, density: 2600}}
+  steel: {{youngs_modulus: 2.0e11, poisson_ratio: 0.3, density: 7865}}
+interactions:
+  - {{between: [sand, sand],  restitution: 0.6, friction: {mu}, rolling_friction: {mu_r}}}
+  - {{between: [sand, steel], restitution: 0.6, friction: {mu}, rolling_friction: {mu_r}}}
+container: {container}
+grains: {{file: grains.csv, material: sand}}
+solver: {{reorder_every: {reorder_every}}}
+stages:
+  - run: {{steps: 100}}
+"""
+
+
+def random_bed(n, *, d_min=0.6e-3, d_max=1.4e-3, spacing=1.02, speed=0.5, seed=0, origin=(0.0, 0.0, 0.0)):
+    """n polydisperse grains on a jittered cubic lattice (no overlaps) with random velocities and spins."""
+    from demwarp.grains import GrainSet
+
+    rng = np.random.default_rng(seed)
+    side = int(np.ceil(n ** (1 / 3)))
+    a = spacing * d_max
+    idx = np.array([(i, j, k) for k in range(side) for j in range(side) for i in range(side)][:n], dtype=float)
+    r = 0.5 * rng.uniform(d_min, d_max, n)
+    jitter = rng.uniform(-1, 1, (n, 3)) * (0.5 * a - r[:, None]) * 0.9
+    x = (idx - (side - 1) / 2) * a + jitter + np.asarray(origin)
+    x[:, 2] += (side / 2) * a
+    v = rng.normal(0, speed, (n, 3))
+    w = rng.normal(0, speed / (0.5 * d_max), (n, 3))
+    return GrainSet(x, r, np.zeros(n, dtype=np.int32), v, w)
+
+
+def bed_simulation(tmp_path, grains, device, *, precision="float64", gravity=-9.81, mu=0.5, mu_r=0.3,
+                   container="{shape: box, size: [0.02, 0.02], material: steel}", reorder_every=0, extra=()):
+    """A Simulation of ``grains`` (written to a CSV, read back by the scene) in a small box."""
+    from demwarp.config import load_scene_text
+    from demwarp.grains import write_grain_csv
+
+    write_grain_csv(tmp_path / "grains.csv", grains, ("sand", "steel"))
+    text = BED_SCENE.format(precision=precision, gravity=gravity, mu=mu, mu_r=mu_r, container=container,
+                            reorder_every=reorder_every)
+    sc = load_scene_text(text, overrides=list(extra), source=str(tmp_path / "scene.yaml"), base_dir=str(tmp_path))
+    return Simulation.from_scene(sc, device=device)

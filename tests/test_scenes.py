@@ -1,0 +1,89 @@
+"""End to end: every scene of scenarios/ (not paper/) runs from the command line and writes valid H5MD."""
+
+import ast
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from conftest import ROOT, VALIDATION, build, scene
+from demwarp.errors import InstabilityError
+from demwarp.scenario import main
+
+SCENES = sorted(p for p in (ROOT / "scenarios").rglob("*.yaml") if "paper" not in p.parts)
+
+
+@pytest.mark.parametrize("path", SCENES, ids=[p.stem for p in SCENES])
+def test_scene_runs_and_writes_h5md(path, tmp_path, device, capsys):
+    """The scene runs (shortened where long), exits 0, and result.h5 is H5MD with finite grain series."""
+    shorten = ["stages.0.time=0.02"] if path.stem == "rolling_on_plane" else []
+    code = main([str(path), "--quiet", "--device", device, "--out", str(tmp_path), *[a for s in shorten
+                                                                                     for a in ("--set", s)]])
+    assert code == 0, capsys.readouterr().err
+    assert "steps" in capsys.readouterr().out
+    with h5py.File(tmp_path / "result.h5") as f:
+        assert list(f["h5md"].attrs["version"]) == [1, 1]
+        assert f["h5md/creator"].attrs["name"] == "demwarp"
+        g = f["particles/grains"]
+        assert g["box"].attrs["dimension"] == 3
+        pos = g["position/value"][...]
+        assert pos.ndim == 3 and pos.shape[1:] == (len(g["radius"]), 3) and pos.shape[0] >= 2
+        assert g["position/value"].attrs["unit"] == "m" and g["velocity/value"].attrs["unit"] == "m s-1"
+        assert len(g["position/time"]) == pos.shape[0] == len(g["position/step"])
+        for name in ("position", "velocity", "angular_velocity"):
+            assert np.isfinite(g[f"{name}/value"][...]).all()
+        ke = f["observables/kinetic_energy"]
+        assert np.isfinite(ke["value"][...]).all() and ke["value"].shape == ke["time"].shape
+        assert "scene_yaml" in f["parameters"].attrs
+        assert f["stages/00_run"].attrs["steps"] > 0
+    assert (tmp_path / "scene.yaml").is_file()
+
+
+def test_resolved_scene_runs_again(tmp_path, capsys):
+    """The written scene.yaml is complete: it validates and runs to the same result."""
+    assert main([str(VALIDATION / "chung_test1_glass.yaml"), "--quiet", "--out", str(tmp_path / "a")]) == 0
+    assert main([str(tmp_path / "a" / "scene.yaml"), "--quiet", "--out", str(tmp_path / "b")]) == 0
+    with h5py.File(tmp_path / "a" / "result.h5") as fa, h5py.File(tmp_path / "b" / "result.h5") as fb:
+        assert np.array_equal(fa["particles/grains/position/value"][...], fb["particles/grains/position/value"][...])
+
+
+def test_overlapping_initial_grains_are_reported(device, capsys, tmp_path):
+    """Grains that start overlapping beyond solver.max_overlap_ratio stop the run with exit status 3."""
+    code = main([str(VALIDATION / "chung_test1_glass.yaml"), "--quiet", "--device", device, "--out", str(tmp_path),
+                 "--set", "grains.inline.0.position=[-0.004, 0.0, 0.0]"])
+    assert code == 3
+    assert "overlap" in capsys.readouterr().err
+
+
+def test_explosion_stops_with_last_good_state(device):
+    """A violent impact (1200 m/s between glass spheres) overlaps beyond the limit: InstabilityError, state of the block start kept."""
+    sim = build(scene("chung_test1_glass.yaml", "grains.inline.0.velocity=[600.0, 0.0, 0.0]",
+                      "grains.inline.1.velocity=[-600.0, 0.0, 0.0]", "time_step=2.0e-6",
+                      "solver.block_steps=3"), device)
+    with pytest.raises(InstabilityError, match="max_overlap_ratio"):
+        sim.solver.advance(60)
+    assert sim.solver.step_count % 3 == 0
+    x = sim.state.to_host(("x",))["x"]
+    assert np.isfinite(x).all()
+    assert 0.02 - (x[1, 0] - x[0, 0]) < 0.5 * 0.01  # the kept state is a good one
+
+
+def test_kernels_import_only_warp():
+    """kernels/ imports only warp and its own siblings (DESIGN §1, style.md)."""
+    for path in sorted((ROOT / "kernels").glob("*.py")):
+        tree = ast.parse(path.read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                assert all(a.name == "warp" or a.name.startswith("warp.") for a in node.names), path
+            elif isinstance(node, ast.ImportFrom):
+                assert node.level > 0 or (node.module or "").split(".")[0] == "warp", path
+
+
+def test_import_demwarp_is_light():
+    """`import demwarp` loads no Warp module (style.md §Code 4)."""
+    import subprocess
+    import sys
+
+    code = "import sys, demwarp; assert 'warp' not in sys.modules, 'warp imported'"
+    assert subprocess.run([sys.executable, "-c", code], cwd=ROOT).returncode == 0
