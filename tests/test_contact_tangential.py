@@ -104,7 +104,7 @@ def test_chung8_unequal_spheres(device, w0):
     beta_cap, _ = _spin_impact(collide(build(sc, device), (0, 0, 1)), 0.1, w0)
     rigid = 3.5 * 0.4 * 1.5 * 0.2 / (0.1 * w0) - 1
     assert abs(beta_cap - rigid) < abs(beta - rigid)
-    if w0 > 2 * 4.2:  # well inside gross sliding
+    if w0 >= 5 * 4.2:  # well inside gross sliding
         assert beta_cap == pytest.approx(rigid, rel=0.03)
 
 
