@@ -27,8 +27,8 @@ log = logging.getLogger(__name__)
 
 @dataclass
 class Observables:
-    """Scalars sampled on the host: kinetic energies [J], contacts (pairs + wall contacts),
-    max overlap δ/min(R) of the last step, rebuilds so far."""
+    """Scalars sampled on the host: kinetic energies [J], contacts (pairs + wall contacts) and max overlap
+    δ/min(R) of the last step, max displacement since the last neighbour build [m], rebuilds so far."""
 
     step: int
     time: float
@@ -36,6 +36,7 @@ class Observables:
     kinetic_rotational: float
     contacts: int
     max_overlap_ratio: float
+    max_displacement: float
     rebuilds: int
 
     @property
@@ -88,6 +89,7 @@ class Solver:
         self.max_overlap = wp.zeros(1, dtype=s, device=device)
         self.contact_count = wp.zeros(1, dtype=wp.int32, device=device)
         self._energy = wp.zeros(2, dtype=wp.float64, device=device)
+        self._displacement = wp.zeros(1, dtype=s, device=device)
         self.step_count = 0
         self.time_origin = 0.0
         self.forces_valid = False
@@ -191,10 +193,14 @@ class Solver:
         self._energy.zero_()
         wp.launch(self.reductions.kinetic_energy, dim=st.grain_count,
                   inputs=[st.v, st.w, st.mass, st.inv_inertia], outputs=[self._energy], device=self.device)
+        self._displacement.zero_()
+        wp.launch(self.reductions.max_displacement, dim=st.grain_count, inputs=[st.x, self.contacts.x_at_build],
+                  outputs=[self._displacement], device=self.device)
         e = self._energy.numpy()
         return Observables(step=self.step_count, time=self.time, kinetic_translational=float(e[0]),
                            kinetic_rotational=float(e[1]), contacts=int(self.contact_count.numpy()[0]),
-                           max_overlap_ratio=float(self.max_overlap.numpy()[0]), rebuilds=self.contacts.rebuilds)
+                           max_overlap_ratio=float(self.max_overlap.numpy()[0]),
+                           max_displacement=float(self._displacement.numpy()[0]), rebuilds=self.contacts.rebuilds)
 
     def _restore_point(self):
         st, c = self.state, self.contacts

@@ -6,7 +6,7 @@ _kernels = {}
 
 
 def make_reductions(scalar):
-    """Return the reduction kernels for one scalar type (a namespace with ``kinetic_energy``)."""
+    """Return the reduction kernels for one scalar type (``kinetic_energy``, ``max_displacement``)."""
     if scalar in _kernels:
         return _kernels[scalar]
     vec3 = wp.types.vector(3, scalar)
@@ -27,10 +27,22 @@ def make_reductions(scalar):
         wp.atomic_add(energy, 0, et)
         wp.atomic_add(energy, 1, er)
 
+    @wp.kernel(module="unique")
+    def max_displacement(
+        x: wp.array(dtype=vec3),
+        x_ref: wp.array(dtype=vec3),
+        # outputs
+        out: wp.array(dtype=scalar),
+    ):
+        """out[0] = max |x − x_ref| [m] (displacement since the last neighbour build, physics.md §7.1)."""
+        i = wp.tid()
+        wp.atomic_max(out, 0, wp.length(x[i] - x_ref[i]))
+
     class _Reductions:
         pass
 
     r = _Reductions()
     r.kinetic_energy = kinetic_energy
+    r.max_displacement = max_displacement
     _kernels[scalar] = r
     return r

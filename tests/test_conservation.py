@@ -63,3 +63,15 @@ def test_elastic_frictionless_collision_keeps_energy(device):
     e0 = np.dot(c.v_before, c.v_before) * 2
     e1 = np.dot(c.v_after, c.v_after) + np.dot(c.v_partner_after, c.v_partner_after)
     assert e1 == pytest.approx(e0, rel=1e-5)
+
+
+def test_kernel_variant_follows_the_scene(device, tmp_path):
+    """Frictionless pairs compile no tangential code; μ_r = 0 everywhere compiles no rolling code (DESIGN §4)."""
+    from demwarp.model import RollingModel
+
+    g = random_bed(8)
+    sim = bed_simulation(tmp_path, g, device, mu=0.0, mu_r=0.0)
+    assert not sim.model.friction and sim.model.rolling_model == RollingModel.NONE
+    sim = bed_simulation(tmp_path, g, device, mu=0.5, mu_r=0.1, extra=["contact.rolling_model=cdt"])
+    assert sim.model.friction and sim.model.rolling_model == RollingModel.CDT
+    assert sim.solver.force_kernel is not bed_simulation(tmp_path, g, device, mu=0.0, mu_r=0.0).solver.force_kernel

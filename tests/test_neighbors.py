@@ -107,3 +107,14 @@ def test_rebuild_is_triggered_by_half_skin_displacement(device, tmp_path):
     sim.state.x.assign(x)
     sim.solver.advance(1)
     assert sim.contacts.rebuilds == builds + 1
+
+
+def test_max_displacement_observable(device, tmp_path):
+    """The max-displacement reduction reports the largest move since the last build."""
+    g = random_bed(8, speed=0.0)
+    sim = bed_simulation(tmp_path, g, device, gravity=0.0)
+    sim.solver.setup()
+    x = sim.state.x.numpy().copy()
+    x[3, 1] += 0.2 * sim.model.skin
+    sim.state.x.assign(x)
+    assert sim.solver.observables().max_displacement == pytest.approx(0.2 * sim.model.skin, rel=1e-6)
