@@ -180,12 +180,16 @@ class Container:
 
 @dataclass(frozen=True)
 class GrainSource:
-    """Where the grains come from: a CSV ``file`` (columns x,y,z,radius[,material][,vx,vy,vz][,wx,wy,wz])
-    or an ``inline`` list of grains (mappings with position, radius[, material, velocity, angular_velocity])."""
+    """Where the grains come from: a CSV ``file`` (columns x,y,z,radius[,material][,vx,vy,vz][,wx,wy,wz]),
+    an ``inline`` list of grains (mappings with position, radius[, material, velocity, angular_velocity]),
+    or a generated bed of ``count`` grains with ``diameters`` [m] drawn in proportion to ``weights``."""
 
     material: str | None = None
     file: str | None = None
     inline: tuple | None = None
+    count: int | None = None
+    diameters: tuple | None = None
+    weights: tuple | None = None
 
 
 @dataclass(frozen=True)
@@ -215,6 +219,41 @@ class StageRun:
     kind = "run"
     time: float | None = None
     steps: int | None = None
+
+
+@dataclass(frozen=True)
+class StageSettle:
+    """``settle``: fall under gravity until the kinetic energy per grain is below ``kinetic_energy_per_grain``
+    [J] (checked every ``check_every`` [s]) or ``max_time`` [s] has passed. ``friction`` and
+    ``rolling_friction``, when given, replace μ and μ_r of every interaction during this stage (the study
+    controlled the packing fraction so)."""
+
+    kind = "settle"
+    max_time: float = 1.0
+    kinetic_energy_per_grain: float = 1.0e-10
+    check_every: float = 0.005
+    friction: float | None = None
+    rolling_friction: float | None = None
+
+
+@dataclass(frozen=True)
+class StageTrim:
+    """``trim``: delete the grains above the lowest height that gives a flat surface: the minimum over the
+    columns of a grid of cells ``cell`` [m] wide (None: 2 largest diameters) of the top of the highest
+    grain in each column, over the columns farther than ``wall_margin`` [m] (None: 1 largest diameter)
+    from the side walls."""
+
+    kind = "trim"
+    cell: float | None = None
+    wall_margin: float | None = None
+
+
+@dataclass(frozen=True)
+class StageRelax:
+    """``relax``: run for ``time`` [s] with the scene's own friction."""
+
+    kind = "relax"
+    time: float = 0.02
 
 
 @dataclass(frozen=True)
@@ -255,7 +294,7 @@ class Scene:
         return f"{self.source}:{line}: {dotted}" if line else f"{self.source}: {dotted}"
 
 
-STAGE_KINDS = {"run": StageRun}
+STAGE_KINDS = {"run": StageRun, "settle": StageSettle, "trim": StageTrim, "relax": StageRelax}
 
 # --------------------------------------------------------------------------------------------
 # validation
@@ -377,6 +416,24 @@ class _Check:
             self.fail(sub, line, f"must be a list of {length} finite numbers, got {v!r}")
             return default
         return tuple(float(c) for c in v)
+
+
+def _positive_list(c, d, key, path, default, *, strict):
+    """A non-empty list of numbers, each > 0 (``strict``) or ≥ 0."""
+    sub = f"{path}.{key}"
+    if key not in d:
+        if strict:
+            c.fail(sub, getattr(d, "line", None), "required key is missing")
+            return None
+        return default
+    v = d[key]
+    ok = isinstance(v, list) and v and all(
+        isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) and (x > 0 if strict else x >= 0)
+        for x in v)
+    if not ok:
+        c.fail(sub, c.line(d, key, None), f"must be a non-empty list of numbers {'> 0' if strict else '≥ 0'}, got {v!r}")
+        return None
+    return tuple(float(x) for x in v)
 
 
 def _kind(v):
@@ -514,7 +571,8 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
     container = Container(shape=shape, diameter=diameter, size=size, material=cmat)
 
     # grains
-    gd = c.mapping(top.get("grains"), "grains", c.line(top, "grains", None), ("material", "file", "inline"))
+    gd = c.mapping(top.get("grains"), "grains", c.line(top, "grains", None),
+                   ("material", "file", "inline", "count", "diameters", "weights"))
     gline = c.line(top, "grains", None)
     gmat = material_name(gd, "material", "grains", None)
     gfile = c.string(gd, "file", "grains", None)
@@ -524,10 +582,23 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
         if not isinstance(inline, list):
             c.fail("grains.inline", c.line(gd, "inline", gline), f"must be a list of grains, got {_kind(inline)}")
             inline = None
-    if gd is not None and gfile is None and inline is None:
-        c.fail("grains", gline, "give grains.file or grains.inline")
-    if gfile is not None and inline is not None:
-        c.fail("grains", gline, "give either grains.file or grains.inline, not both")
+    count = c.number(gd, "count", "grains", None, integer=True, lo=1)
+    diameters = weights = None
+    if gd is not None and "count" in gd:
+        diameters = _positive_list(c, gd, "diameters", "grains", (0.001,), strict=True)
+        weights = _positive_list(c, gd, "weights", "grains", tuple(1.0 for _ in diameters or ()), strict=False)
+        if diameters and weights and len(weights) != len(diameters):
+            c.fail("grains.weights", c.line(gd, "weights", gline),
+                   f"needs one weight per diameter ({len(diameters)}), got {len(weights)}")
+        elif weights is not None and sum(weights) <= 0:
+            c.fail("grains.weights", c.line(gd, "weights", gline), "must not all be zero")
+        if gmat is None:
+            c.fail("grains.material", gline, "a generated bed needs grains.material")
+    sources = [k for k in ("file", "inline", "count") if gd is not None and k in gd]
+    if gd is not None and not sources:
+        c.fail("grains", gline, "give grains.file, grains.inline or grains.count (a generated bed)")
+    if len(sources) > 1:
+        c.fail("grains", gline, f"give one of grains.file, grains.inline or grains.count, not {' and '.join(sources)}")
     inline_grains = None
     if inline is not None:
         rows = []
@@ -548,7 +619,11 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
             if rows[-1]["material"] is None:
                 c.fail(f"{path}.material", line, "no material: set it here or in grains.material")
         inline_grains = tuple(rows)
-    grains = GrainSource(material=gmat, file=gfile, inline=inline_grains)
+    grains = GrainSource(material=gmat, file=gfile, inline=inline_grains, count=count, diameters=diameters,
+                         weights=weights)
+    if count is not None and shape not in ("cylinder", "box"):
+        c.fail("container.shape", c.line(kd, "shape", kline) if kd else gline,
+               f"a generated bed (grains.count) needs a cylinder or box container, not {shape}")
     if gfile is not None:
         c.lines.setdefault("grains.file", c.line(gd, "file", gline))
 
@@ -581,13 +656,28 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
             extra = f"; did you mean '{hint[0]}'?" if hint else ""
             c.fail(f"stages[{k}]", line, f"unknown stage '{kind}'{extra} (known: {', '.join(STAGE_KINDS)})")
             continue
-        bd = c.mapping(body, path, line, ("time", "steps"))
-        before = len(c.problems)
-        t = c.number(bd, "time", path, None, lo=0.0, lo_open=True)
-        n = c.number(bd, "steps", path, None, integer=True, lo=1)
-        if len(c.problems) == before and (t is None) == (n is None):
-            c.fail(path, line, "give exactly one of time (s) or steps")
-        stages.append(StageRun(time=t, steps=n))
+        cls = STAGE_KINDS[kind]
+        bd = c.mapping(body, path, line, tuple(f.name for f in dataclasses.fields(cls)))
+        if kind == "run":
+            before = len(c.problems)
+            t = c.number(bd, "time", path, None, lo=0.0, lo_open=True)
+            n = c.number(bd, "steps", path, None, integer=True, lo=1)
+            if len(c.problems) == before and (t is None) == (n is None):
+                c.fail(path, line, "give exactly one of time (s) or steps")
+            stages.append(StageRun(time=t, steps=n))
+        elif kind == "settle":
+            stages.append(StageSettle(
+                max_time=c.number(bd, "max_time", path, 1.0, lo=0.0, lo_open=True),
+                kinetic_energy_per_grain=c.number(bd, "kinetic_energy_per_grain", path, 1e-10, lo=0.0, lo_open=True),
+                check_every=c.number(bd, "check_every", path, 0.005, lo=0.0, lo_open=True),
+                friction=c.number(bd, "friction", path, None, lo=0.0, allow_none=True),
+                rolling_friction=c.number(bd, "rolling_friction", path, None, lo=0.0, allow_none=True),
+            ))
+        elif kind == "trim":
+            stages.append(StageTrim(cell=c.number(bd, "cell", path, None, lo=0.0, lo_open=True, allow_none=True),
+                                    wall_margin=c.number(bd, "wall_margin", path, None, lo=0.0, allow_none=True)))
+        else:
+            stages.append(StageRelax(time=c.number(bd, "time", path, 0.02, lo=0.0, lo_open=True)))
 
     od = c.mapping(top.get("output"), "output", c.line(top, "output", None),
                    ("directory", "snapshot_every", "observables_every"))

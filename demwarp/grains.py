@@ -46,7 +46,7 @@ def _material_index(name, material_names, where):
 
 
 def load_grains(scene, material_names) -> GrainSet:
-    """Build the scene's grains (``grains.inline`` or ``grains.file``). Raises ConfigError naming the row."""
+    """Build the scene's grains (``grains.inline``, ``grains.file`` or a generated bed). Raises ConfigError naming the row."""
     src = scene.grains
     if src.inline is not None:
         rows = src.inline
@@ -60,8 +60,13 @@ def load_grains(scene, material_names) -> GrainSet:
             angular_velocity=np.array([r["angular_velocity"] for r in rows], dtype=np.float64).reshape(n, 3),
         )
         return g
+    if src.count is not None:
+        from .bed import generate_bed
+
+        return generate_bed(src.count, src.diameters, src.weights, material_names.index(src.material),
+                            scene.container, scene.seed)
     if src.file is None:
-        raise ConfigError([(scene.line_of("grains"), "no grains: give grains.file or grains.inline")])
+        raise ConfigError([(scene.line_of("grains"), "no grains: give grains.file, grains.inline or grains.count")])
     path = Path(src.file)
     if not path.is_absolute():
         path = Path(scene.base_dir) / path

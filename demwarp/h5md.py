@@ -83,6 +83,11 @@ class WriterH5MD:
             _series(g, name, (n, 3), np.float64, UNITS[name])
         self.file.flush()
 
+    def rename_particles(self, old: str, new: str):
+        """Move ``/particles/<old>`` to ``/particles/<new>`` (one particle group per bed)."""
+        self.file["particles"].move(old, new)
+        self.file.flush()
+
     def frame(self, group: str, step: int, time: float, position, velocity, angular_velocity):
         """Append one grain snapshot (arrays (N, 3) in stable-id order)."""
         g = self.file["particles"][group]

@@ -208,9 +208,11 @@ def build_model(scene, grains) -> Model:
         raise ConfigError(problems)
 
     used = sorted(touching)
-    friction = any(pair_mu[a, b] > 0 for a, b in used)
+    # a stage that overrides μ or μ_r (settle) needs the code for them too
+    overrides = [st for st in scene.stages if getattr(st, "kind", "") == "settle"]
+    friction = any(pair_mu[a, b] > 0 for a, b in used) or any((st.friction or 0) > 0 for st in overrides)
     rolling = RollingModel[scene.contact.rolling_model.upper()]
-    if not any(pair_mu_r[a, b] > 0 for a, b in used):
+    if not (any(pair_mu_r[a, b] > 0 for a, b in used) or any((st.rolling_friction or 0) > 0 for st in overrides)):
         rolling = RollingModel.NONE
 
     # time step against the Rayleigh time of every grain material at its smallest radius

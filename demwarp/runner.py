@@ -85,12 +85,15 @@ class Runner:
         self.frame()
 
     # ---------------------------------------------------------------- advancing
-    def advance(self, steps: int, label: str):
-        """Advance ``steps`` steps, sampling on schedule, with a progress bar for ``label``."""
+    def advance(self, steps: int, label: str, *, stop=None, check_steps=0):
+        """Advance ``steps`` steps, sampling on schedule, with a progress bar for ``label``.
+
+        With ``stop`` (a callable of the solver's :class:`Observables`), the stage ends early when it
+        returns True; it is asked every ``check_steps`` steps. Returns the wall time [s].
+        """
         from tqdm.auto import tqdm
 
         s = self.solver
-        dt = self.sim.model.time_step
         end = s.step_count + int(steps)
         t_wall0 = _time.perf_counter()
         next_log = t_wall0 + LOG_EVERY_SECONDS
@@ -102,6 +105,8 @@ class Runner:
                 k = min(k, self.observables_every - s.step_count % self.observables_every)
                 if self.snapshot_steps:
                     k = min(k, self.snapshot_steps - s.step_count % self.snapshot_steps)
+                if stop is not None and check_steps:
+                    k = min(k, check_steps - s.step_count % check_steps)
                 s.advance(k)
                 bar.update(k)
                 if s.step_count % self.observables_every == 0 or s.step_count == end:
@@ -116,9 +121,24 @@ class Runner:
                 if self.snapshot_steps and s.step_count % self.snapshot_steps == 0:
                     self.frame()
                 bar.set_postfix_str(f"t={s.time:.4g}s", refresh=False)
+                if stop is not None and check_steps and s.step_count % check_steps == 0:
+                    if stop(s.observables()):
+                        break
         finally:
             bar.close()
         return _time.perf_counter() - t_wall0
+
+    def replace_simulation(self, sim, group_before: str):
+        """Continue on ``sim`` (fewer grains, e.g. after trim): the frames so far move to
+        ``/particles/<group_before>`` and ``/particles/grains`` starts anew for the new bed."""
+        self.frame()
+        self.writer.rename_particles("grains", group_before)
+        self.sim = sim
+        self.solver = sim.solver
+        g = sim.grains
+        self.writer.particles("grains", g.radius, g.material, range(g.count), sim.model.material_names)
+        self._last_frame_step = None
+        self.frame()
 
     def record(self, name, steps, t_start, wall, **info):
         rec = StageRecord(name, steps, t_start, self.solver.time, wall, info)

@@ -92,3 +92,75 @@ def _domain_box(scene, grains, model):
         hi[:2] = 0.5 * np.array(c.size) + cell
         lo[2] = min(lo[2], -cell)
     return lo, hi - lo
+
+
+def remove_grains(sim: Simulation, remove) -> Simulation:
+    """A new Simulation without the grains whose stable id is flagged in ``remove`` ((N,) bool).
+
+    The survivors keep their order (new stable ids are their ranks), velocities, spins and every
+    contact and wall history with other survivors; the model (time step, skin, tables) stays the
+    same, and so do the step count and the time. Forces are evaluated anew at the next advance
+    (without updating histories), as after LIGGGHTS' ``delete_atoms``.
+    """
+    import numpy as np
+    import warp as wp
+
+    from .contacts import Contacts
+    from .grains import GrainSet
+    from .solver import Solver
+    from .state import State
+
+    remove = np.asarray(remove, dtype=bool)
+    keep = ~remove
+    old_st, old_c = sim.state, sim.contacts
+    h = old_st.to_host(("x", "v", "w", "radius", "material"))
+    new_id = np.full(old_st.grain_count, -1, dtype=np.int64)
+    new_id[keep] = np.arange(int(keep.sum()))
+    grains = GrainSet(position=h["x"][keep], radius=h["radius"][keep], material=h["material"][keep].astype(np.int32),
+                      velocity=h["v"][keep], angular_velocity=h["w"][keep])
+    density = [sim.scene.materials[k].density for k in sim.model.material_names]
+    state = State(grains, sim.model, density, sim.device)
+    contacts = Contacts(sim.model, state, sim.device, origin=old_c.origin, extent=np.array(old_c.dims) * old_c.cell)
+
+    # history rows in stable-id order, partners renumbered, removed partners dropped
+    order = old_st.order()  # current index of each old stable id
+    k_old = old_c.capacity
+    counts = old_c.nbr_count.numpy()[order]
+    partner = old_c.nbr_partner.numpy().reshape(-1, k_old)[order]
+    spring_t = old_c.spring_t.numpy().reshape(-1, k_old, 3)[order]
+    spring_r = old_c.spring_r.numpy().reshape(-1, k_old, 3)[order]
+    n_new = grains.count
+    rows_p = np.full((n_new, k_old), -1, dtype=np.int32)
+    rows_t = np.zeros((n_new, k_old, 3))
+    rows_r = np.zeros((n_new, k_old, 3))
+    rows_n = np.zeros(n_new, dtype=np.int32)
+    for new, old in enumerate(np.nonzero(keep)[0]):
+        p = partner[old, : counts[old]]
+        mapped = new_id[p]
+        ok = mapped >= 0
+        m = int(ok.sum())
+        rows_p[new, :m] = mapped[ok]
+        rows_t[new, :m] = spring_t[old, : counts[old]][ok]
+        rows_r[new, :m] = spring_r[old, : counts[old]][ok]
+        rows_n[new] = m
+    vec = state.vec3
+    np_s = np.float64 if state.scalar == wp.float64 else np.float32
+    contacts._allocate_rows(k_old)
+    contacts.nbr_partner = wp.array(rows_p.reshape(-1), dtype=wp.int32, device=sim.device)
+    contacts.nbr_count = wp.array(rows_n, dtype=wp.int32, device=sim.device)
+    contacts.spring_t = wp.array(rows_t.reshape(-1, 3).astype(np_s), dtype=vec, device=sim.device)
+    contacts.spring_r = wp.array(rows_r.reshape(-1, 3).astype(np_s), dtype=vec, device=sim.device)
+    w = old_c.wall_count
+    if w:
+        wt = old_c.wall_spring_t.numpy().reshape(-1, w, 3)[order][keep]
+        wr = old_c.wall_spring_r.numpy().reshape(-1, w, 3)[order][keep]
+        contacts.wall_spring_t = wp.array(wt.reshape(-1, 3), dtype=vec, device=sim.device)
+        contacts.wall_spring_r = wp.array(wr.reshape(-1, 3), dtype=vec, device=sim.device)
+    contacts.rebuild(state, overlapping_only=sim.model.keep_separated)
+    old = sim.solver
+    solver = Solver(sim.model, state, contacts, sim.device, reorder_every=old.reorder_every,
+                    block_steps=old.block_steps)
+    solver.step_count = old.step_count
+    solver.time_origin = old.time_origin
+    solver.pair_tables[3:] = old.pair_tables[3:]
+    return Simulation(sim.scene, sim.device, grains, sim.model, state, contacts, solver)

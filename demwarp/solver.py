@@ -73,8 +73,10 @@ class Solver:
         def table(a):
             return wp.array(np.asarray(a, dtype=np_s).reshape(-1), dtype=s, device=device)
 
+        self._table = table
         self.pair_tables = [table(model.pair_e), table(model.pair_g), table(model.pair_beta), table(model.pair_mu),
                             table(model.pair_mu_r)]
+        self._scene_friction = self.pair_tables[3:]
         walls = model.walls
         self.wall_kind = wp.array(np.array([int(w.kind) for w in walls], dtype=np.int32), dtype=wp.int32,
                                   device=device)
@@ -180,6 +182,17 @@ class Solver:
         self._rebuilds_at_reorder = c.rebuilds
         if rebuild:
             c.rebuild(st, overlapping_only=self.model.keep_separated)
+
+    def override_friction(self, friction=None, rolling_friction=None):
+        """Replace μ and/or μ_r of every material pair (None keeps the scene's); ``restore_friction`` undoes it."""
+        m = self.model
+        mu = m.pair_mu if friction is None else np.full_like(m.pair_mu, friction)
+        mu_r = m.pair_mu_r if rolling_friction is None else np.full_like(m.pair_mu_r, rolling_friction)
+        self.pair_tables[3:] = [self._table(mu), self._table(mu_r)]
+
+    def restore_friction(self):
+        """Back to the scene's μ and μ_r."""
+        self.pair_tables[3:] = self._scene_friction
 
     def force_rebuild(self):
         """Rebuild the neighbour list now (tests and callers that moved grains by hand)."""

@@ -1,0 +1,70 @@
+"""Bed generation: a polydisperse population placed without overlap in a tall column, ready to fall.
+
+The sizes follow the scene's discrete size distribution (the study's Table I: diameters and
+their counts, used as weights) with the scene's seed. The grains sit on a cubic lattice of
+pitch ``LATTICE_PITCH`` × the largest diameter inside the container, each jittered inside its
+lattice cell, so no two overlap and no grain touches a wall; the column is as tall as the count
+needs. Small random velocities break the lattice's symmetry as the bed falls.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import ConfigError
+from .grains import GrainSet
+
+#: lattice pitch over the largest diameter (the slack is the jitter room)
+LATTICE_PITCH = 1.05
+#: random initial speed [m/s] that breaks the lattice symmetry
+INITIAL_SPEED = 0.01
+
+
+def draw_diameters(count: int, diameters, weights, rng) -> np.ndarray:
+    """``count`` diameters [m] in the proportions of ``weights`` (largest remainders), shuffled."""
+    w = np.asarray(weights, dtype=float)
+    share = count * w / w.sum()
+    n = np.floor(share).astype(int)
+    rest = count - n.sum()
+    n[np.argsort(share - n)[::-1][:rest]] += 1
+    d = np.repeat(np.asarray(diameters, dtype=float), n)
+    rng.shuffle(d)
+    return d
+
+
+def lattice_sites(container, pitch, count, floor_gap):
+    """Centres of a cubic lattice inside the container, layer by layer upwards from the floor, (count, 3)."""
+    if container.shape == "cylinder":
+        r_max = 0.5 * container.diameter - 0.5 * pitch
+        k = int(math.floor(r_max / pitch))
+        ij = np.array([(i, j) for j in range(-k, k + 1) for i in range(-k, k + 1)], dtype=float) * pitch
+        layer = ij[np.hypot(ij[:, 0], ij[:, 1]) <= r_max]
+    elif container.shape == "box":
+        lx, ly = container.size
+        nx, ny = int(math.floor(lx / pitch)), int(math.floor(ly / pitch))
+        xs = (np.arange(nx) - (nx - 1) / 2) * pitch
+        ys = (np.arange(ny) - (ny - 1) / 2) * pitch
+        layer = np.array([(x, y) for y in ys for x in xs], dtype=float).reshape(-1, 2)
+    else:
+        raise ConfigError([("container.shape", f"bed generation needs a cylinder or a box, not {container.shape}")])
+    if len(layer) == 0:
+        raise ConfigError([("container", f"the container is narrower than one grain lattice cell ({pitch:.3g} m)")])
+    layers = int(math.ceil(count / len(layer)))
+    z = floor_gap + 0.5 * pitch + pitch * np.arange(layers)
+    sites = np.concatenate([np.column_stack([layer, np.full(len(layer), zk)]) for zk in z])
+    return sites[:count]
+
+
+def generate_bed(count, diameters, weights, material_index, container, seed) -> GrainSet:
+    """A loose, overlap-free column of ``count`` grains in ``container`` (see the module docstring)."""
+    rng = np.random.default_rng(seed)
+    d = draw_diameters(count, diameters, weights, rng)
+    pitch = LATTICE_PITCH * float(np.max(diameters))
+    x = lattice_sites(container, pitch, count, floor_gap=0.0)
+    slack = 0.5 * (pitch - d)[:, None]
+    x = x + rng.uniform(-1.0, 1.0, (count, 3)) * slack * 0.9
+    v = rng.normal(0.0, INITIAL_SPEED / math.sqrt(3), (count, 3))
+    return GrainSet(position=x, radius=0.5 * d, material=np.full(count, material_index, dtype=np.int32),
+                    velocity=v, angular_velocity=np.zeros((count, 3)))
