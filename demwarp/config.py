@@ -259,11 +259,14 @@ class StageRelax:
 @dataclass(frozen=True)
 class Output:
     """Where and how often results are written: ``snapshot_every`` [s] of simulated time between grain
-    snapshots (0: only the first and last), ``observables_every`` [steps] between scalar samples."""
+    snapshots (0: only the first and last), ``observables_every`` [steps] between scalar samples,
+    ``checkpoint_every`` [s] of wall time between checkpoints (0: only at the end of each stage and on
+    interruption)."""
 
     directory: str = "runs/scene"
     snapshot_every: float = 0.0
     observables_every: int = 100
+    checkpoint_every: float = 600.0
 
 
 @dataclass(frozen=True)
@@ -680,11 +683,12 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
             stages.append(StageRelax(time=c.number(bd, "time", path, 0.02, lo=0.0, lo_open=True)))
 
     od = c.mapping(top.get("output"), "output", c.line(top, "output", None),
-                   ("directory", "snapshot_every", "observables_every"))
+                   ("directory", "snapshot_every", "observables_every", "checkpoint_every"))
     output = Output(
         directory=c.string(od, "directory", "output", f"runs/{name}"),
         snapshot_every=c.number(od, "snapshot_every", "output", 0.0, lo=0.0),
         observables_every=c.number(od, "observables_every", "output", 100, integer=True, lo=1),
+        checkpoint_every=c.number(od, "checkpoint_every", "output", 600.0, lo=0.0),
     )
 
     if c.problems:

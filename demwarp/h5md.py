@@ -83,6 +83,23 @@ class WriterH5MD:
             _series(g, name, (n, 3), np.float64, UNITS[name])
         self.file.flush()
 
+    @classmethod
+    def reopen(cls, path, step: int):
+        """Open an existing result file to continue a run from ``step``: every time series is cut back to
+        its samples at steps ≤ ``step`` (those written after the checkpoint are dropped)."""
+        self = cls.__new__(cls)
+        self.file = h5py.File(path, "a")
+
+        def cut(name, obj):
+            if isinstance(obj, h5py.Group) and "step" in obj and "value" in obj:
+                keep = int(np.sum(obj["step"][...] <= step))
+                for key in ("value", "step", "time"):
+                    obj[key].resize(keep, axis=0)
+
+        self.file.visititems(cut)
+        self.file.flush()
+        return self
+
     def rename_particles(self, old: str, new: str):
         """Move ``/particles/<old>`` to ``/particles/<new>`` (one particle group per bed)."""
         self.file["particles"].move(old, new)

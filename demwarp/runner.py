@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .config import dump_yaml, scene_to_dict
+from .errors import InstabilityError
 from .h5md import WriterH5MD
 
 log = logging.getLogger(__name__)
@@ -34,10 +35,19 @@ class StageRecord:
     info: dict = field(default_factory=dict)
 
 
-class Runner:
-    """Drives the solver for the stages and feeds the writer."""
+class Interrupted(Exception):
+    """Ctrl-C or SIGTERM arrived; a checkpoint was written at the end of the step block."""
 
-    def __init__(self, sim, out_dir, *, quiet=False):
+
+class Runner:
+    """Drives the solver for the stages and feeds the writer.
+
+    It also owns the checkpoints: at the end of every stage, every ``output.checkpoint_every`` seconds
+    of wall time, on an interruption (``request_stop()``, e.g. from a signal handler: honoured at the
+    end of the current step block) and when the solver finds numerical trouble (the last good state).
+    """
+
+    def __init__(self, sim, out_dir, *, quiet=False, resume=None):
         self.sim = sim
         self.solver = sim.solver
         self.out_dir = Path(out_dir)
@@ -48,12 +58,55 @@ class Runner:
         dt = sim.model.time_step
         self.snapshot_steps = max(1, int(round(scene.output.snapshot_every / dt))) if scene.output.snapshot_every else 0
         self.resolved = scene_to_dict(scene, time_step_seconds=dt, skin=sim.model.skin, device=sim.device)
+        self.scene_yaml = dump_yaml(self.resolved)
         self.out_dir.mkdir(parents=True, exist_ok=True)
-        (self.out_dir / "scene.yaml").write_text(dump_yaml(self.resolved))
-        self.writer = WriterH5MD(self.out_dir / "result.h5", dump_yaml(self.resolved))
-        g = sim.grains
-        self.writer.particles("grains", g.radius, g.material, range(g.count), sim.model.material_names)
+        self.stage_index = 0
+        self.stage_start_step = 0
+        self.stop_requested = False
+        self.checkpoint_every = scene.output.checkpoint_every
+        self._last_checkpoint = _time.perf_counter()
         self._last_frame_step = None
+        if resume is None:
+            (self.out_dir / "scene.yaml").write_text(self.scene_yaml)
+            self.writer = WriterH5MD(self.out_dir / "result.h5", self.scene_yaml)
+            g = sim.grains
+            self.writer.particles("grains", g.radius, g.material, range(g.count), sim.model.material_names)
+        else:
+            a = resume["attrs"]
+            self.writer = WriterH5MD.reopen(self.out_dir / "result.h5", int(a["step"]))
+            self.stage_index = int(a["stage_index"])
+            self.stage_start_step = int(a["step"]) - int(a["stage_steps"])
+            self._last_frame_step = int(a["step"])
+
+    @property
+    def checkpoint_path(self):
+        return self.out_dir / "checkpoint.h5"
+
+    def stage_steps_done(self) -> int:
+        """Steps done so far in the current stage (including those before a resume)."""
+        return self.solver.step_count - self.stage_start_step
+
+    def stage_t_start(self) -> float:
+        """Simulated time at which the current stage began [s]."""
+        return self.solver.time_origin + self.stage_start_step * self.sim.model.time_step
+
+    def begin_stage(self, index):
+        self.stage_index = index
+        self.stage_start_step = self.solver.step_count
+
+    def checkpoint(self, *, stage_index=None, stage_steps=None):
+        """Write ``checkpoint.h5`` (atomically) for the current state."""
+        from .checkpoint import write_checkpoint
+
+        write_checkpoint(self.checkpoint_path, self.sim,
+                         stage_index=self.stage_index if stage_index is None else stage_index,
+                         stage_steps=self.stage_steps_done() if stage_steps is None else stage_steps,
+                         scene_yaml=self.scene_yaml)
+        self._last_checkpoint = _time.perf_counter()
+
+    def request_stop(self):
+        """Ask the run to stop at the end of the current step block (checkpoint, then Interrupted)."""
+        self.stop_requested = True
 
     # ---------------------------------------------------------------- sampling
     def sample(self):
@@ -107,7 +160,11 @@ class Runner:
                     k = min(k, self.snapshot_steps - s.step_count % self.snapshot_steps)
                 if stop is not None and check_steps:
                     k = min(k, check_steps - s.step_count % check_steps)
-                s.advance(k)
+                try:
+                    s.advance(k)
+                except InstabilityError:
+                    self.checkpoint()  # the last good state, restored by the solver
+                    raise
                 bar.update(k)
                 if s.step_count % self.observables_every == 0 or s.step_count == end:
                     o = self.sample()
@@ -124,6 +181,11 @@ class Runner:
                 if stop is not None and check_steps and s.step_count % check_steps == 0:
                     if stop(s.observables()):
                         break
+                if self.stop_requested:
+                    self.checkpoint()
+                    raise Interrupted(str(self.out_dir))
+                if self.checkpoint_every and _time.perf_counter() - self._last_checkpoint > self.checkpoint_every:
+                    self.checkpoint()
         finally:
             bar.close()
         return _time.perf_counter() - t_wall0
@@ -141,9 +203,11 @@ class Runner:
         self.frame()
 
     def record(self, name, steps, t_start, wall, **info):
+        """Record a finished stage and checkpoint at its end (the next stage starts from there)."""
         rec = StageRecord(name, steps, t_start, self.solver.time, wall, info)
         self.records.append(rec)
         self.writer.stage(name, t_start=t_start, t_end=rec.t_end, steps=steps, wall_seconds=wall, **info)
+        self.checkpoint(stage_index=self.stage_index + 1, stage_steps=0)
         return rec
 
     def finish(self):

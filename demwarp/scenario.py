@@ -1,9 +1,13 @@
-"""Command line: ``python -m demwarp.scenario SCENE.yaml [--device …] [--out DIR] [--set KEY=VALUE …] [--quiet]``.
+"""Command line: ``python -m demwarp.scenario SCENE.yaml [--device …] [--out DIR] [--set KEY=VALUE …]
+[--resume DIR] [--quiet]``.
 
 Runs the scene's stages and writes DIR/result.h5 (H5MD), DIR/scene.yaml (the fully resolved
-scene) and prints a summary. Exit status: 0 on success; 2 on bad input; 3 on a numerical
-instability (the last good state is kept); 130 on interruption (Ctrl-C or SIGTERM; the output
-written so far stays readable). Every error is one line naming the key or the cause.
+scene), DIR/checkpoint.h5 (at the end of each stage, every ``output.checkpoint_every`` seconds and
+on interruption) and prints a summary. ``--resume DIR`` continues from DIR/checkpoint.h5 with the
+scene stored in it. Exit status: 0 on success; 2 on bad input; 3 on a numerical instability (the
+last good state is checkpointed); 130 on interruption (Ctrl-C or SIGTERM: a checkpoint is written
+at the end of the step block and the output stays readable). Every error is one line naming the
+key or the cause.
 """
 
 from __future__ import annotations
@@ -14,16 +18,9 @@ import signal
 import sys
 
 from .errors import ConfigError, DemwarpError
+from .runner import Interrupted
 
 log = logging.getLogger("demwarp")
-
-
-class Interrupted(Exception):
-    """Ctrl-C or SIGTERM."""
-
-
-def _on_sigterm(signum, frame):
-    raise Interrupted()
 
 
 def build_parser():
@@ -33,12 +30,25 @@ def build_parser():
     p.add_argument("--out", help="output directory (default: the scene's output.directory)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a key by its dotted path, e.g. --set stages.run.time=0.01 (repeatable)")
+    p.add_argument("--resume", metavar="DIR", help="continue the run whose checkpoint.h5 is in DIR")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no log lines")
     return p
 
 
-def run_scene(scene, *, device=None, out=None, quiet=False):
-    """Run every stage of ``scene``; returns the :class:`demwarp.runner.Runner` (closed)."""
+_current_runner = []
+
+
+def _on_signal(signum, frame):
+    """First SIGTERM/SIGINT: stop at the end of the step block (checkpoint); a second SIGINT: at once."""
+    if _current_runner and not _current_runner[-1].stop_requested:
+        _current_runner[-1].request_stop()
+        return
+    raise KeyboardInterrupt()
+
+
+def run_scene(scene, *, device=None, out=None, quiet=False, resume=None):
+    """Run every stage of ``scene`` (or continue from the checkpoint in the folder ``resume``);
+    returns the :class:`demwarp.runner.Runner` (closed)."""
     from .runner import Runner
     from .simulation import Simulation
     from .stages import STAGES
@@ -48,14 +58,34 @@ def run_scene(scene, *, device=None, out=None, quiet=False):
 
         if not re.fullmatch(r"cpu|cuda(:\d+)?", device):
             raise ConfigError([("--device", f"must be cpu, cuda or cuda:N, got {device!r}")])
-    sim = Simulation.from_scene(scene, device=device)
-    runner = Runner(sim, out or scene.output.directory, quiet=quiet)
+    data = None
+    if resume is not None:
+        from pathlib import Path
+
+        from .checkpoint import checkpoint_scene, read_checkpoint, restore_simulation
+
+        data = read_checkpoint(Path(resume) / "checkpoint.h5")
+        if not (Path(resume) / "result.h5").is_file():
+            raise ConfigError([("--resume", f"no result.h5 in {resume} to continue")])
+        scene = checkpoint_scene(data, str(Path(resume) / "checkpoint.h5"))
+        sim = restore_simulation(scene, data, device)
+        out = resume
+    else:
+        sim = Simulation.from_scene(scene, device=device)
+    runner = Runner(sim, out or scene.output.directory, quiet=quiet, resume=data)
+    _current_runner.append(runner)
     try:
-        runner.start()
+        if data is None:
+            runner.start()
         for index, stage in enumerate(scene.stages):
+            if index < runner.stage_index:
+                continue
+            if index > runner.stage_index:
+                runner.begin_stage(index)
             STAGES[stage.kind](runner, stage, index)
         runner.finish()
     finally:
+        _current_runner.remove(runner)
         runner.close()
     return runner
 
@@ -83,10 +113,10 @@ def main(argv=None) -> int:
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO, format="%(levelname)s: %(message)s",
                         stream=sys.stderr)
     logging.getLogger("demwarp").setLevel(logging.WARNING if args.quiet else logging.INFO)
-    previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    previous = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
     try:
-        scene = load_scene(args.scene, overrides=args.set)
-        runner = run_scene(scene, device=args.device, out=args.out, quiet=args.quiet)
+        scene = load_scene(args.scene, overrides=args.set) if args.resume is None else None
+        runner = run_scene(scene, device=args.device, out=args.out, quiet=args.quiet, resume=args.resume)
     except ConfigError as exc:
         for line in exc.lines():
             print(f"error: {line}", file=sys.stderr)
@@ -94,11 +124,16 @@ def main(argv=None) -> int:
     except DemwarpError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return exc.exit_code
-    except (KeyboardInterrupt, Interrupted):
+    except Interrupted as exc:
+        print(f"error: interrupted; checkpoint written, continue with --resume {exc.args[0] if exc.args else 'DIR'}",
+              file=sys.stderr)
+        return 130
+    except KeyboardInterrupt:
         print("error: interrupted; the output written so far is kept", file=sys.stderr)
         return 130
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     for line in summary_lines(runner):
         print(line)
     return 0

@@ -24,9 +24,8 @@ def _steps(runner, seconds):
 def stage_run(runner, stage, index):
     """``run``: plain integration for ``stage.time`` seconds (rounded to whole steps) or ``stage.steps``."""
     steps = stage.steps if stage.steps is not None else _steps(runner, stage.time)
-    t0, s0 = runner.solver.time, runner.solver.step_count
-    wall = runner.advance(steps, f"run[{index}]")
-    return runner.record(f"{index:02d}_run", runner.solver.step_count - s0, t0, wall)
+    wall = runner.advance(steps - runner.stage_steps_done(), f"run[{index}]")
+    return runner.record(f"{index:02d}_run", runner.stage_steps_done(), runner.stage_t_start(), wall)
 
 
 def stage_settle(runner, stage, index):
@@ -39,7 +38,6 @@ def stage_settle(runner, stage, index):
     solver = runner.solver
     n = max(1, runner.sim.state.grain_count)
     solver.override_friction(stage.friction, stage.rolling_friction)
-    t0, s0 = solver.time, solver.step_count
     reached = {"value": False}
 
     def settled(obs):
@@ -47,8 +45,8 @@ def stage_settle(runner, stage, index):
         return reached["value"]
 
     try:
-        wall = runner.advance(_steps(runner, stage.max_time), f"settle[{index}]", stop=settled,
-                              check_steps=_steps(runner, stage.check_every))
+        wall = runner.advance(_steps(runner, stage.max_time) - runner.stage_steps_done(), f"settle[{index}]",
+                              stop=settled, check_steps=_steps(runner, stage.check_every))
     finally:
         solver.restore_friction()
     obs = solver.observables()
@@ -61,9 +59,10 @@ def stage_settle(runner, stage, index):
         h = runner.sim.state.to_host(("x", "radius"))
         top = float(np.max(h["x"][:, 2] + h["radius"]))
         info["packing_fraction_below_top"] = analysis.bulk_packing_fraction(h["radius"], c, top)
-    log.info("settle: %d steps, t = %.4g s, kinetic energy per grain %.3g J%s", solver.step_count - s0,
-             solver.time, info["kinetic_energy_per_grain"], "" if reached["value"] else " (max_time reached)")
-    return runner.record(f"{index:02d}_settle", solver.step_count - s0, t0, wall, **info)
+    steps = runner.stage_steps_done()
+    log.info("settle: %d steps, t = %.4g s, kinetic energy per grain %.3g J%s", steps, solver.time,
+             info["kinetic_energy_per_grain"], "" if reached["value"] else " (max_time reached)")
+    return runner.record(f"{index:02d}_settle", steps, runner.stage_t_start(), wall, **info)
 
 
 def stage_trim(runner, stage, index):
@@ -104,9 +103,8 @@ def stage_trim(runner, stage, index):
 def stage_relax(runner, stage, index):
     """``relax``: run for ``time`` with the scene's own friction."""
     runner.solver.restore_friction()
-    t0, s0 = runner.solver.time, runner.solver.step_count
-    wall = runner.advance(_steps(runner, stage.time), f"relax[{index}]")
-    return runner.record(f"{index:02d}_relax", runner.solver.step_count - s0, t0, wall)
+    wall = runner.advance(_steps(runner, stage.time) - runner.stage_steps_done(), f"relax[{index}]")
+    return runner.record(f"{index:02d}_relax", runner.stage_steps_done(), runner.stage_t_start(), wall)
 
 
 STAGES = {"run": stage_run, "settle": stage_settle, "trim": stage_trim, "relax": stage_relax}

@@ -1,0 +1,83 @@
+"""Checkpoints: a run stopped and resumed equals a straight run bit for bit (CPU); SIGTERM leaves a
+readable result and a checkpoint that resumes."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+
+from conftest import ROOT
+from demwarp import runner as runner_module
+from demwarp.config import load_scene_text
+from demwarp.scenario import run_scene
+from test_stages import BED
+
+SHORT = BED.replace("max_time: 0.4", "max_time: 0.1")
+
+
+def _final(path):
+    with h5py.File(path / "result.h5") as f:
+        return (f["particles/grains/position/value"][-1], f["particles/grains/velocity/value"][-1],
+                f["observables/kinetic_energy/value"][...], f["observables/kinetic_energy/step"][...])
+
+
+def test_resume_equals_straight_run(tmp_path, monkeypatch):
+    """Stopped inside settle and resumed (through trim and relax), the run ends bit-identical to a straight one."""
+    scene = load_scene_text(SHORT)
+    run_scene(scene, out=tmp_path / "straight", quiet=True, device="cpu")
+    original = runner_module.Runner.sample
+
+    def sample_then_stop(self):
+        out = original(self)
+        if self.solver.step_count >= 3000 and not self.stop_requested:
+            self.request_stop()
+        return out
+
+    monkeypatch.setattr(runner_module.Runner, "sample", sample_then_stop)
+    try:
+        run_scene(scene, out=tmp_path / "cut", quiet=True, device="cpu")
+        raise AssertionError("the run was not interrupted")
+    except runner_module.Interrupted:
+        pass
+    monkeypatch.setattr(runner_module.Runner, "sample", original)
+    with h5py.File(tmp_path / "cut" / "checkpoint.h5") as f:
+        assert f.attrs["step"] == 3000 and f.attrs["stage_index"] == 0
+    run_scene(None, resume=tmp_path / "cut", quiet=True, device="cpu")
+    a, b = _final(tmp_path / "straight"), _final(tmp_path / "cut")
+    for x, y in zip(a, b):
+        assert np.array_equal(x, y)
+
+
+def test_sigterm_checkpoints_and_resumes(tmp_path):
+    """SIGTERM mid-stage: exit status 130, a readable result.h5 and a checkpoint; --resume then finishes (0)."""
+    scene = tmp_path / "long.yaml"
+    scene.write_text(BED.replace("  - settle: {friction: 0.2, max_time: 0.4, kinetic_energy_per_grain: 2.0e-9, "
+                                 "check_every: 0.01}\n  - trim: {}\n  - relax: {time: 0.005}\n",
+                                 "  - run: {steps: 20}\n  - run: {steps: 20000}\n"))
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "demwarp.scenario", str(scene), "--quiet", "--device", "cpu", "--out", str(out)]
+    p = subprocess.Popen(cmd, cwd=ROOT, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while not (out / "checkpoint.h5").exists() and time.time() < deadline and p.poll() is None:
+        time.sleep(0.2)
+    time.sleep(0.5)
+    os.kill(p.pid, signal.SIGTERM)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 130, err
+    assert "--resume" in err and "Traceback" not in err
+    with h5py.File(out / "result.h5") as f:
+        assert f["particles/grains/position/value"].shape[0] >= 1
+    with h5py.File(out / "checkpoint.h5") as f:
+        assert f.attrs["stage_index"] == 1 and f.attrs["stage_steps"] > 0
+    r = subprocess.run([sys.executable, "-m", "demwarp.scenario", str(scene), "--quiet", "--resume", str(out)],
+                       cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out / "result.h5") as f:
+        steps = f["observables/kinetic_energy/step"][...]
+        assert np.all(np.diff(steps) > 0)  # no duplicated samples across the resume
+        assert f["stages/01_run"].attrs["steps"] == 20000  # the whole stage, counted across the resume
+        assert f["particles/grains/position/step"][-1] == 20020
