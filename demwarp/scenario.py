@@ -97,9 +97,12 @@ def summary_lines(runner):
     lines = [f"demwarp: {sim.grains.count} grains on {sim.device} ({sim.model.variant}), "
              f"time step {sim.model.time_step:.3g} s = {sim.model.time_step / sim.model.rayleigh_time:.3f} T_R"]
     for r in runner.records:
-        rate = r.steps / r.wall_seconds if r.wall_seconds > 0 else float("inf")
+        rate = f"  ({r.steps / r.wall_seconds:.0f} steps/s)" if r.steps and r.wall_seconds > 0 else ""
         lines.append(f"  {r.name:<12} {r.steps:>9d} steps  t = {r.t_start:.6g} → {r.t_end:.6g} s  "
-                     f"wall {r.wall_seconds:.2f} s  ({rate:.0f} steps/s)")
+                     f"wall {r.wall_seconds:.2f} s{rate}")
+        if r.info:
+            lines.append("               " + ", ".join(
+                f"{k} = {v:.5g}" if isinstance(v, float) else f"{k} = {v}" for k, v in r.info.items()))
     lines.append(f"  final: kinetic energy {o.kinetic_energy:.6g} J, contacts {o.contacts}, "
                  f"neighbour rebuilds {o.rebuilds}")
     lines.append(f"  output: {runner.out_dir / 'result.h5'}")

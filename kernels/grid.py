@@ -31,6 +31,13 @@ def make_grid_kernels(scalar):
         if wp.dot(d, d) > limit_sq:
             flag[0] = 1
 
+    @wp.func
+    def listed(i: int, j: int, xi: vec3, ri: scalar, xj: vec3, rj: scalar, skin: scalar) -> bool:
+        """The listing criterion of physics.md §7.1: j ≠ i and |x_i − x_j| ≤ R_i + R_j + skin."""
+        cut = ri + rj + skin
+        d = xi - xj
+        return j != i and wp.dot(d, d) <= cut * cut
+
     @wp.kernel(module="unique")
     def count_neighbors(
         grid: wp.uint64,
@@ -50,11 +57,8 @@ def make_grid_kernels(scalar):
         j = int(0)
         c = int(0)
         while wp.hash_grid_query_next(query, j):
-            if j != i:
-                cut = ri + radius[j] + skin
-                d = xi - x[j]
-                if wp.dot(d, d) <= cut * cut:
-                    c += 1
+            if listed(i, j, xi, ri, x[j], radius[j], skin):
+                c += 1
         count[i] = c
         wp.atomic_max(count_max, 0, c)
 
@@ -81,24 +85,21 @@ def make_grid_kernels(scalar):
         j = int(0)
         c = int(0)
         while wp.hash_grid_query_next(query, j):
-            if j != i:
-                cut = ri + radius[j] + skin
-                d = xi - x[j]
-                if wp.dot(d, d) <= cut * cut and c < capacity:
-                    pid = grain_id[j]
-                    # insertion: shift larger ids one slot up
-                    # (Warp's `and` does not short-circuit, so the bound test is a separate branch)
-                    k = c
-                    while k > 0:
-                        if nbr_partner[row + k - 1] > pid:
-                            nbr_partner[row + k] = nbr_partner[row + k - 1]
-                            nbr_index[row + k] = nbr_index[row + k - 1]
-                            k -= 1
-                        else:
-                            break
-                    nbr_partner[row + k] = pid
-                    nbr_index[row + k] = j
-                    c += 1
+            if listed(i, j, xi, ri, x[j], radius[j], skin) and c < capacity:
+                pid = grain_id[j]
+                # insertion: shift larger ids one slot up
+                # (Warp's `and` does not short-circuit, so the bound test is a separate branch)
+                k = c
+                while k > 0:
+                    if nbr_partner[row + k - 1] > pid:
+                        nbr_partner[row + k] = nbr_partner[row + k - 1]
+                        nbr_index[row + k] = nbr_index[row + k - 1]
+                        k -= 1
+                    else:
+                        break
+                nbr_partner[row + k] = pid
+                nbr_index[row + k] = j
+                c += 1
         nbr_count[i] = c
 
     @wp.kernel(module="unique")

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, VALIDATION, build, scene
+from demwarp.config import load_scene
 from demwarp.errors import InstabilityError
 from demwarp.scenario import main
 
@@ -17,7 +18,9 @@ SCENES = sorted(p for p in (ROOT / "scenarios").rglob("*.yaml") if "paper" not i
 @pytest.mark.parametrize("path", SCENES, ids=[p.stem for p in SCENES])
 def test_scene_runs_and_writes_h5md(path, tmp_path, device, capsys):
     """The scene runs (shortened where long), exits 0, and result.h5 is H5MD with finite grain series."""
-    shorten = ["stages.0.time=0.02"] if path.stem == "rolling_on_plane" else []
+    shorten = {"rolling_on_plane": ["stages.0.time=0.02"],
+               "bed_small": ["stages.settle.max_time=0.02", "grains.count=300", "stages.relax.time=0.002"]}
+    shorten = shorten.get(path.stem, [])
     code = main([str(path), "--quiet", "--device", device, "--out", str(tmp_path), *[a for s in shorten
                                                                                      for a in ("--set", s)]])
     assert code == 0, capsys.readouterr().err
@@ -36,7 +39,8 @@ def test_scene_runs_and_writes_h5md(path, tmp_path, device, capsys):
         ke = f["observables/kinetic_energy"]
         assert np.isfinite(ke["value"][...]).all() and ke["value"].shape == ke["time"].shape
         assert "scene_yaml" in f["parameters"].attrs
-        assert f["stages/00_run"].attrs["steps"] > 0
+        assert all(f["stages"][k].attrs["t_end"] >= f["stages"][k].attrs["t_start"] for k in f["stages"])
+        assert len(f["stages"]) == len(load_scene(path).stages)
     assert (tmp_path / "scene.yaml").is_file()
 
 
