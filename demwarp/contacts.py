@@ -108,14 +108,15 @@ class Contacts:
             capacity = max(MIN_CAPACITY, int(math.ceil(largest * GROWTH)))
             log.debug("neighbour rows grow from %d to %d slots", self.capacity, capacity)
         old = (self.nbr_partner, self.nbr_count, self.capacity, self.spring_t, self.spring_r)
-        new_index = wp.empty(n * capacity, dtype=wp.int32, device=self.device)
-        new_partner = wp.empty(n * capacity, dtype=wp.int32, device=self.device)
+        # (zeroed, so that the unused slots of a row hold no stale memory in checkpoints)
+        new_index = wp.zeros(n * capacity, dtype=wp.int32, device=self.device)
+        new_partner = wp.zeros(n * capacity, dtype=wp.int32, device=self.device)
         new_count = wp.empty(n, dtype=wp.int32, device=self.device)
         wp.launch(k.fill_neighbors, dim=n,
                   inputs=[self.grid.id, state.x, state.radius, state.grain_id, *cut_args, capacity],
                   outputs=[new_index, new_partner, new_count], device=self.device)
-        new_t = wp.empty(n * capacity, dtype=self.vec3, device=self.device)
-        new_r = wp.empty(n * capacity, dtype=self.vec3, device=self.device)
+        new_t = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
+        new_r = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
         wp.launch(k.remap_history, dim=n,
                   inputs=[*old, new_partner, new_index, new_count, capacity, state.x, state.radius,
                           int(overlapping_only)],

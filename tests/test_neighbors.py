@@ -118,3 +118,26 @@ def test_max_displacement_observable(device, tmp_path):
     x[3, 1] += 0.2 * sim.model.skin
     sim.state.x.assign(x)
     assert sim.solver.observables().max_displacement == pytest.approx(0.2 * sim.model.skin, rel=1e-6)
+
+
+@pytest.mark.parametrize("mode", ["zero_at_separation", "keep_until_rebuild"])
+def test_pair_history_after_separation(device, mode):
+    """Default: a pair's spring is zeroed when it separates. keep_until_rebuild (LIGGGHTS' bookkeeping,
+    physics.md §7.2): the stale spring stays until the next rebuild, which drops it."""
+    from conftest import build, scene
+
+    sc = scene("chung_test1_glass.yaml", "grains.inline.0.velocity=[10.0, 6.0, 0.0]", f"contact.pair_history={mode}",
+               "solver.skin=0.02")
+    sim = build(sc, device)
+    sim.solver.advance(300)  # the spheres have met and parted (contact about 40 µs = 200 steps)
+    x = sim.state.to_host(("x",))["x"]
+    assert np.linalg.norm(x[0] - x[1]) > 0.02  # apart
+    assert sim.contacts.rebuilds == 1  # no rebuild since the start (skin 20 mm)
+    c = sim.contacts
+    spring = np.abs(c.spring_t.numpy().reshape(-1, c.capacity, 3)[0, : c.nbr_count.numpy()[0]]).max()
+    if mode == "zero_at_separation":
+        assert spring == 0
+    else:
+        assert spring > 0
+    sim.solver.force_rebuild()
+    assert np.abs(c.spring_t.numpy().reshape(-1, c.capacity, 3)[0, : c.nbr_count.numpy()[0]]).max() == 0
