@@ -60,6 +60,8 @@ class Simulation:
         names = tuple(scene.materials)
         if grains is None:
             grains = load_grains(scene, names)
+        if grains.count == 0:
+            raise ConfigError([(scene.line_of("grains"), "the scene has no grains")])
         model = build_model(scene, grains)
         density = [scene.materials[k].density for k in names]
         state = State(grains, model, density, dev)

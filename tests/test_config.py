@@ -135,3 +135,12 @@ def test_validate_rejects_unknown_top_level_key():
     raw = load_yaml(SCENE.read_text() + "outputs: {}\n")
     with pytest.raises(ConfigError, match="did you mean 'output'"):
         validate(raw)
+
+
+def test_no_grains_is_an_error(tmp_path, capsys):
+    """A scene without grains (an empty inline list) stops with one line naming grains."""
+    p = tmp_path / "empty.yaml"
+    p.write_text("time_step: 1.0e-6\nmaterials:\n  a: {youngs_modulus: 1.0e9, poisson_ratio: 0.3, density: 1000}\n"
+                 "grains: {inline: [], material: a}\nstages:\n  - run: {steps: 10}\n")
+    assert main([str(p), "--quiet", "--out", str(tmp_path / "o")]) == 2
+    assert "grains" in capsys.readouterr().err
