@@ -77,3 +77,83 @@ def core_packing_fraction(position, radius, container, height, margin) -> float:
         raise ValueError("the core region is empty: the bed is too small for the margin")
     inside = _inside(position[:, :2], container, margin) & (position[:, 2] >= z_lo) & (position[:, 2] <= z_hi)
     return float(np.sum(4.0 / 3.0 * math.pi * radius[inside] ** 3) / (area * (z_hi - z_lo)))
+
+
+def projectile_metrics(time, position, velocity, contact_force, *, surface_height, radius, mass, gravity,
+                       rest_speed) -> dict:
+    """The projectile's impact measures of physics.md §12.1 from its sampled trajectory.
+
+    Args:
+        time: [s], (S,); position, velocity, contact_force: (S, 3) [m], [m/s], [N] (grains' force on it,
+            gravity excluded); surface_height z_s [m]; radius [m]; mass [kg]; gravity g > 0 [m/s²];
+            rest_speed [m/s]: below it the projectile counts as at rest.
+
+    Returns a dict (SI): ``t_contact`` (t = 0 of the study: the first sample with a grain force),
+    ``penetration_depth`` δ = max y with y = z_s − (z_c − R) (positive downward), ``final_depth`` (y at
+    the end), ``rebound`` = z_c(end) − min z_c ≥ 0, ``first_stop_time`` (first V_z ≥ 0 after contact,
+    when δ is reached), ``stopping_time`` t_c (from contact until the speed stays below ``rest_speed``;
+    NaN if it never does), ``peak_deceleration`` max a_y with a_y = F_c,z/m − g (positive upward).
+    """
+    time = np.asarray(time, dtype=float)
+    z = np.asarray(position, dtype=float)[:, 2]
+    v = np.asarray(velocity, dtype=float)
+    fz = np.asarray(contact_force, dtype=float)[:, 2]
+    touching = np.nonzero(np.linalg.norm(np.asarray(contact_force, dtype=float), axis=1) > 0)[0]
+    nan = float("nan")
+    if touching.size == 0:
+        return {"t_contact": nan, "penetration_depth": nan, "final_depth": nan, "rebound": nan,
+                "first_stop_time": nan, "stopping_time": nan, "peak_deceleration": nan}
+    k0 = int(touching[0])
+    t0 = time[k0]
+    y = surface_height - (z - radius)
+    after = slice(k0, None)
+    up = np.nonzero(v[k0:, 2] >= 0)[0]
+    speed = np.linalg.norm(v, axis=1)
+    moving = np.nonzero(speed[k0:] >= rest_speed)[0]
+    if moving.size == 0:
+        t_rest = t0
+    elif k0 + moving[-1] + 1 < len(time):
+        t_rest = time[k0 + moving[-1] + 1]
+    else:
+        t_rest = nan
+    return {
+        "t_contact": float(t0),
+        "penetration_depth": float(np.max(y[after])),
+        "final_depth": float(y[-1]),
+        "rebound": float(z[-1] - np.min(z[after])),
+        "first_stop_time": float(time[k0 + up[0]] - t0) if up.size else nan,
+        "stopping_time": float(t_rest - t0),
+        "peak_deceleration": float(np.max(fz[after] / mass - gravity)),
+    }
+
+
+def crater_profile(position, radius, container, *, cell, margin, bin_width, centre=(0.0, 0.0)):
+    """Azimuthally averaged surface profile about the impact axis: the mean column top (see
+    :func:`column_tops`) in annuli of ``bin_width`` [m]. Returns (annulus mid-radii, heights) [m]."""
+    centres, tops = column_tops(position, radius, container, cell, margin)
+    ok = np.isfinite(tops)
+    rho = np.hypot(centres[ok, 0] - centre[0], centres[ok, 1] - centre[1])
+    nbins = max(1, int(np.ceil(rho.max() / bin_width))) if rho.size else 0
+    idx = np.minimum((rho / bin_width).astype(int), nbins - 1)
+    heights = np.full(nbins, np.nan)
+    for b in range(nbins):
+        sel = idx == b
+        if sel.any():
+            heights[b] = tops[ok][sel].mean()
+    return (np.arange(nbins) + 0.5) * bin_width, heights
+
+
+def crater_diameter(profile_r, profile_h) -> float:
+    """Rim-to-rim crater diameter D_c [m]: twice the radius of the highest point of the azimuthally
+    averaged profile outside the crater's lowest point (NaN when the profile has no depression)."""
+    h = np.asarray(profile_h, dtype=float)
+    r = np.asarray(profile_r, dtype=float)
+    ok = np.isfinite(h)
+    if ok.sum() < 3:
+        return float("nan")
+    r, h = r[ok], h[ok]
+    k_min = int(np.argmin(h[: max(1, len(h) // 2)]))
+    k_rim = k_min + int(np.argmax(h[k_min:]))
+    if k_rim == k_min or h[k_rim] <= h[k_min]:
+        return float("nan")
+    return float(2 * r[k_rim])

@@ -46,9 +46,12 @@ def write_checkpoint(path, sim, *, stage_index: int, stage_steps: int, scene_yam
         f.attrs["stage_steps"] = stage_steps
         f.attrs["forces_valid"] = bool(s.forces_valid)
         f.attrs["precision"] = sim.model.precision
+        f.attrs["radius_max"] = sim.model.radius_max
         g = f.create_group("grains")
         for name in GRAIN_ARRAYS:
             g.create_dataset(name, data=getattr(st, name).numpy()[order])
+        # the host radii at full precision: the model (largest radius, bins of the analysis) is rebuilt from them
+        g.create_dataset("radius_host", data=np.asarray(sim.grains.radius, dtype=np.float64))
         h = f.create_group("contacts")
         k = c.capacity
         h.attrs["capacity"] = k
@@ -61,6 +64,15 @@ def write_checkpoint(path, sim, *, stage_index: int, stage_steps: int, scene_yam
                          np.zeros((st.grain_count, 0, 3)))
         h.create_dataset("wall_spring_r", data=c.wall_spring_r.numpy().reshape(-1, w, 3)[order] if w else
                          np.zeros((st.grain_count, 0, 3)))
+        pj = s.projectiles
+        if pj.count:
+            q = f.create_group("projectiles")
+            q.attrs["sample_every"] = s.sample_every
+            for name in ("x", "v", "w", "f", "t", "contact_f", "contact_t", "radius", "mass", "inv_mass",
+                         "inv_inertia", "material", "wall_spring_t", "wall_spring_r"):
+                q.create_dataset(name, data=getattr(pj, name).numpy())
+            q.create_dataset("spring_t", data=pj.spring_t.numpy().reshape(-1, pj.count, 3)[order])
+            q.create_dataset("spring_r", data=pj.spring_r.numpy().reshape(-1, pj.count, 3)[order])
     os.replace(tmp, path)
 
 
@@ -74,9 +86,10 @@ def read_checkpoint(path):
             if f.attrs.get("format") != FORMAT:
                 raise ConfigError([("--resume", f"{path} is not a demwarp checkpoint of format {FORMAT}")])
             data = {"attrs": dict(f.attrs)}
-            for group in ("grains", "contacts"):
-                data[group] = {k: f[group][k][...] for k in f[group]}
-                data[group + "_attrs"] = dict(f[group].attrs)
+            for group in ("grains", "contacts", "projectiles"):
+                if group in f:
+                    data[group] = {k: f[group][k][...] for k in f[group]}
+                    data[group + "_attrs"] = dict(f[group].attrs)
     except OSError as exc:
         raise ConfigError([("--resume", f"cannot read {path}: {exc}")]) from None
     return data
@@ -104,10 +117,10 @@ def restore_simulation(scene, data, device):
 
     dev = resolve_device(device or scene.device)
     g = data["grains"]
-    grains = GrainSet(position=g["x"].astype(np.float64), radius=g["radius"].astype(np.float64),
+    grains = GrainSet(position=g["x"].astype(np.float64), radius=g["radius_host"],
                       material=g["material"].astype(np.int32), velocity=g["v"].astype(np.float64),
                       angular_velocity=g["w"].astype(np.float64))
-    model = build_model(scene, grains)
+    model = build_model(scene, grains, radius_max=float(data["attrs"]["radius_max"]))
     density = [scene.materials[k].density for k in model.material_names]
     state = State(grains, model, density, dev)
     vec = state.vec3
@@ -131,6 +144,20 @@ def restore_simulation(scene, data, device):
     contacts.rebuild(state, overlapping_only=model.keep_separated)
     solver = Solver(model, state, contacts, dev, reorder_every=scene.solver.reorder_every,
                     block_steps=scene.solver.block_steps)
+    if "projectiles" in data:
+        from .projectile import Projectiles
+
+        q = data["projectiles"]
+        p = len(q["radius"])
+        pj = Projectiles(q["x"], q["v"], q["w"], q["radius"], q["material"], np.zeros(p) + 1.0, state.grain_count,
+                         contacts.wall_count, state.scalar, dev)
+        for name in ("x", "v", "w", "f", "t", "contact_f", "contact_t", "radius", "mass", "inv_mass", "inv_inertia",
+                     "material", "wall_spring_t", "wall_spring_r"):
+            dst = getattr(pj, name)
+            dst.assign(wp.array(q[name], dtype=dst.dtype, device=dev))
+        pj.spring_t = wp.array(q["spring_t"].reshape(-1, 3), dtype=vec, device=dev)
+        pj.spring_r = wp.array(q["spring_r"].reshape(-1, 3), dtype=vec, device=dev)
+        solver.add_projectiles(pj, sample_every=int(data["projectiles_attrs"]["sample_every"]))
     a = data["attrs"]
     solver.step_count = int(a["step"])
     solver.time_origin = float(a["time_origin"])

@@ -257,16 +257,43 @@ class StageRelax:
 
 
 @dataclass(frozen=True)
+class ProjectileSpec:
+    """The projectile of an ``impact``: ``material``, ``diameter`` [m], ``drop_height`` h [m] (its bottom above
+    the surface at release; it starts just above the grains with V_p = sqrt(2 g h)), and its spin: a vector
+    ``spin`` [rad/s], or ``spin_ratio`` K_ω/K_v about the unit ``spin_axis`` (physics.md §12.1)."""
+
+    material: str
+    diameter: float
+    drop_height: float
+    spin: tuple = (0.0, 0.0, 0.0)
+    spin_ratio: float | None = None
+    spin_axis: tuple = (0.0, 0.0, 1.0)
+
+
+@dataclass(frozen=True)
+class StageImpact:
+    """``impact``: drop the projectile; the stage ends after ``duration`` [s] or once the projectile has
+    touched the bed and its speed stayed below ``rest_speed`` [m/s] for ``rest_time`` [s]."""
+
+    kind = "impact"
+    projectile: ProjectileSpec
+    duration: float = 0.1
+    rest_speed: float = 1.0e-3
+    rest_time: float = 0.005
+
+
+@dataclass(frozen=True)
 class Output:
     """Where and how often results are written: ``snapshot_every`` [s] of simulated time between grain
     snapshots (0: only the first and last), ``observables_every`` [steps] between scalar samples,
     ``checkpoint_every`` [s] of wall time between checkpoints (0: only at the end of each stage and on
-    interruption)."""
+    interruption), ``projectile_every`` [steps] between projectile samples."""
 
     directory: str = "runs/scene"
     snapshot_every: float = 0.0
     observables_every: int = 100
     checkpoint_every: float = 600.0
+    projectile_every: int = 1
 
 
 @dataclass(frozen=True)
@@ -297,7 +324,8 @@ class Scene:
         return f"{self.source}:{line}: {dotted}" if line else f"{self.source}: {dotted}"
 
 
-STAGE_KINDS = {"run": StageRun, "settle": StageSettle, "trim": StageTrim, "relax": StageRelax}
+STAGE_KINDS = {"run": StageRun, "settle": StageSettle, "trim": StageTrim, "relax": StageRelax,
+               "impact": StageImpact}
 
 # --------------------------------------------------------------------------------------------
 # validation
@@ -419,6 +447,38 @@ class _Check:
             self.fail(sub, line, f"must be a list of {length} finite numbers, got {v!r}")
             return default
         return tuple(float(c) for c in v)
+
+
+def _impact(c, bd, path, line, material_name):
+    """Read an ``impact`` stage body."""
+    ppath = f"{path}.projectile"
+    pline = c.line(bd, "projectile", line) if bd is not None else line
+    pd = c.mapping((bd or {}).get("projectile"), ppath, pline,
+                   ("material", "diameter", "drop_height", "spin"), required=("material", "diameter", "drop_height"))
+    spin, ratio, axis = (0.0, 0.0, 0.0), None, (0.0, 0.0, 1.0)
+    if pd is not None and isinstance(pd.get("spin"), dict):
+        sd = c.mapping(pd["spin"], f"{ppath}.spin", c.line(pd, "spin", pline), ("ratio", "axis"), required=("ratio",))
+        ratio = c.number(sd, "ratio", f"{ppath}.spin", 0.0, lo=0.0)
+        axis = c.vector(sd, "axis", f"{ppath}.spin", (0.0, 0.0, 1.0))
+        norm = math.sqrt(sum(a * a for a in axis))
+        if norm == 0:
+            c.fail(f"{ppath}.spin.axis", c.line(sd, "axis", pline), "must not be zero")
+        else:
+            axis = tuple(a / norm for a in axis)
+    elif pd is not None:
+        spin = c.vector(pd, "spin", ppath, (0.0, 0.0, 0.0))
+    proj = ProjectileSpec(
+        material=material_name(pd, "material", ppath, None, required=pd is not None) if pd is not None else "?",
+        diameter=c.number(pd, "diameter", ppath, 0.01, lo=0.0, lo_open=True),
+        drop_height=c.number(pd, "drop_height", ppath, 0.1, lo=0.0),
+        spin=spin, spin_ratio=ratio, spin_axis=axis,
+    )
+    return StageImpact(
+        projectile=proj,
+        duration=c.number(bd, "duration", path, 0.1, lo=0.0, lo_open=True),
+        rest_speed=c.number(bd, "rest_speed", path, 1e-3, lo=0.0, lo_open=True),
+        rest_time=c.number(bd, "rest_time", path, 0.005, lo=0.0),
+    )
 
 
 def _positive_list(c, d, key, path, default, *, strict):
@@ -679,16 +739,19 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
         elif kind == "trim":
             stages.append(StageTrim(cell=c.number(bd, "cell", path, None, lo=0.0, lo_open=True, allow_none=True),
                                     wall_margin=c.number(bd, "wall_margin", path, None, lo=0.0, allow_none=True)))
-        else:
+        elif kind == "relax":
             stages.append(StageRelax(time=c.number(bd, "time", path, 0.02, lo=0.0, lo_open=True)))
+        else:
+            stages.append(_impact(c, bd, path, line, material_name))
 
     od = c.mapping(top.get("output"), "output", c.line(top, "output", None),
-                   ("directory", "snapshot_every", "observables_every", "checkpoint_every"))
+                   ("directory", "snapshot_every", "observables_every", "checkpoint_every", "projectile_every"))
     output = Output(
         directory=c.string(od, "directory", "output", f"runs/{name}"),
         snapshot_every=c.number(od, "snapshot_every", "output", 0.0, lo=0.0),
         observables_every=c.number(od, "observables_every", "output", 100, integer=True, lo=1),
         checkpoint_every=c.number(od, "checkpoint_every", "output", 600.0, lo=0.0),
+        projectile_every=c.number(od, "projectile_every", "output", 1, integer=True, lo=1),
     )
 
     if c.problems:
@@ -810,7 +873,7 @@ def scene_to_dict(scene: Scene, **resolved) -> dict:
         "container": {k: v for k, v in plain(scene.container).items() if v is not None},
         "grains": {k: v for k, v in plain(scene.grains).items() if v is not None},
         "solver": plain(scene.solver),
-        "stages": [{s.kind: {k: v for k, v in plain(s).items() if v is not None}} for s in scene.stages],
+        "stages": [{s.kind: _stage_dict(s, plain)} for s in scene.stages],
         "output": plain(scene.output),
     }
     for key, value in resolved.items():
@@ -821,6 +884,17 @@ def scene_to_dict(scene: Scene, **resolved) -> dict:
         elif key == "device":
             out["device"] = value
     return out
+
+
+def _stage_dict(stage, plain) -> dict:
+    """A stage body as the validator reads it back (the projectile's spin as a vector or {ratio, axis})."""
+    body = {k: v for k, v in plain(stage).items() if v is not None}
+    if stage.kind == "impact":
+        p = stage.projectile
+        proj = {"material": p.material, "diameter": p.diameter, "drop_height": p.drop_height}
+        proj["spin"] = list(p.spin) if p.spin_ratio is None else {"ratio": p.spin_ratio, "axis": list(p.spin_axis)}
+        body["projectile"] = proj
+    return body
 
 
 def dump_yaml(data) -> str:

@@ -12,7 +12,8 @@ import numpy as np
 import demwarp
 
 CHUNK_GRAINS = 65536
-UNITS = {"position": "m", "velocity": "m s-1", "angular_velocity": "rad s-1", "radius": "m",
+UNITS = {"projectile/position": "m", "projectile/velocity": "m s-1", "projectile/angular_velocity": "rad s-1",
+         "projectile/force": "N", "projectile/torque": "N m", "position": "m", "velocity": "m s-1", "angular_velocity": "rad s-1", "radius": "m",
          "kinetic_energy": "J", "kinetic_energy_translational": "J", "kinetic_energy_rotational": "J",
          "max_overlap": "1", "contacts": "1", "time": "s"}
 
@@ -33,14 +34,19 @@ def _series(group, name, shape_tail, dtype, unit=None):
 
 
 def _append(series, step, time, value):
+    _append_many(series, [step], [time], np.asarray(value)[None])
+
+
+def _append_many(series, steps, times, values):
+    """Append several samples at once (one resize per dataset)."""
     v = series["value"]
-    k = v.shape[0]
-    v.resize(k + 1, axis=0)
-    v[k] = value
-    for name, x in (("step", step), ("time", time)):
+    k, m = v.shape[0], len(steps)
+    v.resize(k + m, axis=0)
+    v[k:] = values
+    for name, x in (("step", steps), ("time", times)):
         d = series[name]
-        d.resize(k + 1, axis=0)
-        d[k] = x
+        d.resize(k + m, axis=0)
+        d[k:] = x
 
 
 class WriterH5MD:
@@ -120,6 +126,30 @@ class WriterH5MD:
             _series(obs, name, shape, np.float64 if np.asarray(value).dtype.kind == "f" else np.int64,
                     UNITS.get(name))
         _append(obs[name], step, time, value)
+
+    def results(self, results: dict):
+        """Write ``/results`` attributes (SI; DESIGN §7)."""
+        g = self.file.require_group("results")
+        for k, v in results.items():
+            g.attrs[k] = v
+        self.file.flush()
+
+    def projectile_series(self) -> dict:
+        """The projectile's samples so far: time (S,) and position, velocity, angular_velocity, force,
+        torque (S, 3)."""
+        p = self.file["observables/projectile"]
+        out = {"time": p["position/time"][...]}
+        for name in ("position", "velocity", "angular_velocity", "force", "torque"):
+            out[name] = p[f"{name}/value"][...]
+        return out
+
+    def observable_series(self, name: str, steps, times, values):
+        """Append many samples of ``/observables/<name>`` at once (values (S, …))."""
+        obs = self.file["observables"]
+        values = np.asarray(values)
+        if name not in obs:
+            _series(obs, name, values.shape[1:], np.float64, UNITS.get(name))
+        _append_many(obs[name], steps, times, values)
 
     def stage(self, name: str, **attrs):
         """Record a finished stage: ``/stages/<name>`` with attributes (t_start, t_end, steps, wall_seconds…)."""

@@ -159,7 +159,7 @@ def container_walls(scene, material_names) -> tuple:
     )
 
 
-def build_model(scene, grains) -> Model:
+def build_model(scene, grains, *, radius_max=None) -> Model:
     """Build the :class:`Model` of a validated scene and its grains (a :class:`demwarp.grains.GrainSet`).
 
     Raises ConfigError for a material pair that can touch but has no interaction, and for a time
@@ -198,6 +198,13 @@ def build_model(scene, grains) -> Model:
                 touching.add((a, b))
         for wall in walls:
             touching.add((min(a, wall.material), max(a, wall.material)))
+    for st in scene.stages:
+        if getattr(st, "kind", "") == "impact":
+            pm = names.index(st.projectile.material)
+            for a in grain_mats:
+                touching.add((min(a, pm), max(a, pm)))
+            for wall in walls:
+                touching.add((min(pm, wall.material), max(pm, wall.material)))
     problems = []
     for a, b in sorted(touching):
         if not defined[a, b]:
@@ -238,7 +245,8 @@ def build_model(scene, grains) -> Model:
                         dt, 100 * frac, t_r, 100 * RAYLEIGH_FRACTION_WARN)
     _warn_hertz_resolution(grains, mats, pair_e, dt)
 
-    radius_max = float(np.max(grains.radius)) if grains.count else 0.0
+    if radius_max is None:  # (a resumed run passes the model's own, which a trim may have made stale)
+        radius_max = float(np.max(grains.radius)) if grains.count else 0.0
     skin = scene.solver.skin if scene.solver.skin is not None else 0.5 * radius_max
     return Model(
         precision=scene.precision,

@@ -14,6 +14,8 @@ import time as _time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from .config import dump_yaml, scene_to_dict
 from .errors import InstabilityError
 from .h5md import WriterH5MD
@@ -60,6 +62,7 @@ class Runner:
         self.resolved = scene_to_dict(scene, time_step_seconds=dt, skin=sim.model.skin, device=sim.device)
         self.scene_yaml = dump_yaml(self.resolved)
         self.out_dir.mkdir(parents=True, exist_ok=True)
+        self.results = {}
         self.stage_index = 0
         self.stage_start_step = 0
         self.stop_requested = False
@@ -74,6 +77,8 @@ class Runner:
         else:
             a = resume["attrs"]
             self.writer = WriterH5MD.reopen(self.out_dir / "result.h5", int(a["step"]))
+            if "results" in self.writer.file:
+                self.results = dict(self.writer.file["results"].attrs)
             self.stage_index = int(a["stage_index"])
             self.stage_start_step = int(a["step"]) - int(a["stage_steps"])
             self._last_frame_step = int(a["step"])
@@ -121,6 +126,21 @@ class Runner:
         w.flush()
         return o
 
+    def write_projectile_samples(self):
+        """Append the projectile samples the solver drained to ``/observables/projectile/*``."""
+        s = self.solver
+        if not s.samples:
+            return
+        names = ("position", "velocity", "angular_velocity", "force", "torque")
+        steps = [x[0] for x in s.samples]
+        times = [x[1] for x in s.samples]
+        data = np.stack([x[2] for x in s.samples])  # (S, P, 5, 3)
+        for q, name in enumerate(names):
+            self.writer.observable_series(f"projectile/{name}", steps, times, data[:, 0, q])
+        s.samples_written = s.samples[-1:]
+        s.samples = []
+        self.writer.flush()
+
     def frame(self):
         """Write a grain snapshot of the current step (once per step)."""
         s = self.solver
@@ -166,6 +186,7 @@ class Runner:
                     self.checkpoint()  # the last good state, restored by the solver
                     raise
                 bar.update(k)
+                self.write_projectile_samples()
                 if s.step_count % self.observables_every == 0 or s.step_count == end:
                     o = self.sample()
                     now = _time.perf_counter()

@@ -115,10 +115,12 @@ def remove_grains(sim: Simulation, remove) -> Simulation:
     remove = np.asarray(remove, dtype=bool)
     keep = ~remove
     old_st, old_c = sim.state, sim.contacts
-    h = old_st.to_host(("x", "v", "w", "radius", "material"))
+    h = old_st.to_host(("x", "v", "w"))
     new_id = np.full(old_st.grain_count, -1, dtype=np.int64)
     new_id[keep] = np.arange(int(keep.sum()))
-    grains = GrainSet(position=h["x"][keep], radius=h["radius"][keep], material=h["material"][keep].astype(np.int32),
+    # radii and materials from the host set (full precision), motion from the device
+    grains = GrainSet(position=h["x"][keep], radius=np.asarray(sim.grains.radius)[keep],
+                      material=np.asarray(sim.grains.material)[keep].astype(np.int32),
                       velocity=h["v"][keep], angular_velocity=h["w"][keep])
     density = [sim.scene.materials[k].density for k in sim.model.material_names]
     state = State(grains, sim.model, density, sim.device)

@@ -16,9 +16,11 @@ import warp as wp
 
 from demwarp.kernels.forces import ERROR_NONFINITE, ERROR_OVERLAP, make_grain_force_kernel
 from demwarp.kernels.integrate import make_integrators
+from demwarp.kernels.projectile import make_projectile_kernels
 from demwarp.kernels.reduce import make_reductions
 
 from .contacts import Contacts, permuted
+from .projectile import Projectiles
 from .errors import InstabilityError
 from .state import PER_GRAIN, State
 
@@ -66,6 +68,14 @@ class Solver:
         self.dt = s(model.time_step)
         self.gravity = self.vec3(*model.gravity)
         self.force_kernel = make_grain_force_kernel(s, int(model.rolling_model), model.friction, bool(model.walls))
+        self.projectiles = Projectiles.empty(s, device)
+        self.projectile_kernels = None
+        self.sample_every = 0
+        self._samples = None
+        self._sample_slot = 0
+        self._sample_steps = []
+        self.samples = []  # host copies: (step, time, (P, 5, 3) array), drained by the runner
+        self.samples_written = []  # the last sample the runner wrote
         self.integrate_initial, self.integrate_final = make_integrators(s)
         self.reductions = make_reductions(s)
         np_s = np.float64 if s == wp.float64 else np.float32
@@ -112,22 +122,66 @@ class Solver:
         self.forces_valid = True
         self._raise_on_error(restore=None)
 
+    def add_projectiles(self, projectiles: Projectiles, *, sample_every: int = 1):
+        """Put projectiles in the scene (compiles the force-kernel variant with projectile contacts) and
+        sample their trajectory every ``sample_every`` steps (0: never) into :attr:`samples`."""
+        m = self.model
+        self.projectiles = projectiles
+        self.force_kernel = make_grain_force_kernel(self.scalar, int(m.rolling_model), m.friction, bool(m.walls),
+                                                    True)
+        self.projectile_kernels = make_projectile_kernels(self.scalar, int(m.rolling_model), m.friction)
+        self.sample_every = sample_every
+        if sample_every:
+            slots = self.block_steps // sample_every + 2
+            self._samples = wp.zeros((slots, projectiles.count, 5), dtype=self.vec3, device=self.device)
+        self.forces_valid = False  # the projectile's forces are not known yet: a setup evaluation follows
+
     def step(self, *, measure=False):
         """One velocity-Verlet step (physics.md §6.2)."""
-        st, c = self.state, self.contacts
+        st, c, pj = self.state, self.contacts, self.projectiles
         n = st.grain_count
-        # 1. initial_integrate: kick and drift
+        # 1. initial_integrate: kick and drift (grains, then projectiles)
         wp.launch(self.integrate_initial, dim=n, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, self.dt],
                   outputs=[st.x, st.v, st.w], device=self.device)
+        if pj.count:
+            wp.launch(self.integrate_initial, dim=pj.count, inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, self.dt],
+                      outputs=[pj.x, pj.v, pj.w], device=self.device)
         # 2. neighbour decision: rebuild when some grain moved more than skin/2
         c.check_displacement(st)
         wp.capture_if(c.flag, on_true=self._rebuild)
-        # 3-5. pair forces, walls, gravity (with the half-step velocities)
+        # 3-5. pair forces, walls, projectile contacts, gravity (with the half-step velocities)
         self._forces(update_history=True, measure=measure)
         # 6. final_integrate: second kick
         wp.launch(self.integrate_final, dim=n, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, st.x, self.dt],
                   outputs=[st.v, st.w, self.error], device=self.device)
+        if pj.count:
+            wp.launch(self.integrate_final, dim=pj.count,
+                      inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, pj.x, self.dt],
+                      outputs=[pj.v, pj.w, self.error], device=self.device)
         self.step_count += 1
+        if pj.count and self.sample_every and self.step_count % self.sample_every == 0:
+            self._record_sample()
+
+    def _record_sample(self):
+        pj = self.projectiles
+        if self._sample_slot == self._samples.shape[0]:
+            self.drain_samples()
+        wp.launch(self.projectile_kernels[1], dim=pj.count,
+                  inputs=[self._sample_slot, pj.x, pj.v, pj.w, pj.contact_f, pj.contact_t],
+                  outputs=[self._samples], device=self.device)
+        self._sample_steps.append(self.step_count)
+        self._sample_slot += 1
+
+    def drain_samples(self):
+        """Copy the projectile samples recorded on the device to :attr:`samples` (one host read)."""
+        if not self._sample_slot:
+            return
+        data = self._samples.numpy()[: self._sample_slot].astype(np.float64)
+        dt = self.model.time_step
+        for k, step in enumerate(self._sample_steps):
+            self.samples.append((step, self.time_origin + step * dt, data[k]))
+        self._sample_slot = 0
+        self._sample_steps = []
 
     def advance(self, steps: int):
         """Advance ``steps`` steps in blocks of ``block_steps``, checking the error word after each block."""
@@ -141,12 +195,16 @@ class Solver:
                 self.step(measure=(k == block - 1))
             left -= block
             self._raise_on_error(restore=restore)
+            self.drain_samples()
 
     def _forces(self, *, update_history: bool, measure: bool):
-        st, c, m = self.state, self.contacts, self.model
+        st, c, m, pj = self.state, self.contacts, self.model, self.projectiles
         if measure:
             self.max_overlap.zero_()
             self.contact_count.zero_()
+        if pj.count:
+            pj.f.zero_()
+            pj.t.zero_()
         wp.launch(
             self.force_kernel,
             dim=st.grain_count,
@@ -155,14 +213,28 @@ class Solver:
                 c.nbr_index, c.nbr_count, c.capacity,
                 self.wall_kind, self.wall_point, self.wall_axis, self.wall_radius, self.wall_material,
                 len(m.walls),
+                pj.x, pj.v, pj.w, pj.radius, pj.mass, pj.material, pj.count,
                 *self.pair_tables, m.material_count,
                 self.gravity, self.dt, int(update_history), int(m.limit_force), int(m.tangential_damping),
                 int(m.cap_total), int(m.keep_separated), self.scalar(m.max_overlap_ratio), int(measure),
             ],
-            outputs=[c.spring_t, c.spring_r, c.wall_spring_t, c.wall_spring_r, st.f, st.t, self.max_overlap,
-                     self.contact_count, self.error],
+            outputs=[c.spring_t, c.spring_r, c.wall_spring_t, c.wall_spring_r, pj.spring_t, pj.spring_r, pj.f, pj.t,
+                     st.f, st.t, self.max_overlap, self.contact_count, self.error],
             device=self.device,
         )
+        if pj.count:
+            wp.launch(
+                self.projectile_kernels[0],
+                dim=pj.count,
+                inputs=[
+                    pj.x, pj.v, pj.w, pj.radius, pj.mass, pj.material,
+                    self.wall_kind, self.wall_point, self.wall_axis, self.wall_radius, self.wall_material,
+                    len(m.walls), *self.pair_tables, m.material_count, self.gravity, self.dt, int(update_history),
+                    int(m.limit_force), int(m.tangential_damping), int(m.cap_total),
+                ],
+                outputs=[pj.wall_spring_t, pj.wall_spring_r, pj.f, pj.t, pj.contact_f, pj.contact_t],
+                device=self.device,
+            )
 
     def _rebuild(self):
         c = self.contacts
@@ -179,6 +251,10 @@ class Solver:
         for name in PER_GRAIN:
             setattr(st, name, permuted(getattr(st, name), perm))
         c.permute(perm)
+        pj = self.projectiles
+        if pj.count:
+            pj.spring_t = permuted(pj.spring_t, perm, pj.count)
+            pj.spring_r = permuted(pj.spring_r, perm, pj.count)
         self._rebuilds_at_reorder = c.rebuilds
         if rebuild:
             c.rebuild(st, overlapping_only=self.model.keep_separated)
@@ -219,12 +295,15 @@ class Solver:
         st, c = self.state, self.contacts
         arrays = {("state", name): wp.clone(getattr(st, name)) for name in PER_GRAIN}
         arrays.update({("contacts", name): wp.clone(a) for name, a in c.arrays().items()})
+        arrays.update({("projectiles", name): wp.clone(a) for name, a in self.projectiles.arrays().items()})
         return {"arrays": arrays, "capacity": c.capacity, "step": self.step_count, "rebuilds": c.rebuilds}
 
     def _restore(self, point):
         st, c = self.state, self.contacts
+        owners = {"state": st, "contacts": c, "projectiles": self.projectiles}
         for (owner, name), a in point["arrays"].items():
-            setattr(st if owner == "state" else c, name, a)
+            setattr(owners[owner], name, a)
+        self._sample_slot, self._sample_steps = 0, []  # samples past the restore point are void
         c.capacity = point["capacity"]
         self.step_count = point["step"]
 

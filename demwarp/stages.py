@@ -95,6 +95,9 @@ def stage_trim(runner, stage, index):
                                                                        margin=2 * d_max)
     except ValueError:
         pass
+    runner.results.update({k: info[k] for k in ("surface_height", "packing_fraction", "packing_fraction_core")
+                           if k in info})
+    runner.writer.results(runner.results)
     log.info("trim: surface at %.5g m, %d grains removed, %d left, packing fraction %.4f", height, info["removed"],
              g.count, info["packing_fraction"])
     return runner.record(f"{index:02d}_trim", 0, t0, time.perf_counter() - t_wall, **info)
@@ -107,4 +110,98 @@ def stage_relax(runner, stage, index):
     return runner.record(f"{index:02d}_relax", runner.stage_steps_done(), runner.stage_t_start(), wall)
 
 
-STAGES = {"run": stage_run, "settle": stage_settle, "trim": stage_trim, "relax": stage_relax}
+def _surface_height(runner):
+    """z_s: the trim's surface height if a trim ran, else the flat-surface height of the bed now."""
+    if "surface_height" in runner.results:
+        return float(runner.results["surface_height"])
+    sim = runner.sim
+    d_max = 2 * sim.model.radius_max
+    h = sim.state.to_host(("x", "radius"))
+    return analysis.flat_surface_height(h["x"], h["radius"], sim.scene.container, 2 * d_max, d_max)
+
+
+def place_projectile(runner, spec):
+    """A :class:`demwarp.projectile.Projectiles` of one sphere above the axis, just clear of every grain,
+    moving down at V_p = sqrt(2 g h) with the asked spin (|ω| = (V_p/D_p) sqrt(10 K_ω/K_v), physics.md §12.1)."""
+    from .projectile import Projectiles
+
+    sim = runner.sim
+    scene = sim.scene
+    r_p = 0.5 * spec.diameter
+    h = sim.state.to_host(("x", "radius"))
+    x, r = h["x"], h["radius"]
+    rho = np.hypot(x[:, 0], x[:, 1])
+    under = rho < r_p + r
+    # lowest centre height at which the sphere touches no grain, plus a gap of 1 % of the smallest radius
+    z_c = float(np.max(x[under, 2] + np.sqrt((r_p + r[under]) ** 2 - rho[under] ** 2))) if under.any() else r_p
+    z_c += 0.01 * float(np.min(r))
+    g = float(np.linalg.norm(sim.model.gravity))
+    v_p = float(np.sqrt(2 * g * spec.drop_height))
+    if spec.spin_ratio is not None:
+        omega = (v_p / spec.diameter) * np.sqrt(10 * spec.spin_ratio) * np.asarray(spec.spin_axis)
+    else:
+        omega = np.asarray(spec.spin, dtype=float)
+    names = sim.model.material_names
+    m = names.index(spec.material)
+    down = np.asarray(sim.model.gravity) / g if g > 0 else np.array([0.0, 0.0, -1.0])
+    return Projectiles([[0.0, 0.0, z_c]], [v_p * down], [omega], [r_p], [m], [scene.materials[spec.material].density],
+                       sim.state.grain_count, len(sim.model.walls), sim.state.scalar, sim.device), v_p, omega
+
+
+def stage_impact(runner, stage, index):
+    """``impact``: the projectile starts just above the surface with the speed of a fall from h; the stage
+    ends after ``duration`` or once the projectile, having touched, stayed slower than ``rest_speed`` for
+    ``rest_time``. Records the results of physics.md §12 (DESIGN §7 ``/results``)."""
+    sim, solver = runner.sim, runner.solver
+    spec = stage.projectile
+    z_s = _surface_height(runner)
+    if solver.projectiles.count == 0:  # (a resumed impact has its projectile back already)
+        proj, v_p, omega = place_projectile(runner, spec)
+        solver.add_projectiles(proj, sample_every=sim.scene.output.projectile_every)
+        log.info("impact: %.4g m projectile at %.4g m/s, spin %s rad/s, surface at %.5g m", spec.diameter, v_p,
+                 np.round(omega, 3).tolist(), z_s)
+    dt = sim.model.time_step
+    state = {"touched": False, "rest_since": None}
+
+    def at_rest(obs):
+        if not solver.samples_written:
+            return False
+        step, t, sample = solver.samples_written[-1]
+        if np.linalg.norm(sample[0, 3]) > 0:
+            state["touched"] = True
+        if not state["touched"]:
+            return False
+        if np.linalg.norm(sample[0, 1]) < stage.rest_speed:
+            state["rest_since"] = t if state["rest_since"] is None else state["rest_since"]
+            return t - state["rest_since"] >= stage.rest_time
+        state["rest_since"] = None
+        return False
+
+    wall = runner.advance(_steps(runner, stage.duration) - runner.stage_steps_done(), f"impact[{index}]",
+                          stop=at_rest, check_steps=max(1, int(round(0.2 * stage.rest_time / dt)) or 1))
+    results = impact_results(runner, spec, z_s, stage.rest_speed)
+    runner.results.update(results)
+    runner.writer.results(runner.results)
+    return runner.record(f"{index:02d}_impact", runner.stage_steps_done(), runner.stage_t_start(), wall, **results)
+
+
+def impact_results(runner, spec, z_s, rest_speed) -> dict:
+    """The crater results from the projectile series of result.h5 and the bed as it is now."""
+    sim = runner.sim
+    series = runner.writer.projectile_series()
+    g = float(np.linalg.norm(sim.model.gravity))
+    mass = float(sim.solver.projectiles.mass.numpy()[0])
+    out = analysis.projectile_metrics(series["time"], series["position"], series["velocity"], series["force"],
+                                      surface_height=z_s, radius=0.5 * spec.diameter, mass=mass, gravity=g,
+                                      rest_speed=rest_speed)
+    d_max = 2 * sim.model.radius_max
+    h = sim.state.to_host(("x", "radius"))
+    r, prof = analysis.crater_profile(h["x"], h["radius"], sim.scene.container, cell=d_max, margin=d_max,
+                                      bin_width=d_max)
+    out["crater_diameter"] = analysis.crater_diameter(r, prof)
+    out["surface_height"] = z_s
+    return out
+
+
+STAGES = {"run": stage_run, "settle": stage_settle, "trim": stage_trim, "relax": stage_relax,
+          "impact": stage_impact}

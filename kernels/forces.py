@@ -7,7 +7,10 @@ the same bit for bit after a neighbour rebuild or a reordering of the grains. Ea
 view of the pair's springs; the two views stay opposite (physics.md §7.2) because every operation
 on them is antisymmetric in i and j.
 
-Order of the sum as LIGGGHTS (physics.md §6.2): pair forces, then walls (`post_force`), then gravity.
+Order of the sum as LIGGGHTS (physics.md §6.2): pair forces, then walls (`post_force`), then the
+projectiles' contacts, then gravity. A projectile (10-25 grain diameters) is not in the grains' cell
+list: each grain tests its distance to each projectile, and the reaction is summed on the projectile
+with atomics (deterministic on the CPU, order-dependent in the last bits on CUDA).
 """
 
 import warp as wp
@@ -20,9 +23,105 @@ ERROR_NONFINITE = wp.constant(0)
 ERROR_OVERLAP = wp.constant(1)
 
 _kernels = {}
+_wall_sums = {}
 
 
-def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: bool):
+def make_wall_sum(scalar, rolling_model: int, friction: bool):
+    """Return the ``wp.func`` summing the wall contacts of one sphere (a grain or a projectile)."""
+    key = (scalar, int(rolling_model), bool(friction))
+    if key in _wall_sums:
+        return _wall_sums[key]
+    vec3 = wp.types.vector(3, scalar)
+    law = make_contact_law(scalar, rolling_model, friction)
+    wall_distance = make_wall_geometry(scalar)
+
+    @wp.func
+    def wall_sum(
+        i: int,
+        xi: vec3,
+        vi: vec3,
+        wi: vec3,
+        ri: scalar,
+        mi: scalar,
+        mat_i: int,
+        wall_kind: wp.array(dtype=wp.int32),
+        wall_point: wp.array(dtype=vec3),
+        wall_axis: wp.array(dtype=vec3),
+        wall_radius: wp.array(dtype=scalar),
+        wall_material: wp.array(dtype=wp.int32),
+        wall_count: int,
+        pair_e: wp.array(dtype=scalar),
+        pair_g: wp.array(dtype=scalar),
+        pair_beta: wp.array(dtype=scalar),
+        pair_mu: wp.array(dtype=scalar),
+        pair_mu_r: wp.array(dtype=scalar),
+        material_count: int,
+        dt: scalar,
+        update_history: int,
+        limit_force: int,
+        tangential_damping: int,
+        cap_total: int,
+        wall_spring_t: wp.array(dtype=vec3),
+        wall_spring_r: wp.array(dtype=vec3),
+    ):
+        """Force [N] and torque [N m] of every wall on sphere i, max δ/R_i and the number of wall contacts.
+
+        Walls are partners of infinite radius and mass (R* = R_i, m* = m_i) with their own material; the
+        rolling ω_rel is ω_i (R_i − δ/2)/(R_i − δ) (physics.md §4.0, §5). Springs (row i of
+        ``wall_spring_*``, one slot per wall) are zeroed on the first step without overlap.
+        """
+        zero = scalar(0.0)
+        fi = vec3(zero)
+        ti = vec3(zero)
+        worst = zero
+        touching = int(0)
+        for k in range(wall_count):
+            s = i * wall_count + k
+            dw, n = wall_distance(wall_kind[k], wall_point[k], wall_axis[k], wall_radius[k], xi)
+            delta = ri - dw
+            if delta <= zero:
+                if update_history != 0:
+                    wall_spring_t[s] = vec3(zero)
+                    wall_spring_r[s] = vec3(zero)
+                continue
+            p = mat_i * material_count + wall_material[k]
+            lever_i = ri - scalar(0.5) * delta
+            fc, tc, st, sr, fn = law(
+                n,
+                delta,
+                ri,
+                mi,
+                pair_e[p],
+                pair_g[p],
+                pair_beta[p],
+                pair_mu[p],
+                pair_mu_r[p],
+                vi,
+                lever_i * wi,
+                wi * (lever_i / (ri - delta)),
+                lever_i,
+                wall_spring_t[s],
+                wall_spring_r[s],
+                dt,
+                update_history,
+                limit_force,
+                tangential_damping,
+                cap_total,
+            )
+            fi = fi + fc
+            ti = ti + tc
+            if update_history != 0:
+                wall_spring_t[s] = st
+                wall_spring_r[s] = sr
+            worst = wp.max(worst, delta / ri)
+            touching += 1
+        return fi, ti, worst, touching
+
+    _wall_sums[key] = wall_sum
+    return wall_sum
+
+
+def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: bool, projectiles: bool = False):
     """Return the grain force kernel specialised for one scene (DESIGN §4).
 
     Args:
@@ -30,14 +129,17 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         rolling_model: a ``ROLLING_*`` constant of :mod:`demwarp.kernels.contact`.
         friction: compile the tangential force and its spring.
         walls: compile the wall loop.
+        projectiles: compile the contacts with the large projectiles (one distance test per grain and
+            projectile; the reaction is summed on the projectile with atomics).
     """
-    key = (scalar, int(rolling_model), bool(friction), bool(walls))
+    key = (scalar, int(rolling_model), bool(friction), bool(walls), bool(projectiles))
     if key in _kernels:
         return _kernels[key]
     vec3 = wp.types.vector(3, scalar)
     law = make_contact_law(scalar, rolling_model, friction)
-    wall_distance = make_wall_geometry(scalar)
+    wall_sum = make_wall_sum(scalar, rolling_model, friction)
     has_walls = bool(walls)
+    has_projectiles = bool(projectiles)
 
     @wp.kernel(module="unique")
     def grain_forces(
@@ -56,6 +158,13 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         wall_radius: wp.array(dtype=scalar),
         wall_material: wp.array(dtype=wp.int32),
         wall_count: int,
+        proj_x: wp.array(dtype=vec3),
+        proj_v: wp.array(dtype=vec3),
+        proj_w: wp.array(dtype=vec3),
+        proj_radius: wp.array(dtype=scalar),
+        proj_mass: wp.array(dtype=scalar),
+        proj_material: wp.array(dtype=wp.int32),
+        proj_count: int,
         pair_e: wp.array(dtype=scalar),
         pair_g: wp.array(dtype=scalar),
         pair_beta: wp.array(dtype=scalar),
@@ -76,6 +185,10 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         spring_r: wp.array(dtype=vec3),
         wall_spring_t: wp.array(dtype=vec3),
         wall_spring_r: wp.array(dtype=vec3),
+        proj_spring_t: wp.array(dtype=vec3),
+        proj_spring_r: wp.array(dtype=vec3),
+        proj_f: wp.array(dtype=vec3),
+        proj_t: wp.array(dtype=vec3),
         f: wp.array(dtype=vec3),
         t: wp.array(dtype=vec3),
         max_overlap_ratio: wp.array(dtype=scalar),
@@ -153,33 +266,51 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
             if i < j:
                 touching += 1
         if wp.static(has_walls):
-            for k in range(wall_count):
-                s = i * wall_count + k
-                dw, n = wall_distance(wall_kind[k], wall_point[k], wall_axis[k], wall_radius[k], xi)
-                delta = ri - dw
+            fw, tw, worst_w, touching_w = wall_sum(
+                i, xi, vi, wi, ri, mi, mat_i, wall_kind, wall_point, wall_axis, wall_radius, wall_material,
+                wall_count, pair_e, pair_g, pair_beta, pair_mu, pair_mu_r, material_count, dt, update_history,
+                limit_force, tangential_damping, cap_total, wall_spring_t, wall_spring_r,
+            )
+            fi = fi + fw
+            ti = ti + tw
+            worst = wp.max(worst, worst_w)
+            touching += touching_w
+        if wp.static(has_projectiles):
+            for k in range(proj_count):
+                s = i * proj_count + k
+                xp = proj_x[k]
+                rp = proj_radius[k]
+                d = xi - xp
+                dist = wp.length(d)
+                delta = ri + rp - dist
                 if delta <= zero:
                     if update_history != 0:
-                        wall_spring_t[s] = vec3(zero)
-                        wall_spring_r[s] = vec3(zero)
+                        proj_spring_t[s] = vec3(zero)
+                        proj_spring_r[s] = vec3(zero)
                     continue
-                p = mat_i * material_count + wall_material[k]
-                lever_i = ri - scalar(0.5) * delta
+                n = d / dist
+                mp = proj_mass[k]
+                wp_k = proj_w[k]
+                p = mat_i * material_count + proj_material[k]
+                half_delta = scalar(0.5) * delta
+                lever_i = ri - half_delta
+                lever_p = rp - half_delta
                 fc, tc, st, sr, fn = law(
                     n,
                     delta,
-                    ri,
-                    mi,
+                    ri * rp / (ri + rp),
+                    mi * mp / (mi + mp),
                     pair_e[p],
                     pair_g[p],
                     pair_beta[p],
                     pair_mu[p],
                     pair_mu_r[p],
-                    vi,
-                    lever_i * wi,
-                    wi * (lever_i / (ri - delta)),
+                    vi - proj_v[k],
+                    lever_i * wi + lever_p * wp_k,
+                    wi - wp_k,
                     lever_i,
-                    wall_spring_t[s],
-                    wall_spring_r[s],
+                    proj_spring_t[s],
+                    proj_spring_r[s],
                     dt,
                     update_history,
                     limit_force,
@@ -189,9 +320,15 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                 fi = fi + fc
                 ti = ti + tc
                 if update_history != 0:
-                    wall_spring_t[s] = st
-                    wall_spring_r[s] = sr
-                worst = wp.max(worst, delta / ri)
+                    proj_spring_t[s] = st
+                    proj_spring_r[s] = sr
+                # reaction on the projectile (physics.md §3.4, §4.0): −F; torque −cr_p (n × F_t) + M,
+                # with F_t and the rolling torque M recovered from the force and torque on the grain
+                f_t = fc - wp.dot(fc, n) * n
+                m_roll = -tc - lever_i * wp.cross(n, f_t)
+                wp.atomic_add(proj_f, k, -fc)
+                wp.atomic_add(proj_t, k, m_roll - lever_p * wp.cross(n, f_t))
+                worst = wp.max(worst, delta / wp.min(ri, rp))
                 touching += 1
         fi = fi + mi * gravity
         f[i] = fi

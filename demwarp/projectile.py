@@ -1,0 +1,63 @@
+"""Large projectiles on the device (DESIGN §3): spheres 10-25 grain diameters wide, outside the grains' grid.
+
+:class:`Projectiles` holds their state and the per-grain springs of their contacts; the solver
+advances them with the grains (:meth:`demwarp.solver.Solver.add_projectiles`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import warp as wp
+
+
+class Projectiles:
+    """P projectiles and their contact history.
+
+    Attributes:
+        x, v, w: position [m], velocity [m/s], angular velocity [rad/s], (P,) vec3.
+        f, t: total force [N] and torque [N m] of the last evaluation (grains, walls, gravity), (P,) vec3.
+        contact_f, contact_t: the grains' part of f and t (gravity and walls excluded), (P,) vec3.
+        radius [m], mass [kg], inv_mass, inv_inertia (I = 0.4 m R²): (P,); material: (P,) int32.
+        spring_t, spring_r: (N*P,) vec3, springs of each (grain, projectile) contact, the grain's view.
+        wall_spring_t, wall_spring_r: (P*W,) vec3, springs of each (projectile, wall) contact.
+    """
+
+    def __init__(self, positions, velocities, angular_velocities, radii, materials, densities, grain_count,
+                 wall_count, scalar, device):
+        self.device = device
+        self.scalar = scalar
+        self.vec3 = wp.types.vector(3, scalar)
+        np_s = np.float64 if scalar == wp.float64 else np.float32
+        p = len(radii)
+        self.count = p
+        r = np.asarray(radii, dtype=np.float64)
+        mass = np.asarray(densities, dtype=np.float64) * 4.0 / 3.0 * math.pi * r**3
+
+        def vec(a):
+            return wp.array(np.asarray(a, dtype=np_s).reshape(p, 3), dtype=self.vec3, device=device)
+
+        def sca(a):
+            return wp.array(np.asarray(a, dtype=np_s).reshape(p), dtype=scalar, device=device)
+
+        self.x, self.v, self.w = vec(positions), vec(velocities), vec(angular_velocities)
+        self.f, self.t = vec(np.zeros((p, 3))), vec(np.zeros((p, 3)))
+        self.contact_f, self.contact_t = vec(np.zeros((p, 3))), vec(np.zeros((p, 3)))
+        self.radius, self.mass = sca(r), sca(mass)
+        self.inv_mass, self.inv_inertia = sca(1.0 / mass), sca(1.0 / (0.4 * mass * r * r))
+        self.material = wp.array(np.asarray(materials, dtype=np.int32), dtype=wp.int32, device=device)
+        self.spring_t = wp.zeros(grain_count * p, dtype=self.vec3, device=device)
+        self.spring_r = wp.zeros(grain_count * p, dtype=self.vec3, device=device)
+        self.wall_spring_t = wp.zeros(p * wall_count, dtype=self.vec3, device=device)
+        self.wall_spring_r = wp.zeros(p * wall_count, dtype=self.vec3, device=device)
+
+    @classmethod
+    def empty(cls, scalar, device):
+        """No projectile (zero-length arrays for the kernels' arguments)."""
+        return cls(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3)), [], [], [], 0, 0, scalar, device)
+
+    def arrays(self) -> dict:
+        """Every device array by name (for checkpoints and restore points)."""
+        return {k: getattr(self, k) for k in ("x", "v", "w", "f", "t", "contact_f", "contact_t", "spring_t",
+                                               "spring_r", "wall_spring_t", "wall_spring_r")}

@@ -1,0 +1,92 @@
+"""Large projectiles: their wall contacts, gravity and the sampling of their trajectory.
+
+A projectile's grain contacts are summed by the grain force kernel (``demwarp.kernels.forces``),
+which leaves the total grain contact force and torque in ``proj_f``/``proj_t``; the kernel here
+keeps those as the contact observables and adds the walls and gravity. Projectiles are integrated
+by the same velocity-Verlet kernels as the grains (``demwarp.kernels.integrate``).
+"""
+
+import warp as wp
+
+from .forces import make_wall_sum
+
+_kernels = {}
+
+
+def make_projectile_kernels(scalar, rolling_model: int, friction: bool):
+    """Return ``(projectile_walls_gravity, record_sample)`` for one scalar type and switches."""
+    key = (scalar, int(rolling_model), bool(friction))
+    if key in _kernels:
+        return _kernels[key]
+    vec3 = wp.types.vector(3, scalar)
+    wall_sum = make_wall_sum(scalar, rolling_model, friction)
+
+    @wp.kernel(module="unique")
+    def projectile_walls_gravity(
+        x: wp.array(dtype=vec3),
+        v: wp.array(dtype=vec3),
+        w: wp.array(dtype=vec3),
+        radius: wp.array(dtype=scalar),
+        mass: wp.array(dtype=scalar),
+        material: wp.array(dtype=wp.int32),
+        wall_kind: wp.array(dtype=wp.int32),
+        wall_point: wp.array(dtype=vec3),
+        wall_axis: wp.array(dtype=vec3),
+        wall_radius: wp.array(dtype=scalar),
+        wall_material: wp.array(dtype=wp.int32),
+        wall_count: int,
+        pair_e: wp.array(dtype=scalar),
+        pair_g: wp.array(dtype=scalar),
+        pair_beta: wp.array(dtype=scalar),
+        pair_mu: wp.array(dtype=scalar),
+        pair_mu_r: wp.array(dtype=scalar),
+        material_count: int,
+        gravity: vec3,
+        dt: scalar,
+        update_history: int,
+        limit_force: int,
+        tangential_damping: int,
+        cap_total: int,
+        # outputs (f, t hold the grains' contact sum on entry and the total on exit)
+        wall_spring_t: wp.array(dtype=vec3),
+        wall_spring_r: wp.array(dtype=vec3),
+        f: wp.array(dtype=vec3),
+        t: wp.array(dtype=vec3),
+        contact_f: wp.array(dtype=vec3),
+        contact_t: wp.array(dtype=vec3),
+    ):
+        """Projectile k: keeps the grains' contact force [N] and torque [N m] (gravity excluded, the
+        ``/observables/projectile/force`` of DESIGN §7), then adds its wall contacts and gravity."""
+        k = wp.tid()
+        fw, tw, worst, touching = wall_sum(
+            k, x[k], v[k], w[k], radius[k], mass[k], material[k], wall_kind, wall_point, wall_axis, wall_radius,
+            wall_material, wall_count, pair_e, pair_g, pair_beta, pair_mu, pair_mu_r, material_count, dt,
+            update_history, limit_force, tangential_damping, cap_total, wall_spring_t, wall_spring_r,
+        )
+        contact_f[k] = f[k]
+        contact_t[k] = t[k]
+        f[k] = f[k] + fw + mass[k] * gravity
+        t[k] = t[k] + tw
+
+    @wp.kernel(module="unique")
+    def record_sample(
+        slot: int,
+        x: wp.array(dtype=vec3),
+        v: wp.array(dtype=vec3),
+        w: wp.array(dtype=vec3),
+        contact_f: wp.array(dtype=vec3),
+        contact_t: wp.array(dtype=vec3),
+        # outputs
+        samples: wp.array(dtype=vec3, ndim=3),
+    ):
+        """samples[slot, k] = (position, velocity, angular velocity, contact force, contact torque) of
+        projectile k: a device buffer flushed to the host once per step block."""
+        k = wp.tid()
+        samples[slot, k, 0] = x[k]
+        samples[slot, k, 1] = v[k]
+        samples[slot, k, 2] = w[k]
+        samples[slot, k, 3] = contact_f[k]
+        samples[slot, k, 4] = contact_t[k]
+
+    _kernels[key] = (projectile_walls_gravity, record_sample)
+    return _kernels[key]
