@@ -105,6 +105,8 @@ def summary_lines(runner):
                 f"{k} = {v:.5g}" if isinstance(v, float) else f"{k} = {v}" for k, v in r.info.items()))
     lines.append(f"  final: kinetic energy {o.kinetic_energy:.6g} J, contacts {o.contacts}, "
                  f"neighbour rebuilds {o.rebuilds}")
+    if runner.results:
+        lines.append("  results (SI): " + ", ".join(f"{k} = {v:.5g}" for k, v in sorted(runner.results.items())))
     lines.append(f"  output: {runner.out_dir / 'result.h5'}")
     return lines
 

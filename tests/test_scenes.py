@@ -19,7 +19,9 @@ SCENES = sorted(p for p in (ROOT / "scenarios").rglob("*.yaml") if "paper" not i
 def test_scene_runs_and_writes_h5md(path, tmp_path, device, capsys):
     """The scene runs (shortened where long), exits 0, and result.h5 is H5MD with finite grain series."""
     shorten = {"rolling_on_plane": ["stages.0.time=0.02"],
-               "bed_small": ["stages.settle.max_time=0.02", "grains.count=300", "stages.relax.time=0.002"]}
+               "bed_small": ["stages.settle.max_time=0.02", "grains.count=300", "stages.relax.time=0.002"],
+               "impact": ["grains.count=600", "container.diameter=0.03", "stages.settle.max_time=0.06",
+                          "stages.relax.time=0.002", "stages.impact.duration=0.01"]}
     shorten = shorten.get(path.stem, [])
     code = main([str(path), "--quiet", "--device", device, "--out", str(tmp_path), *[a for s in shorten
                                                                                      for a in ("--set", s)]])
@@ -42,6 +44,34 @@ def test_scene_runs_and_writes_h5md(path, tmp_path, device, capsys):
         assert all(f["stages"][k].attrs["t_end"] >= f["stages"][k].attrs["t_start"] for k in f["stages"])
         assert len(f["stages"]) == len(load_scene(path).stages)
     assert (tmp_path / "scene.yaml").is_file()
+
+
+def test_impact_scene_writes_projectile_and_results(tmp_path, capsys):
+    """The default crater scene, shortened: projectile series every step and the /results of DESIGN §7."""
+    args = [str(ROOT / "scenarios" / "impact.yaml"), "--quiet", "--device", "cpu", "--out", str(tmp_path)]
+    for s in ("grains.count=600", "container.diameter=0.03", "stages.settle.max_time=0.06", "stages.relax.time=0.002",
+              "stages.impact.duration=0.01"):
+        args += ["--set", s]
+    assert main(args) == 0, capsys.readouterr().err
+    with h5py.File(tmp_path / "result.h5") as f:
+        p = f["observables/projectile"]
+        steps = p["position/step"][...]
+        assert np.all(np.diff(steps) == 1) and p["force/value"].attrs["unit"] == "N"
+        assert np.abs(p["force/value"][...]).max() > 0  # it hit the bed
+        r = dict(f["results"].attrs)
+        for key in ("surface_height", "packing_fraction", "penetration_depth", "final_depth", "stopping_time",
+                    "peak_deceleration", "rebound", "crater_diameter"):
+            assert key in r, key
+        assert r["penetration_depth"] > 0 and r["peak_deceleration"] > 0
+        assert "/particles/settled" in f and len(f["particles/grains/radius"]) < 600
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "scenarios" / "paper").glob("*.yaml")), ids=lambda p: p.stem)
+def test_paper_scenes_validate(path):
+    """The full-scale scenes of scenarios/paper/ (GPU, not run here) are valid scene files of the study's sizes."""
+    sc = load_scene(path)
+    assert sc.container.diameter == 0.125 and sc.time_step.seconds == 8e-7
+    assert 9.4e5 < sc.grains.count < 9.5e5 and sc.stages[-1].projectile.diameter == 0.015
 
 
 def test_resolved_scene_runs_again(tmp_path, capsys):

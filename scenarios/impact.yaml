@@ -1,0 +1,39 @@
+# The default scene: a scaled-down crater. A 10 mm steel sphere dropped from h = 0.1 m onto ~10^4 sand
+# grains (Table I proportions at twice the study's sizes: 1.2-2.8 mm) in a 60 mm steel cylinder;
+# settle (low friction, as the study did to pack the bed) -> trim -> relax -> impact.
+# Sand is softened to E = 1e7 Pa (the study: 1e8) so the Rayleigh step 0.1 T_R is 5.3e-6 s.
+# Expected run time: about 3 minutes on one CPU core of the project's 2-core machine (warm kernel cache;
+# the first run compiles for about 30 s more). Full-scale scenes are in scenarios/paper/.
+name: impact-small
+precision: float32
+seed: 1
+gravity: [0.0, 0.0, -9.81]
+time_step: {rayleigh_fraction: 0.1}
+materials:
+  sand:  {youngs_modulus: 1.0e7,  poisson_ratio: 0.3, density: 2600}
+  steel: {youngs_modulus: 2.0e10, poisson_ratio: 0.3, density: 7865}
+  wall:  {youngs_modulus: 2.0e11, poisson_ratio: 0.3, density: 7865}
+interactions:
+  - {between: [sand, sand],  restitution: 0.6, friction: 0.52, rolling_friction: 0.3}
+  - {between: [sand, steel], restitution: 0.6, friction: 0.5,  rolling_friction: 0.05}
+  - {between: [sand, wall],  restitution: 0.6, friction: 0.5,  rolling_friction: 0.05}
+  - {between: [steel, wall], restitution: 0.6, friction: 0.5,  rolling_friction: 0.05}
+contact: {rolling_model: epsd2}
+container: {shape: cylinder, diameter: 0.06, material: wall}
+grains:
+  material: sand
+  count: 10000
+  diameters: [0.0012, 0.0016, 0.0020, 0.0024, 0.0028]
+  weights:   [21524, 128125, 643002, 128053, 21421]
+stages:
+  - settle: {friction: 0.1, rolling_friction: 0.05, max_time: 0.5, kinetic_energy_per_grain: 1.0e-9}
+  - trim: {}
+  - relax: {time: 0.01}
+  - impact:
+      projectile: {material: steel, diameter: 0.01, drop_height: 0.1, spin: [0.0, 0.0, 0.0]}
+      duration: 0.1
+output:
+  directory: runs/impact-small
+  observables_every: 500
+  snapshot_every: 0.01
+  projectile_every: 1

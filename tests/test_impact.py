@@ -1,0 +1,106 @@
+"""The projectile: its contacts against brute force, momentum with the reactions, and the impact measures."""
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import bed_simulation, random_bed
+from demwarp import analysis
+from demwarp.projectile import Projectiles
+
+
+def _with_projectile(sim, x, v, w, radius=0.004, density=7865.0):
+    pj = Projectiles([x], [v], [w], [radius], [1], [density], sim.state.grain_count, len(sim.model.walls),
+                     sim.state.scalar, sim.device)
+    sim.solver.add_projectiles(pj, sample_every=1)
+    return pj
+
+
+def test_projectile_contacts_equal_brute_force(device, tmp_path):
+    """The grains in contact with the projectile are exactly those a brute-force distance test finds."""
+    g = random_bed(512, d_min=1.0e-3, d_max=1.4e-3, spacing=1.0, speed=0.0)
+    sim = bed_simulation(tmp_path, g, device, gravity=0.0, container="{shape: none}",
+                         extra=["solver.max_overlap_ratio=1.0"])
+    top = np.percentile(g.position[:, 2] + g.radius, 90)
+    pj = _with_projectile(sim, [0.0, 0.0, top + 0.01 - 0.2e-3], [0.0, 0.0, -0.5], [0.0, 0.0, 0.0], radius=0.01)
+    sim.solver.advance(1)
+    h = sim.state.to_host(("x", "radius"))
+    gap = np.linalg.norm(h["x"] - pj.x.numpy()[0], axis=1) - (h["radius"] + 0.01)
+    expected = set(np.nonzero(gap < 0)[0].tolist())
+    order = sim.state.order()
+    spring = pj.spring_t.numpy()[order]
+    found = set(np.nonzero(np.linalg.norm(spring, axis=1) > 0)[0].tolist())
+    assert len(expected) > 5
+    assert found == expected
+
+
+def test_momentum_conserved_with_projectile(device, tmp_path):
+    """A spinning projectile ploughs through free grains (no gravity, no walls): linear and angular
+    momentum of grains + projectile are conserved (the reactions on the projectile are right)."""
+    g = random_bed(216, d_min=1.2e-3, spacing=1.0, speed=0.0)
+    sim = bed_simulation(tmp_path, g, device, gravity=0.0, container="{shape: none}")
+    top = g.position[:, 2].max()
+    pj = _with_projectile(sim, [0.0, 0.0, top + 0.0045], [0.2, 0.0, -1.0], [30.0, -20.0, 50.0])
+
+    def momenta():
+        h = sim.state.to_host(("x", "v", "w", "mass", "radius"))
+        m = h["mass"][:, None]
+        mp = float(pj.mass.numpy()[0])
+        xp, vp, wp_ = (a.numpy()[0].astype(float) for a in (pj.x, pj.v, pj.w))
+        p = (m * h["v"]).sum(axis=0) + mp * vp
+        ang = (np.cross(h["x"], m * h["v"]) + 0.4 * m * h["radius"][:, None] ** 2 * h["w"]).sum(axis=0)
+        ang += np.cross(xp, mp * vp) + 0.4 * mp * 0.004**2 * wp_
+        return p, ang, mp * np.linalg.norm(vp)
+
+    p0, l0, scale = momenta()
+    sim.solver.advance(1500)
+    p1, l1, _ = momenta()
+    assert sim.solver.observables().kinetic_energy > 1e-9  # the grains (at rest before) were hit
+    np.testing.assert_allclose(p1, p0, rtol=0, atol=1e-11 * scale)
+    np.testing.assert_allclose(l1, l0, rtol=0, atol=1e-9 * scale * 0.01)
+
+
+def test_projectile_metrics_on_a_synthetic_trajectory():
+    """δ, final depth, rebound, first stop, t_c and the peak deceleration of a known trajectory."""
+    g, m, r, z_s = 9.81, 0.01, 0.005, 0.1
+    t = np.arange(0, 0.2, 1e-4)
+    v0, a = 2.0, 100.0  # constant deceleration from contact at t = 0.02 s until stop, then rest
+    tc, t_stop = 0.02, 0.02 + v0 / a
+    z = np.where(t < tc, z_s + r + v0 * (tc - t), z_s + r - (v0 * (t - tc) - 0.5 * a * (t - tc) ** 2))
+    z = np.where(t > t_stop, z_s + r - v0**2 / (2 * a), z)
+    vz = np.where(t < tc, -v0, np.where(t < t_stop, -v0 + a * (t - tc), 0.0))
+    fz = np.where((t >= tc) & (t <= t_stop), m * (a + g), np.where(t > t_stop, m * g, 0.0))
+    pos = np.column_stack([0 * t, 0 * t, z])
+    vel = np.column_stack([0 * t, 0 * t, vz])
+    force = np.column_stack([0 * t, 0 * t, fz])
+    out = analysis.projectile_metrics(t, pos, vel, force, surface_height=z_s, radius=r, mass=m, gravity=g,
+                                      rest_speed=1e-3)
+    assert out["t_contact"] == pytest.approx(tc, abs=1e-4)
+    assert out["penetration_depth"] == pytest.approx(v0**2 / (2 * a), rel=1e-3)
+    assert out["final_depth"] == pytest.approx(v0**2 / (2 * a), rel=1e-3)
+    assert out["rebound"] == pytest.approx(0.0, abs=1e-12)
+    assert out["first_stop_time"] == pytest.approx(v0 / a, abs=2e-4)
+    assert out["stopping_time"] == pytest.approx(v0 / a, abs=2e-4)
+    assert out["peak_deceleration"] == pytest.approx(a, rel=1e-6)
+
+
+def test_crater_diameter_of_a_synthetic_surface():
+    """A surface of grains with a bowl of radius 20 mm and a rim at 22 mm gives D_c = 44 mm ± one bin."""
+    from demwarp.config import Container
+
+    rng = np.random.default_rng(1)
+    n = 40000
+    rho = 0.05 * np.sqrt(rng.uniform(0, 1, n))
+    phi = rng.uniform(0, 2 * math.pi, n)
+    h = np.where(rho < 0.02, 0.05 - 0.01 * (1 - (rho / 0.02) ** 2), 0.05 + 0.004 * np.exp(-((rho - 0.022) / 0.003) ** 2))
+    r = np.full(n, 0.0005)
+    x = np.column_stack([rho * np.cos(phi), rho * np.sin(phi), h - r])
+    prof_r, prof_h = analysis.crater_profile(x, r, Container("cylinder", diameter=0.1, material="w"), cell=0.001,
+                                             margin=0.001, bin_width=0.001)
+    assert analysis.crater_diameter(prof_r, prof_h) == pytest.approx(0.044, abs=0.002)
+
+
+def test_flat_surface_has_no_crater():
+    """A flat surface has no rim: D_c is NaN."""
+    assert math.isnan(analysis.crater_diameter(np.arange(10.0), np.zeros(10)))
