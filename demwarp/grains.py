@@ -73,9 +73,48 @@ def load_grains(scene, material_names) -> GrainSet:
     where = scene.line_of("grains.file")
     if not path.is_file():
         raise ConfigError([(where, f"grain file not found: {path}")])
+    if path.suffix.lower() in (".h5", ".hdf5"):
+        return read_grain_h5(path, material_names, where)
     if path.suffix.lower() != ".csv":
-        raise ConfigError([(where, f"unsupported grain file type '{path.suffix}' (expected .csv)")])
+        raise ConfigError([(where, f"unsupported grain file type '{path.suffix}' (expected .csv, or .h5: a "
+                                   f"demwarp checkpoint or result file)")])
     return read_grain_csv(path, material_names, src.material, where)
+
+
+def read_grain_h5(path, material_names, where) -> GrainSet:
+    """The grains of a demwarp ``checkpoint.h5`` (its state) or ``result.h5`` (the last frame of
+    ``/particles/grains``), so that one settled bed seeds many impacts. Materials are matched by name;
+    the contact history is not carried (the first force evaluation starts every spring at zero)."""
+    import h5py
+
+    try:
+        f = h5py.File(path, "r")
+    except OSError as exc:
+        raise ConfigError([(where, f"cannot read {path}: {exc}")]) from None
+    with f:
+        if "grains" in f and "x" in f["grains"]:  # a checkpoint
+            from .config import load_yaml
+
+            g = f["grains"]
+            names = list(load_yaml(str(f.attrs["scene_yaml"]))["materials"])
+            x, v, w = (g[k][...].astype(np.float64) for k in ("x", "v", "w"))
+            radius = g["radius_host"][...] if "radius_host" in g else g["radius"][...].astype(np.float64)
+            species = g["material"][...]
+        elif "particles/grains/position/value" in f:  # a result file
+            g = f["particles/grains"]
+            if g["position/value"].shape[0] == 0:
+                raise ConfigError([(where, f"{path} holds no grain frame")])
+            x = g["position/value"][-1]
+            v = g["velocity/value"][-1]
+            w = g["angular_velocity/value"][-1]
+            radius = g["radius"][...]
+            species = g["species"][...]
+            names = [n.decode() if isinstance(n, bytes) else str(n) for n in g["species"].attrs["names"]]
+        else:
+            raise ConfigError([(where, f"{path} is neither a demwarp checkpoint nor a result file")])
+    material = np.array([_material_index(names[k], material_names, where) for k in species], dtype=np.int32)
+    return GrainSet(position=x, radius=np.asarray(radius, dtype=np.float64), material=material, velocity=v,
+                    angular_velocity=w)
 
 
 def read_grain_csv(path, material_names, default_material, where) -> GrainSet:

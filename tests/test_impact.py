@@ -104,3 +104,21 @@ def test_crater_diameter_of_a_synthetic_surface():
 def test_flat_surface_has_no_crater():
     """A flat surface has no rim: D_c is NaN."""
     assert math.isnan(analysis.crater_diameter(np.arange(10.0), np.zeros(10)))
+
+
+@pytest.mark.parametrize("override,key", [
+    ("stages.impact.projectile.material=glass", "stages[3].impact.projectile.material"),
+    ("stages.impact.projectile.diameter=-0.01", "stages[3].impact.projectile.diameter"),
+    ("stages.impact.projectile.spin={ratio: -1}", "stages[3].impact.projectile.spin.ratio"),
+    ("stages.impact.projectile.drop_heigth=0.1", "stages[3].impact.projectile.drop_heigth"),
+    ("stages.impact.duration=0", "stages[3].impact.duration"),
+    ("interactions.1.between=[sand, sand]", "interactions"),
+])
+def test_bad_impact_parameters(override, key, tmp_path, capsys):
+    """Bad projectile or impact parameters stop with one line naming the key."""
+    from conftest import ROOT
+    from demwarp.scenario import main
+
+    assert main([str(ROOT / "scenarios" / "impact.yaml"), "--quiet", "--out", str(tmp_path), "--set", override]) == 2
+    err = [x for x in capsys.readouterr().err.splitlines() if x.startswith("error:")]
+    assert len(err) == 1 and key in err[0], err

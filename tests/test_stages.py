@@ -152,3 +152,19 @@ def test_bad_stage_parameters(override, key, tmp_path, capsys):
     assert main([str(scene), "--quiet", "--out", str(tmp_path / "o"), "--set", override]) == 2
     err = [x for x in capsys.readouterr().err.splitlines() if x.startswith("error:")]
     assert len(err) == 1 and key in err[0], err
+
+
+def test_settled_bed_seeds_new_scenes(bed_run, tmp_path, capsys):
+    """grains.file may be a checkpoint or a result file: the bed of one run seeds another (one bed, many impacts)."""
+    for name in ("checkpoint.h5", "result.h5"):
+        text = BED.replace("  count: 400\n  diameters: [0.0012, 0.0016, 0.0020]\n  weights: [1, 2, 1]\n",
+                           f"  file: {bed_run / name}\n").replace(
+            "  - settle: {friction: 0.2, max_time: 0.4, kinetic_energy_per_grain: 2.0e-9, check_every: 0.01}\n"
+            "  - trim: {}\n  - relax: {time: 0.005}\n", "  - run: {steps: 50}\n")
+        scene = tmp_path / f"from_{name}.yaml"
+        scene.write_text(text)
+        assert main([str(scene), "--quiet", "--device", "cpu", "--out", str(tmp_path / name)]) == 0
+        with h5py.File(bed_run / "result.h5") as a, h5py.File(tmp_path / name / "result.h5") as b:
+            last = a["particles/grains/position/value"][-1]
+            first = b["particles/grains/position/value"][0]
+            np.testing.assert_allclose(first, last, rtol=0, atol=1e-6)
