@@ -166,5 +166,5 @@ def remove_grains(sim: Simulation, remove) -> Simulation:
                     block_steps=old.block_steps)
     solver.step_count = old.step_count
     solver.time_origin = old.time_origin
-    solver.pair_tables[3:] = old.pair_tables[3:]
+    solver.tables.mu, solver.tables.mu_r = old.tables.mu, old.tables.mu_r
     return Simulation(sim.scene, sim.device, grains, sim.model, state, contacts, solver)

@@ -18,6 +18,7 @@ from demwarp.kernels.forces import ERROR_NONFINITE, ERROR_OVERLAP, make_grain_fo
 from demwarp.kernels.integrate import make_integrators
 from demwarp.kernels.projectile import make_projectile_kernels
 from demwarp.kernels.reduce import make_reductions
+from demwarp.kernels.types import make_types
 
 from .contacts import Contacts, permuted
 from .projectile import Projectiles
@@ -84,19 +85,22 @@ class Solver:
             return wp.array(np.asarray(a, dtype=np_s).reshape(-1), dtype=s, device=device)
 
         self._table = table
-        self.pair_tables = [table(model.pair_e), table(model.pair_g), table(model.pair_beta), table(model.pair_mu),
-                            table(model.pair_mu_r)]
-        self._scene_friction = self.pair_tables[3:]
+        self.types = make_types(s)
+        t = self.tables = self.types.PairTables()
+        t.e, t.g, t.beta = table(model.pair_e), table(model.pair_g), table(model.pair_beta)
+        t.mu, t.mu_r = table(model.pair_mu), table(model.pair_mu_r)
+        t.count = model.material_count
+        self._scene_friction = (t.mu, t.mu_r)
         walls = model.walls
-        self.wall_kind = wp.array(np.array([int(w.kind) for w in walls], dtype=np.int32), dtype=wp.int32,
-                                  device=device)
-        self.wall_point = wp.array(np.array([w.point for w in walls], dtype=np_s).reshape(-1, 3), dtype=self.vec3,
-                                   device=device)
-        self.wall_axis = wp.array(np.array([w.axis for w in walls], dtype=np_s).reshape(-1, 3), dtype=self.vec3,
-                                  device=device)
-        self.wall_radius = table([w.radius for w in walls])
-        self.wall_material = wp.array(np.array([w.material for w in walls], dtype=np.int32), dtype=wp.int32,
-                                      device=device)
+        w = self.walls = self.types.Walls()
+        w.kind = wp.array(np.array([int(x.kind) for x in walls], dtype=np.int32), dtype=wp.int32, device=device)
+        w.point = wp.array(np.array([x.point for x in walls], dtype=np_s).reshape(-1, 3), dtype=self.vec3,
+                           device=device)
+        w.axis = wp.array(np.array([x.axis for x in walls], dtype=np_s).reshape(-1, 3), dtype=self.vec3, device=device)
+        w.radius = table([x.radius for x in walls])
+        w.material = wp.array(np.array([x.material for x in walls], dtype=np.int32), dtype=wp.int32, device=device)
+        w.count = len(walls)
+        self._bodies_key = None
         self.error = wp.zeros(4, dtype=wp.int32, device=device)
         self.max_overlap = wp.zeros(1, dtype=s, device=device)
         self.contact_count = wp.zeros(1, dtype=wp.int32, device=device)
@@ -211,10 +215,7 @@ class Solver:
             inputs=[
                 st.x, st.v, st.w, st.radius, st.mass, st.material,
                 c.nbr_index, c.nbr_count, c.capacity,
-                self.wall_kind, self.wall_point, self.wall_axis, self.wall_radius, self.wall_material,
-                len(m.walls),
-                pj.x, pj.v, pj.w, pj.radius, pj.mass, pj.material, pj.count,
-                *self.pair_tables, m.material_count,
+                self.walls, self._bodies(), self.tables,
                 self.gravity, self.dt, int(update_history), int(m.limit_force), int(m.tangential_damping),
                 int(m.cap_total), int(m.keep_separated), self.scalar(m.max_overlap_ratio), int(measure),
             ],
@@ -226,12 +227,8 @@ class Solver:
             wp.launch(
                 self.projectile_kernels[0],
                 dim=pj.count,
-                inputs=[
-                    pj.x, pj.v, pj.w, pj.radius, pj.mass, pj.material,
-                    self.wall_kind, self.wall_point, self.wall_axis, self.wall_radius, self.wall_material,
-                    len(m.walls), *self.pair_tables, m.material_count, self.gravity, self.dt, int(update_history),
-                    int(m.limit_force), int(m.tangential_damping), int(m.cap_total),
-                ],
+                inputs=[self._bodies(), self.walls, self.tables, self.gravity, self.dt, int(update_history),
+                        int(m.limit_force), int(m.tangential_damping), int(m.cap_total)],
                 outputs=[pj.wall_spring_t, pj.wall_spring_r, pj.f, pj.t, pj.contact_f, pj.contact_t],
                 device=self.device,
             )
@@ -264,11 +261,22 @@ class Solver:
         m = self.model
         mu = m.pair_mu if friction is None else np.full_like(m.pair_mu, friction)
         mu_r = m.pair_mu_r if rolling_friction is None else np.full_like(m.pair_mu_r, rolling_friction)
-        self.pair_tables[3:] = [self._table(mu), self._table(mu_r)]
+        self.tables.mu, self.tables.mu_r = self._table(mu), self._table(mu_r)
 
     def restore_friction(self):
         """Back to the scene's μ and μ_r."""
-        self.pair_tables[3:] = self._scene_friction
+        self.tables.mu, self.tables.mu_r = self._scene_friction
+
+    def _bodies(self):
+        """The projectiles' struct, rebuilt only when their arrays were replaced (restore, resume)."""
+        pj = self.projectiles
+        key = tuple(id(a) for a in (pj.x, pj.v, pj.w, pj.radius, pj.mass, pj.material))
+        if key != self._bodies_key:
+            b = self._bodies_struct = self.types.Bodies()
+            b.x, b.v, b.w, b.radius, b.mass, b.material, b.count = (pj.x, pj.v, pj.w, pj.radius, pj.mass,
+                                                                    pj.material, pj.count)
+            self._bodies_key = key
+        return self._bodies_struct
 
     def force_rebuild(self):
         """Rebuild the neighbour list now (tests and callers that moved grains by hand)."""

@@ -16,6 +16,7 @@ with atomics (deterministic on the CPU, order-dependent in the last bits on CUDA
 import warp as wp
 
 from .contact import make_contact_law
+from .types import make_types
 from .walls import make_wall_geometry
 
 # error word slots (read by demwarp.solver once per step block)
@@ -32,6 +33,7 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool):
     if key in _wall_sums:
         return _wall_sums[key]
     vec3 = wp.types.vector(3, scalar)
+    types = make_types(scalar)
     law = make_contact_law(scalar, rolling_model, friction)
     wall_distance = make_wall_geometry(scalar)
 
@@ -44,18 +46,8 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool):
         ri: scalar,
         mi: scalar,
         mat_i: int,
-        wall_kind: wp.array(dtype=wp.int32),
-        wall_point: wp.array(dtype=vec3),
-        wall_axis: wp.array(dtype=vec3),
-        wall_radius: wp.array(dtype=scalar),
-        wall_material: wp.array(dtype=wp.int32),
-        wall_count: int,
-        pair_e: wp.array(dtype=scalar),
-        pair_g: wp.array(dtype=scalar),
-        pair_beta: wp.array(dtype=scalar),
-        pair_mu: wp.array(dtype=scalar),
-        pair_mu_r: wp.array(dtype=scalar),
-        material_count: int,
+        walls: types.Walls,
+        tables: types.PairTables,
         dt: scalar,
         update_history: int,
         limit_force: int,
@@ -75,27 +67,27 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool):
         ti = vec3(zero)
         worst = zero
         touching = int(0)
-        for k in range(wall_count):
-            s = i * wall_count + k
-            dw, n = wall_distance(wall_kind[k], wall_point[k], wall_axis[k], wall_radius[k], xi)
+        for k in range(walls.count):
+            s = i * walls.count + k
+            dw, n = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], xi)
             delta = ri - dw
             if delta <= zero:
                 if update_history != 0:
                     wall_spring_t[s] = vec3(zero)
                     wall_spring_r[s] = vec3(zero)
                 continue
-            p = mat_i * material_count + wall_material[k]
+            p = mat_i * tables.count + walls.material[k]
             lever_i = ri - scalar(0.5) * delta
             fc, tc, st, sr, fn = law(
                 n,
                 delta,
                 ri,
                 mi,
-                pair_e[p],
-                pair_g[p],
-                pair_beta[p],
-                pair_mu[p],
-                pair_mu_r[p],
+                tables.e[p],
+                tables.g[p],
+                tables.beta[p],
+                tables.mu[p],
+                tables.mu_r[p],
                 vi,
                 lever_i * wi,
                 wi * (lever_i / (ri - delta)),
@@ -136,6 +128,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
     if key in _kernels:
         return _kernels[key]
     vec3 = wp.types.vector(3, scalar)
+    types = make_types(scalar)
     law = make_contact_law(scalar, rolling_model, friction)
     wall_sum = make_wall_sum(scalar, rolling_model, friction)
     has_walls = bool(walls)
@@ -152,25 +145,9 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         nbr_index: wp.array(dtype=wp.int32),
         nbr_count: wp.array(dtype=wp.int32),
         nbr_capacity: int,
-        wall_kind: wp.array(dtype=wp.int32),
-        wall_point: wp.array(dtype=vec3),
-        wall_axis: wp.array(dtype=vec3),
-        wall_radius: wp.array(dtype=scalar),
-        wall_material: wp.array(dtype=wp.int32),
-        wall_count: int,
-        proj_x: wp.array(dtype=vec3),
-        proj_v: wp.array(dtype=vec3),
-        proj_w: wp.array(dtype=vec3),
-        proj_radius: wp.array(dtype=scalar),
-        proj_mass: wp.array(dtype=scalar),
-        proj_material: wp.array(dtype=wp.int32),
-        proj_count: int,
-        pair_e: wp.array(dtype=scalar),
-        pair_g: wp.array(dtype=scalar),
-        pair_beta: wp.array(dtype=scalar),
-        pair_mu: wp.array(dtype=scalar),
-        pair_mu_r: wp.array(dtype=scalar),
-        material_count: int,
+        walls: types.Walls,
+        bodies: types.Bodies,
+        tables: types.PairTables,
         gravity: vec3,
         dt: scalar,
         update_history: int,
@@ -197,7 +174,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
     ):
         """Total force F_i [N] and torque T_i [N m] on grain i (physics.md §2-5), and its springs.
 
-        Pair tables ``pair_*`` are flattened [material_count²] (E*, G*, β, μ, μ_r; physics.md §1.2).
+        ``tables`` holds the pair coefficients (E*, G*, β, μ, μ_r; physics.md §1.2), ``walls`` the walls and
+        ``bodies`` the projectiles (see :mod:`demwarp.kernels.types`).
         Springs of pairs that no longer overlap are zeroed unless ``keep_separated`` (LIGGGHTS keeps
         them until the next rebuild, physics.md §7.2); wall springs are zeroed at once (§5).
         With ``measure``, ``max_overlap_ratio`` gets max δ/min(R_i, R_j) and ``contact_count`` the number of
@@ -230,7 +208,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                 continue
             n = d / dist
             mj = mass[j]
-            p = mat_i * material_count + material[j]
+            p = mat_i * tables.count + material[j]
             half_delta = scalar(0.5) * delta
             lever_i = ri - half_delta
             lever_j = rj - half_delta
@@ -240,11 +218,11 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                 delta,
                 ri * rj / (ri + rj),
                 mi * mj / (mi + mj),
-                pair_e[p],
-                pair_g[p],
-                pair_beta[p],
-                pair_mu[p],
-                pair_mu_r[p],
+                tables.e[p],
+                tables.g[p],
+                tables.beta[p],
+                tables.mu[p],
+                tables.mu_r[p],
                 vi - v[j],
                 lever_i * wi + lever_j * wj,
                 wi - wj,
@@ -267,19 +245,18 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                 touching += 1
         if wp.static(has_walls):
             fw, tw, worst_w, touching_w = wall_sum(
-                i, xi, vi, wi, ri, mi, mat_i, wall_kind, wall_point, wall_axis, wall_radius, wall_material,
-                wall_count, pair_e, pair_g, pair_beta, pair_mu, pair_mu_r, material_count, dt, update_history,
-                limit_force, tangential_damping, cap_total, wall_spring_t, wall_spring_r,
+                i, xi, vi, wi, ri, mi, mat_i, walls, tables, dt, update_history, limit_force, tangential_damping,
+                cap_total, wall_spring_t, wall_spring_r,
             )
             fi = fi + fw
             ti = ti + tw
             worst = wp.max(worst, worst_w)
             touching += touching_w
         if wp.static(has_projectiles):
-            for k in range(proj_count):
-                s = i * proj_count + k
-                xp = proj_x[k]
-                rp = proj_radius[k]
+            for k in range(bodies.count):
+                s = i * bodies.count + k
+                xp = bodies.x[k]
+                rp = bodies.radius[k]
                 d = xi - xp
                 dist = wp.length(d)
                 delta = ri + rp - dist
@@ -289,9 +266,9 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                         proj_spring_r[s] = vec3(zero)
                     continue
                 n = d / dist
-                mp = proj_mass[k]
-                wp_k = proj_w[k]
-                p = mat_i * material_count + proj_material[k]
+                mp = bodies.mass[k]
+                wp_k = bodies.w[k]
+                p = mat_i * tables.count + bodies.material[k]
                 half_delta = scalar(0.5) * delta
                 lever_i = ri - half_delta
                 lever_p = rp - half_delta
@@ -300,12 +277,12 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                     delta,
                     ri * rp / (ri + rp),
                     mi * mp / (mi + mp),
-                    pair_e[p],
-                    pair_g[p],
-                    pair_beta[p],
-                    pair_mu[p],
-                    pair_mu_r[p],
-                    vi - proj_v[k],
+                    tables.e[p],
+                    tables.g[p],
+                    tables.beta[p],
+                    tables.mu[p],
+                    tables.mu_r[p],
+                    vi - bodies.v[k],
                     lever_i * wi + lever_p * wp_k,
                     wi - wp_k,
                     lever_i,

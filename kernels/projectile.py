@@ -9,6 +9,7 @@ by the same velocity-Verlet kernels as the grains (``demwarp.kernels.integrate``
 import warp as wp
 
 from .forces import make_wall_sum
+from .types import make_types
 
 _kernels = {}
 
@@ -19,28 +20,14 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool):
     if key in _kernels:
         return _kernels[key]
     vec3 = wp.types.vector(3, scalar)
+    types = make_types(scalar)
     wall_sum = make_wall_sum(scalar, rolling_model, friction)
 
     @wp.kernel(module="unique")
     def projectile_walls_gravity(
-        x: wp.array(dtype=vec3),
-        v: wp.array(dtype=vec3),
-        w: wp.array(dtype=vec3),
-        radius: wp.array(dtype=scalar),
-        mass: wp.array(dtype=scalar),
-        material: wp.array(dtype=wp.int32),
-        wall_kind: wp.array(dtype=wp.int32),
-        wall_point: wp.array(dtype=vec3),
-        wall_axis: wp.array(dtype=vec3),
-        wall_radius: wp.array(dtype=scalar),
-        wall_material: wp.array(dtype=wp.int32),
-        wall_count: int,
-        pair_e: wp.array(dtype=scalar),
-        pair_g: wp.array(dtype=scalar),
-        pair_beta: wp.array(dtype=scalar),
-        pair_mu: wp.array(dtype=scalar),
-        pair_mu_r: wp.array(dtype=scalar),
-        material_count: int,
+        bodies: types.Bodies,
+        walls: types.Walls,
+        tables: types.PairTables,
         gravity: vec3,
         dt: scalar,
         update_history: int,
@@ -59,13 +46,12 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool):
         ``/observables/projectile/force`` of DESIGN §7), then adds its wall contacts and gravity."""
         k = wp.tid()
         fw, tw, worst, touching = wall_sum(
-            k, x[k], v[k], w[k], radius[k], mass[k], material[k], wall_kind, wall_point, wall_axis, wall_radius,
-            wall_material, wall_count, pair_e, pair_g, pair_beta, pair_mu, pair_mu_r, material_count, dt,
-            update_history, limit_force, tangential_damping, cap_total, wall_spring_t, wall_spring_r,
+            k, bodies.x[k], bodies.v[k], bodies.w[k], bodies.radius[k], bodies.mass[k], bodies.material[k], walls,
+            tables, dt, update_history, limit_force, tangential_damping, cap_total, wall_spring_t, wall_spring_r,
         )
         contact_f[k] = f[k]
         contact_t[k] = t[k]
-        f[k] = f[k] + fw + mass[k] * gravity
+        f[k] = f[k] + fw + bodies.mass[k] * gravity
         t[k] = t[k] + tw
 
     @wp.kernel(module="unique")

@@ -1,0 +1,58 @@
+"""Structs that bundle what the force kernels read together: the pair tables, the walls, the projectiles.
+
+Built per scalar type by :func:`make_types`; the solver fills them (arrays are referenced, not copied).
+"""
+
+import warp as wp
+
+_types = {}
+
+
+def make_types(scalar):
+    """Return a namespace with the ``PairTables``, ``Walls`` and ``Bodies`` structs for one scalar type."""
+    if scalar in _types:
+        return _types[scalar]
+    vec3 = wp.types.vector(3, scalar)
+
+    @wp.struct
+    class PairTables:
+        """Per material pair, flattened [count²]: E* [Pa], G* [Pa], β, μ, μ_r (physics.md §1.2)."""
+
+        e: wp.array(dtype=scalar)
+        g: wp.array(dtype=scalar)
+        beta: wp.array(dtype=scalar)
+        mu: wp.array(dtype=scalar)
+        mu_r: wp.array(dtype=scalar)
+        count: int
+
+    @wp.struct
+    class Walls:
+        """Analytic walls (physics.md §5): kind (WALL_*), point [m], unit axis, radius [m], material."""
+
+        kind: wp.array(dtype=wp.int32)
+        point: wp.array(dtype=vec3)
+        axis: wp.array(dtype=vec3)
+        radius: wp.array(dtype=scalar)
+        material: wp.array(dtype=wp.int32)
+        count: int
+
+    @wp.struct
+    class Bodies:
+        """Large projectiles: position [m], velocity [m/s], angular velocity [rad/s], radius [m], mass [kg],
+        material."""
+
+        x: wp.array(dtype=vec3)
+        v: wp.array(dtype=vec3)
+        w: wp.array(dtype=vec3)
+        radius: wp.array(dtype=scalar)
+        mass: wp.array(dtype=scalar)
+        material: wp.array(dtype=wp.int32)
+        count: int
+
+    class _Types:
+        pass
+
+    t = _Types()
+    t.PairTables, t.Walls, t.Bodies = PairTables, Walls, Bodies
+    _types[scalar] = t
+    return t
