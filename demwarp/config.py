@@ -287,13 +287,15 @@ class Output:
     """Where and how often results are written: ``snapshot_every`` [s] of simulated time between grain
     snapshots (0: only the first and last), ``observables_every`` [steps] between scalar samples,
     ``checkpoint_every`` [s] of wall time between checkpoints (0: only at the end of each stage and on
-    interruption), ``projectile_every`` [steps] between projectile samples."""
+    interruption), ``projectile_every`` [steps] between projectile samples, ``vtk``: VTK files for ParaView
+    beside the HDF5 (every snapshot)."""
 
     directory: str = "runs/scene"
     snapshot_every: float = 0.0
     observables_every: int = 100
     checkpoint_every: float = 600.0
     projectile_every: int = 1
+    vtk: bool = True
 
 
 @dataclass(frozen=True)
@@ -745,13 +747,14 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
             stages.append(_impact(c, bd, path, line, material_name))
 
     od = c.mapping(top.get("output"), "output", c.line(top, "output", None),
-                   ("directory", "snapshot_every", "observables_every", "checkpoint_every", "projectile_every"))
+                   ("directory", "snapshot_every", "observables_every", "checkpoint_every", "projectile_every", "vtk"))
     output = Output(
         directory=c.string(od, "directory", "output", f"runs/{name}"),
         snapshot_every=c.number(od, "snapshot_every", "output", 0.0, lo=0.0),
         observables_every=c.number(od, "observables_every", "output", 100, integer=True, lo=1),
         checkpoint_every=c.number(od, "checkpoint_every", "output", 600.0, lo=0.0),
         projectile_every=c.number(od, "projectile_every", "output", 1, integer=True, lo=1),
+        vtk=c.boolean(od, "vtk", "output", True),
     )
 
     if c.problems:

@@ -69,6 +69,14 @@ class Runner:
         self.checkpoint_every = scene.output.checkpoint_every
         self._last_checkpoint = _time.perf_counter()
         self._last_frame_step = None
+        self.vtk = None
+        if scene.output.vtk:
+            from .paraview import WriterVTK, pyvista_available
+
+            if pyvista_available():
+                self.vtk = WriterVTK(self.out_dir, scene.container, temperature_cell=8 * sim.model.radius_max)
+            else:
+                log.warning("output.vtk: pyvista is not installed here, so no VTK files are written")
         if resume is None:
             (self.out_dir / "scene.yaml").write_text(self.scene_yaml)
             self.writer = WriterH5MD(self.out_dir / "result.h5", self.scene_yaml)
@@ -149,6 +157,16 @@ class Runner:
         h = self.sim.state.to_host(("x", "v", "w"))
         self.writer.frame("grains", s.step_count, s.time, h["x"], h["v"], h["w"])
         self._last_frame_step = s.step_count
+        from .paraview import write_xdmf
+
+        write_xdmf(self.writer.file, self.out_dir / "result.xdmf")
+        if self.vtk is not None:
+            g, pj = self.sim.grains, s.projectiles
+            body = None
+            if pj.count:
+                body = {"position": pj.x.numpy(), "velocity": pj.v.numpy(), "angular_velocity": pj.w.numpy(),
+                        "radius": pj.radius.numpy()}
+            self.vtk.frame(s.time, h["x"], h["v"], h["w"], g.radius, g.material, np.arange(g.count), projectile=body)
 
     def start(self):
         """Set up the forces (if not yet) and write the initial sample and frame."""
