@@ -56,7 +56,8 @@ def container_surface(container, height):
 class WriterVTK:
     """Writes the ``vtk/`` folder of a run (see the module docstring)."""
 
-    def __init__(self, out_dir, container, *, temperature_cell):
+    def __init__(self, out_dir, container, *, temperature_cell, resume_time=None):
+        """``resume_time``: continue an earlier run's series, keeping its frames up to that time [s]."""
         import pyvista  # noqa: F401  (fail early when missing)
 
         self.dir = Path(out_dir) / "vtk"
@@ -66,6 +67,16 @@ class WriterVTK:
         self.entries = []
         self.count = 0
         self._container_written = False
+        if resume_time is not None and (self.dir / "series.pvd").exists():
+            import xml.etree.ElementTree as ET
+
+            for d in ET.parse(self.dir / "series.pvd").getroot().iter("DataSet"):
+                a = d.attrib
+                if a["file"] == "container.vtp":
+                    self._container_written = True
+                elif float(a["timestep"]) <= resume_time:
+                    self.entries.append((float(a["timestep"]), int(a["part"]), a["file"]))
+                    self.count = max(self.count, int(a["file"].rsplit("_", 1)[1].split(".")[0]) + 1)
 
     def frame(self, time, position, velocity, angular_velocity, radius, species, ids, projectile=None):
         """Write one frame (grains in stable-id order; ``projectile`` a dict of (P, 3) arrays and radii)."""
@@ -78,6 +89,8 @@ class WriterVTK:
                 surface.save(self.dir / "container.vtp")
             self._container_written = True
         k = self.count
+        # a second frame at the same time (the trimmed bed after the settled one) replaces the first in the index
+        self.entries = [e for e in self.entries if e[0] != time]
         cloud = pv.PolyData(np.asarray(position, dtype=np.float64))
         cloud.point_data["radius"] = np.asarray(radius, dtype=np.float64)
         cloud.point_data["velocity"] = np.asarray(velocity, dtype=np.float64)

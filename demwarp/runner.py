@@ -74,7 +74,8 @@ class Runner:
             from .paraview import WriterVTK, pyvista_available
 
             if pyvista_available():
-                self.vtk = WriterVTK(self.out_dir, scene.container, temperature_cell=8 * sim.model.radius_max)
+                self.vtk = WriterVTK(self.out_dir, scene.container, temperature_cell=8 * sim.model.radius_max,
+                                     resume_time=None if resume is None else float(resume["attrs"]["time"]))
             else:
                 log.warning("output.vtk: pyvista is not installed here, so no VTK files are written")
         if resume is None:

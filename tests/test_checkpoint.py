@@ -81,3 +81,34 @@ def test_sigterm_checkpoints_and_resumes(tmp_path):
         assert np.all(np.diff(steps) > 0)  # no duplicated samples across the resume
         assert f["stages/01_run"].attrs["steps"] == 20000  # the whole stage, counted across the resume
         assert f["particles/grains/position/step"][-1] == 20020
+
+
+def test_resume_continues_the_vtk_series(tmp_path, monkeypatch):
+    """After --resume the VTK series goes on (no frame overwritten, times increasing) and matches the H5MD frames."""
+    import xml.etree.ElementTree as ET
+
+    scene = load_scene_text(SHORT.replace("output: {observables_every: 200}",
+                                          "output: {observables_every: 200, snapshot_every: 0.01}"))
+    original = runner_module.Runner.sample
+
+    def sample_then_stop(self):
+        out = original(self)
+        if self.solver.step_count >= 3000 and not self.stop_requested:
+            self.request_stop()
+        return out
+
+    monkeypatch.setattr(runner_module.Runner, "sample", sample_then_stop)
+    try:
+        run_scene(scene, out=tmp_path / "cut", quiet=True, device="cpu")
+    except runner_module.Interrupted:
+        pass
+    monkeypatch.setattr(runner_module.Runner, "sample", original)
+    run_scene(None, resume=tmp_path / "cut", quiet=True, device="cpu")
+    entries = [d.attrib for d in ET.parse(tmp_path / "cut" / "vtk" / "series.pvd").getroot().iter("DataSet")
+               if d.attrib["file"].startswith("grains_")]
+    times = [float(e["timestep"]) for e in entries]
+    files = [e["file"] for e in entries]
+    assert times == sorted(times) and len(set(files)) == len(files)
+    with h5py.File(tmp_path / "cut" / "result.h5") as f:
+        n_frames = f["particles/settled/position/value"].shape[0] + f["particles/grains/position/value"].shape[0]
+    assert len(files) == n_frames - 1  # the trim's last settled frame and first trimmed frame share a time
