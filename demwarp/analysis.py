@@ -222,3 +222,14 @@ def revolution_angle(time, angular_velocity, axis) -> float:
     w = np.asarray(angular_velocity, dtype=float) @ s
     t = np.asarray(time, dtype=float)
     return float(np.degrees(np.sum(0.5 * (w[1:] + w[:-1]) * np.diff(t))))
+
+
+def vertical_deceleration(contact_force_z, mass, gravity) -> np.ndarray:
+    """a_y(t) = F_c,z/m_p − g [m/s²], positive upward (physics.md §12.1; the study's Eq. 2 with F_p/m_p)."""
+    return np.asarray(contact_force_z, dtype=float) / mass - gravity
+
+
+def inertial_deceleration(a_y, penetration, kappa, mass, gravity) -> np.ndarray:
+    """a_y,inertial = a_y + g − (κ/m_p) y (the study's Eq. 13): the part of the drag left after the
+    depth-proportional friction κ y; the Katsuragi–Durian model makes it V²/d_1."""
+    return np.asarray(a_y, dtype=float) + gravity - kappa / mass * np.asarray(penetration, dtype=float)

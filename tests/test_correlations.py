@@ -63,3 +63,18 @@ def test_revolution_angle():
     w = np.tile([0.0, 0.0, 2 * math.pi], (101, 1))
     assert a.revolution_angle(t, w, [0, 0, 1]) == pytest.approx(180.0)
     assert a.revolution_angle(t, w, [1, 0, 0]) == pytest.approx(0.0)
+
+
+def test_inertial_deceleration_of_the_drag_model():
+    """For a trajectory of the drag model (Eq. 2), a_y,inertial (Eq. 13) equals V²/d_1 at every instant."""
+    d1, kappa = a.katsuragi_durian_constants(RHO_P, RHO, 0.6, D_P, M_P, G)
+    y, u, dt = 0.0, math.sqrt(2 * G * 0.1), 1e-5
+    ys, us, forces = [], [], []
+    while u > 0:
+        drag = M_P * u * u / d1 + kappa * y  # upward drag = contact force F_c,z
+        ys.append(y), us.append(u), forces.append(drag)
+        u += (G - drag / M_P) * dt
+        y += u * dt
+    a_y = a.vertical_deceleration(np.array(forces), M_P, G)
+    np.testing.assert_allclose(a.inertial_deceleration(a_y, np.array(ys), kappa, M_P, G), np.array(us) ** 2 / d1,
+                               rtol=1e-9)
