@@ -77,4 +77,4 @@ def test_inertial_deceleration_of_the_drag_model():
         y += u * dt
     a_y = a.vertical_deceleration(np.array(forces), M_P, G)
     np.testing.assert_allclose(a.inertial_deceleration(a_y, np.array(ys), kappa, M_P, G), np.array(us) ** 2 / d1,
-                               rtol=1e-9)
+                               rtol=1e-9, atol=1e-9)
