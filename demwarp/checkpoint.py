@@ -50,20 +50,20 @@ def write_checkpoint(path, sim, *, stage_index: int, stage_steps: int, scene_yam
         g = f.create_group("grains")
         for name in GRAIN_ARRAYS:
             g.create_dataset(name, data=getattr(st, name).numpy()[order])
+        # the memory order (stable id at each index): a resume restores it, so that every sum whose order
+        # follows memory (the projectile's reaction) and the reordering schedule stay the same
+        g.create_dataset("memory_order", data=st.grain_id.numpy())
         # the host radii at full precision: the model (largest radius, bins of the analysis) is rebuilt from them
         g.create_dataset("radius_host", data=np.asarray(sim.grains.radius, dtype=np.float64))
         h = f.create_group("contacts")
-        k = c.capacity
-        h.attrs["capacity"] = k
-        h.create_dataset("count", data=c.nbr_count.numpy()[order])
-        h.create_dataset("partner", data=c.nbr_partner.numpy().reshape(-1, k)[order])
-        h.create_dataset("spring_t", data=c.spring_t.numpy().reshape(-1, k, 3)[order])
-        h.create_dataset("spring_r", data=c.spring_r.numpy().reshape(-1, k, 3)[order])
-        w = c.wall_count
-        h.create_dataset("wall_spring_t", data=c.wall_spring_t.numpy().reshape(-1, w, 3)[order] if w else
-                         np.zeros((st.grain_count, 0, 3)))
-        h.create_dataset("wall_spring_r", data=c.wall_spring_r.numpy().reshape(-1, w, 3)[order] if w else
-                         np.zeros((st.grain_count, 0, 3)))
+        h.attrs["capacity"] = c.capacity
+        h.attrs["rebuilds"] = c.rebuilds
+        h.attrs["grid_origin"] = c.origin
+        h.attrs["grid_dims"] = np.asarray(c.dims)
+        h.attrs["rebuilds_at_reorder"] = s.rebuilds_at_reorder
+        for name, rows in c.history_rows(st).items():
+            h.create_dataset(name, data=rows)
+        h.create_dataset("x_at_build", data=c.x_at_build.numpy()[order])
         pj = s.projectiles
         if pj.count:
             q = f.create_group("projectiles")
@@ -111,7 +111,7 @@ def restore_simulation(scene, data, device):
     from .contacts import Contacts
     from .grains import GrainSet
     from .model import build_model
-    from .simulation import Simulation, _domain_box, resolve_device
+    from .simulation import Simulation, resolve_device
     from .solver import Solver
     from .state import State
 
@@ -123,25 +123,17 @@ def restore_simulation(scene, data, device):
     model = build_model(scene, grains, radius_max=float(data["attrs"]["radius_max"]))
     density = [scene.materials[k].density for k in model.material_names]
     state = State(grains, model, density, dev)
-    vec = state.vec3
     # exact values in the run's precision (the float64 GrainSet above only sized the arrays; masses
     # recomputed from rounded radii would differ in the last bit)
+    memory = g["memory_order"]  # stable id at each memory index, as in the run that wrote the checkpoint
     for name in GRAIN_ARRAYS:
         dst = getattr(state, name)
-        dst.assign(wp.array(g[name], dtype=dst.dtype, device=dev))
-    origin, extent = _domain_box(scene, grains, model)
-    contacts = Contacts(model, state, dev, origin=origin, extent=extent)
-    h = data["contacts"]
-    k = int(data["contacts_attrs"]["capacity"])
-    contacts._allocate_rows(k)
-    contacts.nbr_partner = wp.array(h["partner"].reshape(-1).astype(np.int32), dtype=wp.int32, device=dev)
-    contacts.nbr_count = wp.array(h["count"].astype(np.int32), dtype=wp.int32, device=dev)
-    contacts.spring_t = wp.array(h["spring_t"].reshape(-1, 3), dtype=vec, device=dev)
-    contacts.spring_r = wp.array(h["spring_r"].reshape(-1, 3), dtype=vec, device=dev)
-    if contacts.wall_count:
-        contacts.wall_spring_t = wp.array(h["wall_spring_t"].reshape(-1, 3), dtype=vec, device=dev)
-        contacts.wall_spring_r = wp.array(h["wall_spring_r"].reshape(-1, 3), dtype=vec, device=dev)
-    contacts.rebuild(state, overlapping_only=model.keep_separated)
+        dst.assign(wp.array(g[name][memory], dtype=dst.dtype, device=dev))
+    state.grain_id.assign(wp.array(memory.astype(np.int32), dtype=wp.int32, device=dev))
+    h, ha = data["contacts"], data["contacts_attrs"]
+    # the same grid box as the run that wrote it: the reordering keys (and so the memory order) follow it
+    contacts = Contacts(model, state, dev, origin=ha["grid_origin"], extent=None, dims=ha["grid_dims"])
+    contacts.load_history(state, h, x_at_build=h["x_at_build"], rebuilds=int(ha["rebuilds"]))
     solver = Solver(model, state, contacts, dev, reorder_every=scene.solver.reorder_every,
                     block_steps=scene.solver.block_steps)
     if "projectiles" in data:
@@ -155,11 +147,12 @@ def restore_simulation(scene, data, device):
                      "material", "wall_spring_t", "wall_spring_r"):
             dst = getattr(pj, name)
             dst.assign(wp.array(q[name], dtype=dst.dtype, device=dev))
-        pj.spring_t = wp.array(q["spring_t"].reshape(-1, 3), dtype=vec, device=dev)
-        pj.spring_r = wp.array(q["spring_r"].reshape(-1, 3), dtype=vec, device=dev)
+        pj.spring_t = wp.array(q["spring_t"][memory].reshape(-1, 3), dtype=state.vec3, device=dev)
+        pj.spring_r = wp.array(q["spring_r"][memory].reshape(-1, 3), dtype=state.vec3, device=dev)
         solver.add_projectiles(pj, sample_every=int(data["projectiles_attrs"]["sample_every"]))
     a = data["attrs"]
     solver.step_count = int(a["step"])
+    solver.rebuilds_at_reorder = int(ha["rebuilds_at_reorder"])
     solver.time_origin = float(a["time_origin"])
     solver.forces_valid = bool(a["forces_valid"])
     return Simulation(scene, dev, grains, model, state, contacts, solver)

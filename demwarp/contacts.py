@@ -40,7 +40,7 @@ class Contacts:
         rebuilds: number of builds so far.
     """
 
-    def __init__(self, model, state, device, *, origin=None, extent=None):
+    def __init__(self, model, state, device, *, origin=None, extent=None, dims=None):
         self.device = device
         self.scalar = state.scalar
         self.vec3 = state.vec3
@@ -63,12 +63,14 @@ class Contacts:
         self._count = wp.zeros(n, dtype=wp.int32, device=device)
         self._count_max = wp.zeros(1, dtype=wp.int32, device=device)
         # grid box: origin and extent of the domain, for the hash dimensions and the reordering keys
-        if origin is None or extent is None:
+        if origin is None or (extent is None and dims is None):
             x = state.x.numpy().astype(np.float64) if n else np.zeros((1, 3))
             lo, hi = x.min(axis=0), x.max(axis=0)
             origin, extent = lo - self.cell, (hi - lo) + 2 * self.cell
         self.origin = np.asarray(origin, dtype=np.float64)
-        self.dims = [int(min(MAX_GRID_DIM, max(1, math.ceil(e / self.cell)))) for e in extent]
+        if dims is None:
+            dims = [int(min(MAX_GRID_DIM, max(1, math.ceil(e / self.cell)))) for e in extent]
+        self.dims = [int(d) for d in dims]
         self.grid = wp.HashGrid(*self.dims, device=device, dtype=self.scalar)
         if n:
             self.grid.reserve(n)
@@ -148,6 +150,43 @@ class Contacts:
             if width == 0 or n == 0:
                 continue
             setattr(self, name, permuted(src, perm, width))
+
+    def history_rows(self, state) -> dict:
+        """The contact history on the host in stable-id order: ``count`` (N,), ``partner`` (N, K) (stable ids),
+        ``spring_t``, ``spring_r`` (N, K, 3), ``wall_spring_t``, ``wall_spring_r`` (N, W, 3)."""
+        order = state.order()
+        k, w, n = self.capacity, self.wall_count, self.grain_count
+        walls = {name: (getattr(self, name).numpy().reshape(-1, w, 3)[order] if w else np.zeros((n, 0, 3)))
+                 for name in ("wall_spring_t", "wall_spring_r")}
+        return {"count": self.nbr_count.numpy()[order], "partner": self.nbr_partner.numpy().reshape(-1, k)[order],
+                "spring_t": self.spring_t.numpy().reshape(-1, k, 3)[order],
+                "spring_r": self.spring_r.numpy().reshape(-1, k, 3)[order], **walls}
+
+    def load_history(self, state, rows, *, overlapping_only=False, x_at_build=None, rebuilds=None):
+        """Install history rows of :meth:`history_rows`'s layout (stable-id order) into the state's memory order.
+
+        Without ``x_at_build`` the list is then rebuilt from the current positions (every pair still listed
+        finds its springs again). With ``x_at_build`` [m] (stable-id order) and ``rebuilds``, the rows are taken
+        as the list itself, exactly as it was: no rebuild, so the rebuild (and reordering) schedule goes on
+        unchanged — what an exact resume needs.
+        """
+        dev = self.device
+        ids = state.grain_id.numpy()  # stable id at each memory index
+        k = rows["partner"].shape[1]
+        self._allocate_rows(k)
+        partner = rows["partner"][ids].astype(np.int32)
+        count = rows["count"][ids].astype(np.int32)
+        self.nbr_partner = wp.array(partner.reshape(-1), dtype=wp.int32, device=dev)
+        self.nbr_count = wp.array(count, dtype=wp.int32, device=dev)
+        for name in ("spring_t", "spring_r") + (("wall_spring_t", "wall_spring_r") if self.wall_count else ()):
+            setattr(self, name, wp.array(rows[name][ids].reshape(-1, 3), dtype=self.vec3, device=dev))
+        if x_at_build is None:
+            self.rebuild(state, overlapping_only=overlapping_only)
+            return
+        index = np.where(np.arange(k)[None, :] < count[:, None], state.order()[partner], 0).astype(np.int32)
+        self.nbr_index = wp.array(index.reshape(-1), dtype=wp.int32, device=dev)
+        self.x_at_build = wp.array(np.asarray(x_at_build)[ids], dtype=self.vec3, device=dev)
+        self.rebuilds = int(rebuilds)
 
     def arrays(self) -> dict:
         """The history arrays by name (for checkpoints and restore points)."""

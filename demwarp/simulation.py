@@ -105,7 +105,6 @@ def remove_grains(sim: Simulation, remove) -> Simulation:
     (without updating histories), as after LIGGGHTS' ``delete_atoms``.
     """
     import numpy as np
-    import warp as wp
 
     from .contacts import Contacts
     from .grains import GrainSet
@@ -124,43 +123,21 @@ def remove_grains(sim: Simulation, remove) -> Simulation:
                       velocity=h["v"][keep], angular_velocity=h["w"][keep])
     density = [sim.scene.materials[k].density for k in sim.model.material_names]
     state = State(grains, sim.model, density, sim.device)
-    contacts = Contacts(sim.model, state, sim.device, origin=old_c.origin, extent=np.array(old_c.dims) * old_c.cell)
+    contacts = Contacts(sim.model, state, sim.device, origin=old_c.origin, extent=None, dims=old_c.dims)
 
-    # history rows in stable-id order, partners renumbered, removed partners dropped
-    order = old_st.order()  # current index of each old stable id
-    k_old = old_c.capacity
-    counts = old_c.nbr_count.numpy()[order]
-    partner = old_c.nbr_partner.numpy().reshape(-1, k_old)[order]
-    spring_t = old_c.spring_t.numpy().reshape(-1, k_old, 3)[order]
-    spring_r = old_c.spring_r.numpy().reshape(-1, k_old, 3)[order]
-    n_new = grains.count
-    rows_p = np.full((n_new, k_old), -1, dtype=np.int32)
-    rows_t = np.zeros((n_new, k_old, 3))
-    rows_r = np.zeros((n_new, k_old, 3))
-    rows_n = np.zeros(n_new, dtype=np.int32)
-    for new, old in enumerate(np.nonzero(keep)[0]):
-        p = partner[old, : counts[old]]
-        mapped = new_id[p]
-        ok = mapped >= 0
-        m = int(ok.sum())
-        rows_p[new, :m] = mapped[ok]
-        rows_t[new, :m] = spring_t[old, : counts[old]][ok]
-        rows_r[new, :m] = spring_r[old, : counts[old]][ok]
-        rows_n[new] = m
-    vec = state.vec3
-    np_s = np.float64 if state.scalar == wp.float64 else np.float32
-    contacts._allocate_rows(k_old)
-    contacts.nbr_partner = wp.array(rows_p.reshape(-1), dtype=wp.int32, device=sim.device)
-    contacts.nbr_count = wp.array(rows_n, dtype=wp.int32, device=sim.device)
-    contacts.spring_t = wp.array(rows_t.reshape(-1, 3).astype(np_s), dtype=vec, device=sim.device)
-    contacts.spring_r = wp.array(rows_r.reshape(-1, 3).astype(np_s), dtype=vec, device=sim.device)
-    w = old_c.wall_count
-    if w:
-        wt = old_c.wall_spring_t.numpy().reshape(-1, w, 3)[order][keep]
-        wr = old_c.wall_spring_r.numpy().reshape(-1, w, 3)[order][keep]
-        contacts.wall_spring_t = wp.array(wt.reshape(-1, 3), dtype=vec, device=sim.device)
-        contacts.wall_spring_r = wp.array(wr.reshape(-1, 3), dtype=vec, device=sim.device)
-    contacts.rebuild(state, overlapping_only=sim.model.keep_separated)
+    # history rows of the survivors, partners renumbered and removed partners dropped (each row's valid
+    # slots compacted to the front in their order, so rows stay sorted by partner id)
+    rows = {k: v[keep] for k, v in old_c.history_rows(old_st).items()}
+    slot = np.arange(rows["partner"].shape[1])[None, :]
+    mapped = np.where(slot < rows["count"][:, None], new_id[np.maximum(rows["partner"], 0)], -1)
+    valid = mapped >= 0
+    front = np.argsort(~valid, axis=1, kind="stable")
+    rows["count"] = valid.sum(axis=1)
+    rows["partner"] = np.where(np.take_along_axis(valid, front, 1), np.take_along_axis(mapped, front, 1), 0)
+    for name in ("spring_t", "spring_r"):
+        compact = np.take_along_axis(rows[name], front[:, :, None], 1)
+        rows[name] = np.where(np.take_along_axis(valid, front, 1)[:, :, None], compact, 0.0)
+    contacts.load_history(state, rows, overlapping_only=sim.model.keep_separated)
     old = sim.solver
     solver = Solver(sim.model, state, contacts, sim.device, reorder_every=old.reorder_every,
                     block_steps=old.block_steps)

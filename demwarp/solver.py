@@ -109,7 +109,7 @@ class Solver:
         self.step_count = 0
         self.time_origin = 0.0
         self.forces_valid = False
-        self._rebuilds_at_reorder = 0
+        self.rebuilds_at_reorder = 0
 
     # ---------------------------------------------------------------- time
     @property
@@ -235,7 +235,7 @@ class Solver:
 
     def _rebuild(self):
         c = self.contacts
-        if self.reorder_every and c.rebuilds - self._rebuilds_at_reorder >= self.reorder_every:
+        if self.reorder_every and c.rebuilds - self.rebuilds_at_reorder >= self.reorder_every:
             self.reorder(rebuild=False)
         c.rebuild(self.state, overlapping_only=self.model.keep_separated)
 
@@ -252,7 +252,7 @@ class Solver:
         if pj.count:
             pj.spring_t = permuted(pj.spring_t, perm, pj.count)
             pj.spring_r = permuted(pj.spring_r, perm, pj.count)
-        self._rebuilds_at_reorder = c.rebuilds
+        self.rebuilds_at_reorder = c.rebuilds
         if rebuild:
             c.rebuild(st, overlapping_only=self.model.keep_separated)
 

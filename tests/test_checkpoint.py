@@ -25,25 +25,31 @@ def _final(path):
                 f["observables/kinetic_energy/value"][...], f["observables/kinetic_energy/step"][...])
 
 
+def _run_until(scene, out, monkeypatch, stop_when):
+    """Run ``scene`` into ``out`` and ask it to stop at the first sample where ``stop_when(runner)`` holds."""
+    original = runner_module.Runner.sample
+
+    def sample_then_stop(self):
+        result = original(self)
+        if stop_when(self) and not self.stop_requested:
+            self.request_stop()
+        return result
+
+    monkeypatch.setattr(runner_module.Runner, "sample", sample_then_stop)
+    try:
+        run_scene(scene, out=out, quiet=True, device="cpu")
+        raise AssertionError("the run was not interrupted")
+    except runner_module.Interrupted:
+        pass
+    finally:
+        monkeypatch.setattr(runner_module.Runner, "sample", original)
+
+
 def test_resume_equals_straight_run(tmp_path, monkeypatch):
     """Stopped inside settle and resumed (through trim and relax), the run ends bit-identical to a straight one."""
     scene = load_scene_text(SHORT)
     run_scene(scene, out=tmp_path / "straight", quiet=True, device="cpu")
-    original = runner_module.Runner.sample
-
-    def sample_then_stop(self):
-        out = original(self)
-        if self.solver.step_count >= 3000 and not self.stop_requested:
-            self.request_stop()
-        return out
-
-    monkeypatch.setattr(runner_module.Runner, "sample", sample_then_stop)
-    try:
-        run_scene(scene, out=tmp_path / "cut", quiet=True, device="cpu")
-        raise AssertionError("the run was not interrupted")
-    except runner_module.Interrupted:
-        pass
-    monkeypatch.setattr(runner_module.Runner, "sample", original)
+    _run_until(scene, tmp_path / "cut", monkeypatch, lambda r: r.solver.step_count >= 3000)
     with h5py.File(tmp_path / "cut" / "checkpoint.h5") as f:
         assert f.attrs["step"] == 3000 and f.attrs["stage_index"] == 0
     run_scene(None, resume=tmp_path / "cut", quiet=True, device="cpu")
@@ -89,20 +95,7 @@ def test_resume_continues_the_vtk_series(tmp_path, monkeypatch):
 
     scene = load_scene_text(SHORT.replace("output: {observables_every: 200}",
                                           "output: {observables_every: 200, snapshot_every: 0.01}"))
-    original = runner_module.Runner.sample
-
-    def sample_then_stop(self):
-        out = original(self)
-        if self.solver.step_count >= 3000 and not self.stop_requested:
-            self.request_stop()
-        return out
-
-    monkeypatch.setattr(runner_module.Runner, "sample", sample_then_stop)
-    try:
-        run_scene(scene, out=tmp_path / "cut", quiet=True, device="cpu")
-    except runner_module.Interrupted:
-        pass
-    monkeypatch.setattr(runner_module.Runner, "sample", original)
+    _run_until(scene, tmp_path / "cut", monkeypatch, lambda r: r.solver.step_count >= 3000)
     run_scene(None, resume=tmp_path / "cut", quiet=True, device="cpu")
     entries = [d.attrib for d in ET.parse(tmp_path / "cut" / "vtk" / "series.pvd").getroot().iter("DataSet")
                if d.attrib["file"].startswith("grains_")]
@@ -112,3 +105,24 @@ def test_resume_continues_the_vtk_series(tmp_path, monkeypatch):
     with h5py.File(tmp_path / "cut" / "result.h5") as f:
         n_frames = f["particles/settled/position/value"].shape[0] + f["particles/grains/position/value"].shape[0]
     assert len(files) == n_frames - 1  # the trim's last settled frame and first trimmed frame share a time
+
+
+def test_resume_inside_impact_equals_straight_run(tmp_path, monkeypatch):
+    """Stopped during the impact and resumed, the projectile series and the results equal a straight run's."""
+    from demwarp.config import load_scene
+
+    scene = load_scene(ROOT / "scenarios" / "impact.yaml",
+                       ["grains.count=400", "container.diameter=0.03", "stages.settle.max_time=0.05",
+                        "stages.relax.time=0.002", "stages.impact.duration=0.01", "output.vtk=false"])
+    run_scene(scene, out=tmp_path / "straight", quiet=True, device="cpu")
+    _run_until(scene, tmp_path / "cut", monkeypatch,
+               lambda r: r.solver.projectiles.count and r.stage_steps_done() >= 500)
+    run_scene(None, resume=tmp_path / "cut", quiet=True, device="cpu")
+    with h5py.File(tmp_path / "straight" / "result.h5") as a, h5py.File(tmp_path / "cut" / "result.h5") as b:
+        for key in ("observables/projectile/position/value", "observables/projectile/force/value",
+                    "particles/grains/position/value"):
+            assert np.array_equal(a[key][...], b[key][...]), key
+        ra, rb = dict(a["results"].attrs), dict(b["results"].attrs)
+        assert ra.keys() == rb.keys()
+        for k in ra:
+            assert np.array_equal(ra[k], rb[k], equal_nan=True), k
