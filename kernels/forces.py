@@ -134,6 +134,45 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
     has_walls = bool(walls)
     has_projectiles = bool(projectiles)
 
+    @wp.func
+    def sphere_pair(
+        d: vec3,
+        dist: scalar,
+        delta: scalar,
+        ri: scalar,
+        rj: scalar,
+        mi: scalar,
+        mj: scalar,
+        vi: vec3,
+        vj: vec3,
+        wi: vec3,
+        wj: vec3,
+        p: int,
+        tables: types.PairTables,
+        spring_t: vec3,
+        spring_r: vec3,
+        dt: scalar,
+        update_history: int,
+        limit_force: int,
+        tangential_damping: int,
+        cap_total: int,
+    ):
+        """Contact of sphere i with sphere j (a grain or a projectile), d = x_i − x_j, overlap δ > 0:
+        R* = R_i R_j/(R_i + R_j), m* = m_i m_j/(m_i + m_j), lever arms R − δ/2 (physics.md §1.3, §3.1).
+
+        Returns (n, cr_i, cr_j, force on i, torque on i, new ξ, new M_hist) for pair-table entry ``p``.
+        """
+        n = d / dist
+        half_delta = scalar(0.5) * delta
+        lever_i = ri - half_delta
+        lever_j = rj - half_delta
+        fc, tc, st, sr, fn = law(
+            n, delta, ri * rj / (ri + rj), mi * mj / (mi + mj), tables.e[p], tables.g[p], tables.beta[p],
+            tables.mu[p], tables.mu_r[p], vi - vj, lever_i * wi + lever_j * wj, wi - wj, lever_i, spring_t,
+            spring_r, dt, update_history, limit_force, tangential_damping, cap_total,
+        )
+        return n, lever_i, lever_j, fc, tc, st, sr
+
     @wp.kernel(module="unique")
     def grain_forces(
         x: wp.array(dtype=vec3),
@@ -206,34 +245,9 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                     spring_t[s] = vec3(zero)
                     spring_r[s] = vec3(zero)
                 continue
-            n = d / dist
-            mj = mass[j]
-            p = mat_i * tables.count + material[j]
-            half_delta = scalar(0.5) * delta
-            lever_i = ri - half_delta
-            lever_j = rj - half_delta
-            wj = w[j]
-            fc, tc, st, sr, fn = law(
-                n,
-                delta,
-                ri * rj / (ri + rj),
-                mi * mj / (mi + mj),
-                tables.e[p],
-                tables.g[p],
-                tables.beta[p],
-                tables.mu[p],
-                tables.mu_r[p],
-                vi - v[j],
-                lever_i * wi + lever_j * wj,
-                wi - wj,
-                lever_i,
-                spring_t[s],
-                spring_r[s],
-                dt,
-                update_history,
-                limit_force,
-                tangential_damping,
-                cap_total,
+            n, lever_i, lever_j, fc, tc, st, sr = sphere_pair(
+                d, dist, delta, ri, rj, mi, mass[j], vi, v[j], wi, w[j], mat_i * tables.count + material[j], tables,
+                spring_t[s], spring_r[s], dt, update_history, limit_force, tangential_damping, cap_total,
             )
             fi = fi + fc
             ti = ti + tc
@@ -265,34 +279,10 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                         proj_spring_t[s] = vec3(zero)
                         proj_spring_r[s] = vec3(zero)
                     continue
-                n = d / dist
-                mp = bodies.mass[k]
-                wp_k = bodies.w[k]
-                p = mat_i * tables.count + bodies.material[k]
-                half_delta = scalar(0.5) * delta
-                lever_i = ri - half_delta
-                lever_p = rp - half_delta
-                fc, tc, st, sr, fn = law(
-                    n,
-                    delta,
-                    ri * rp / (ri + rp),
-                    mi * mp / (mi + mp),
-                    tables.e[p],
-                    tables.g[p],
-                    tables.beta[p],
-                    tables.mu[p],
-                    tables.mu_r[p],
-                    vi - bodies.v[k],
-                    lever_i * wi + lever_p * wp_k,
-                    wi - wp_k,
-                    lever_i,
-                    proj_spring_t[s],
-                    proj_spring_r[s],
-                    dt,
-                    update_history,
-                    limit_force,
-                    tangential_damping,
-                    cap_total,
+                n, lever_i, lever_p, fc, tc, st, sr = sphere_pair(
+                    d, dist, delta, ri, rp, mi, bodies.mass[k], vi, bodies.v[k], wi, bodies.w[k],
+                    mat_i * tables.count + bodies.material[k], tables, proj_spring_t[s], proj_spring_r[s], dt,
+                    update_history, limit_force, tangential_damping, cap_total,
                 )
                 fi = fi + fc
                 ti = ti + tc
