@@ -178,7 +178,7 @@ def stage_impact(runner, stage, index):
         return False
 
     wall = runner.advance(_steps(runner, stage.duration) - runner.stage_steps_done(), f"impact[{index}]",
-                          stop=at_rest, check_steps=max(1, int(round(0.2 * stage.rest_time / dt)) or 1))
+                          stop=at_rest, check_steps=max(1, int(round(0.2 * stage.rest_time / dt))))
     results = impact_results(runner, spec, z_s, stage.rest_speed)
     runner.results.update(results)
     runner.writer.results(runner.results)
