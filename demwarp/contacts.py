@@ -52,7 +52,9 @@ class Contacts:
         self.cell = max(2.0 * model.radius_max + model.skin, 1e-12)
         self.wall_count = len(model.walls)
         self.capacity = 0
-        self.rebuilds = 0
+        self._scratch = {}
+        self._rebuilds = wp.zeros(1, dtype=wp.int32, device=device)
+        self._build_error = wp.zeros(4, dtype=wp.int32, device=device)  # error word of the growing rebuild()
         self.nbr_index = self.nbr_partner = self.spring_t = self.spring_r = None
         self._allocate_rows(MIN_CAPACITY)
         self.nbr_count = wp.zeros(n, dtype=wp.int32, device=device)
@@ -82,6 +84,24 @@ class Contacts:
         self.nbr_partner = wp.zeros(n * capacity, dtype=wp.int32, device=self.device)
         self.spring_t = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
         self.spring_r = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
+        self._scratch.clear()
+
+    @property
+    def rebuilds(self) -> int:
+        """Neighbour builds so far (a counter on the device: reading it waits for the device)."""
+        return int(self._rebuilds.numpy()[0])
+
+    @rebuilds.setter
+    def rebuilds(self, value: int):
+        self._rebuilds.fill_(int(value))
+
+    def scratch(self, dtype, length: int, slot: int = 0):
+        """A reusable device buffer of ``length`` elements (allocated once per dtype, length and slot)."""
+        key = (dtype, int(length), slot)
+        buffer = self._scratch.get(key)
+        if buffer is None:
+            buffer = self._scratch[key] = wp.empty(int(length), dtype=dtype, device=self.device)
+        return buffer
 
     def check_displacement(self, state):
         """Set ``flag`` (on the device) when some grain moved more than skin/2 since the last build."""
@@ -91,42 +111,78 @@ class Contacts:
                   outputs=[self.flag], device=self.device)
 
     def rebuild(self, state, *, overlapping_only=False):
-        """Rebuild the list from the current positions and carry every pair's springs over.
+        """Rebuild the list from the current positions, first growing the rows to fit (one host read)."""
+        if self.grain_count == 0:
+            return
+        self.begin_block()
+        self.grid.build(state.x, self.cell)
+        self._count_rows(state)
+        largest = int(self._count_max.numpy()[0])
+        if largest > self.capacity:
+            self.grow(max(MIN_CAPACITY, int(math.ceil(largest * GROWTH))))
+        self.refresh(state, self._build_error, overlapping_only=overlapping_only, counted=True)
 
-        One host read per rebuild (the largest row), to grow the rows before they overflow.
+    def begin_block(self):
+        """Start a step block: :attr:`largest_row` then holds the longest row of the block's builds."""
+        self._count_max.zero_()
+
+    @property
+    def largest_row(self) -> int:
+        """The longest row any build found since :meth:`begin_block` (one host read)."""
+        return int(self._count_max.numpy()[0])
+
+    def _count_rows(self, state):
+        wp.launch(self.kernels.count_neighbors, dim=self.grain_count,
+                  inputs=[self.grid.id, state.x, state.radius, self.scalar(self.radius_max), self.scalar(self.skin)],
+                  outputs=[self._count, self._count_max], device=self.device)
+
+    def refresh(self, state, error, *, overlapping_only=False, counted=False):
+        """Rebuild the list in place at the current capacity and carry every pair's springs over.
+
+        No host read and no allocation, so a CUDA graph can hold it (the solver runs it under a
+        conditional node). A row longer than :attr:`capacity` is cut and error[ERROR_CAPACITY] is raised:
+        the caller then goes back to the state of the block's start, calls :meth:`grow` and steps again.
         """
-        n = self.grain_count
+        n, capacity = self.grain_count, self.capacity
         if n == 0:
             return
         k = self.kernels
         cut_args = [self.scalar(self.radius_max), self.scalar(self.skin)]
-        self.grid.build(state.x, self.cell)
-        self._count_max.zero_()
-        wp.launch(k.count_neighbors, dim=n, inputs=[self.grid.id, state.x, state.radius, *cut_args],
-                  outputs=[self._count, self._count_max], device=self.device)
-        largest = int(self._count_max.numpy()[0])
-        capacity = self.capacity
-        if largest > capacity:
-            capacity = max(MIN_CAPACITY, int(math.ceil(largest * GROWTH)))
-            log.debug("neighbour rows grow from %d to %d slots", self.capacity, capacity)
-        old = (self.nbr_partner, self.nbr_count, self.capacity, self.spring_t, self.spring_r)
-        # (zeroed, so that the unused slots of a row hold no stale memory in checkpoints)
-        new_index = wp.zeros(n * capacity, dtype=wp.int32, device=self.device)
-        new_partner = wp.zeros(n * capacity, dtype=wp.int32, device=self.device)
-        new_count = wp.empty(n, dtype=wp.int32, device=self.device)
+        if not counted:  # (else rebuild() has built the grid and counted the rows)
+            self.grid.build(state.x, self.cell)
+            self._count_rows(state)
+        new_index = self.scratch(wp.int32, n * capacity, 0)
+        new_partner = self.scratch(wp.int32, n * capacity, 1)
+        new_count = self.scratch(wp.int32, n, 0)
+        new_t = self.scratch(self.vec3, n * capacity, 0)
+        new_r = self.scratch(self.vec3, n * capacity, 1)
         wp.launch(k.fill_neighbors, dim=n,
                   inputs=[self.grid.id, state.x, state.radius, state.grain_id, *cut_args, capacity],
                   outputs=[new_index, new_partner, new_count], device=self.device)
-        new_t = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
-        new_r = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
         wp.launch(k.remap_history, dim=n,
-                  inputs=[*old, new_partner, new_index, new_count, capacity, state.x, state.radius,
-                          int(overlapping_only)],
+                  inputs=[self.nbr_partner, self.nbr_count, capacity, self.spring_t, self.spring_r,
+                          new_partner, new_index, new_count, capacity, state.x, state.radius, int(overlapping_only)],
                   outputs=[new_t, new_r], device=self.device)
-        self.nbr_index, self.nbr_partner, self.nbr_count = new_index, new_partner, new_count
-        self.spring_t, self.spring_r, self.capacity = new_t, new_r, capacity
-        wp.copy(self.x_at_build, state.x)
-        self.rebuilds += 1
+        for live, new in ((self.nbr_index, new_index), (self.nbr_partner, new_partner), (self.nbr_count, new_count),
+                          (self.spring_t, new_t), (self.spring_r, new_r), (self.x_at_build, state.x)):
+            wp.copy(live, new)
+        wp.launch(k.finish_build, dim=1, inputs=[self._count_max, capacity], outputs=[self._rebuilds, error],
+                  device=self.device)
+
+    def grow(self, capacity: int):
+        """Widen every row to ``capacity`` slots, keeping its partners and springs (new arrays)."""
+        n, old = self.grain_count, self.capacity
+        if capacity <= old:
+            return
+        log.debug("neighbour rows grow from %d to %d slots", old, capacity)
+        rows = {name: getattr(self, name) for name in ("nbr_index", "nbr_partner", "spring_t", "spring_r")}
+        self._allocate_rows(capacity)
+        if n == 0 or old == 0:
+            return
+        for name, src in rows.items():
+            widen = make_gather(src.dtype)[2]
+            wp.launch(widen, dim=(n, old), inputs=[src, old, capacity], outputs=[getattr(self, name)],
+                      device=self.device)
 
     def reorder_permutation(self, state):
         """A permutation (device int32) that sorts the grains by hash-grid cell (z-major)."""
@@ -141,15 +197,16 @@ class Contacts:
         return values[:n]
 
     def permute(self, perm):
-        """Move the rows of the history with the grains (``perm[i]``: old index of new grain i)."""
+        """Move the rows of the history with the grains (``perm[i]``: old index of new grain i), in place.
+
+        The partners' indices then still name the old order: a :meth:`rebuild` must follow.
+        """
         n = self.grain_count
         for name, width in (("nbr_partner", self.capacity), ("nbr_count", 1), ("spring_t", self.capacity),
                             ("spring_r", self.capacity), ("wall_spring_t", self.wall_count),
                             ("wall_spring_r", self.wall_count), ("x_at_build", 1)):
-            src = getattr(self, name)
-            if width == 0 or n == 0:
-                continue
-            setattr(self, name, permuted(src, perm, width))
+            if width and n:
+                permute_in_place(getattr(self, name), perm, width, self.scratch)
 
     def history_rows(self, state) -> dict:
         """The contact history on the host in stable-id order: ``count`` (N,), ``partner`` (N, K) (stable ids),
@@ -158,9 +215,12 @@ class Contacts:
         k, w, n = self.capacity, self.wall_count, self.grain_count
         walls = {name: (getattr(self, name).numpy().reshape(-1, w, 3)[order] if w else np.zeros((n, 0, 3)))
                  for name in ("wall_spring_t", "wall_spring_r")}
-        return {"count": self.nbr_count.numpy()[order], "partner": self.nbr_partner.numpy().reshape(-1, k)[order],
-                "spring_t": self.spring_t.numpy().reshape(-1, k, 3)[order],
-                "spring_r": self.spring_r.numpy().reshape(-1, k, 3)[order], **walls}
+        count = self.nbr_count.numpy()[order]
+        used = np.arange(k)[None, :] < count[:, None]  # slots past a row's count hold stale values: written as 0
+        partner = np.where(used, self.nbr_partner.numpy().reshape(-1, k)[order], 0)
+        springs = {name: np.where(used[:, :, None], getattr(self, name).numpy().reshape(-1, k, 3)[order], 0)
+                   for name in ("spring_t", "spring_r")}
+        return {"count": count, "partner": partner, **springs, **walls}
 
     def load_history(self, state, rows, *, overlapping_only=False, x_at_build=None, rebuilds=None):
         """Install history rows of :meth:`history_rows`'s layout (stable-id order) into the state's memory order.
@@ -189,19 +249,20 @@ class Contacts:
         self.rebuilds = int(rebuilds)
 
     def arrays(self) -> dict:
-        """The history arrays by name (for checkpoints and restore points)."""
+        """The history arrays (and the build counter) by attribute name, for restore points."""
         return {name: getattr(self, name) for name in
                 ("nbr_index", "nbr_partner", "nbr_count", "spring_t", "spring_r", "wall_spring_t",
-                 "wall_spring_r", "x_at_build")}
+                 "wall_spring_r", "x_at_build", "_rebuilds")}
 
 
-def permuted(src, perm, width=1):
-    """A new device array whose row i (``width`` slots) is row perm[i] of ``src``."""
+def permute_in_place(array, perm, width, scratch):
+    """Row i (``width`` slots) of ``array`` becomes its row perm[i], through a buffer of ``scratch(dtype, length)``
+    (the array keeps its memory, so captured graphs stay valid)."""
     n = perm.shape[0]
-    gather, gather_rows = make_gather(src.dtype)
-    dst = wp.empty_like(src)
+    gather, gather_rows, _ = make_gather(array.dtype)
+    buffer = scratch(array.dtype, array.shape[0])
     if width == 1:
-        wp.launch(gather, dim=n, inputs=[src, perm], outputs=[dst], device=src.device)
+        wp.launch(gather, dim=n, inputs=[array, perm], outputs=[buffer], device=array.device)
     else:
-        wp.launch(gather_rows, dim=(n, width), inputs=[src, perm, width], outputs=[dst], device=src.device)
-    return dst
+        wp.launch(gather_rows, dim=(n, width), inputs=[array, perm, width], outputs=[buffer], device=array.device)
+    wp.copy(array, buffer)

@@ -14,15 +14,15 @@ from dataclasses import dataclass
 import numpy as np
 import warp as wp
 
-from demwarp.kernels.forces import ERROR_NONFINITE, ERROR_OVERLAP, make_grain_force_kernel
+from demwarp.kernels.forces import make_grain_force_kernel
 from demwarp.kernels.integrate import make_integrators
 from demwarp.kernels.projectile import make_projectile_kernels
 from demwarp.kernels.reduce import make_reductions
-from demwarp.kernels.types import make_types
+from demwarp.kernels.types import ERROR_CAPACITY, ERROR_NONFINITE, ERROR_OVERLAP, make_types
 
-from .contacts import Contacts, permuted
-from .projectile import Projectiles
+from .contacts import GROWTH, Contacts, permute_in_place
 from .errors import InstabilityError
+from .projectile import Projectiles
 from .state import PER_GRAIN, State
 
 log = logging.getLogger(__name__)
@@ -55,7 +55,7 @@ class Solver:
     """
 
     def __init__(self, model, state: State, contacts: Contacts, device, *, reorder_every=20, block_steps=200,
-                 keep_last_good=True):
+                 keep_last_good=True, graph=None):
         self.model = model
         self.state = state
         self.contacts = contacts
@@ -63,6 +63,12 @@ class Solver:
         self.reorder_every = reorder_every
         self.block_steps = block_steps
         self.keep_last_good = keep_last_good
+        self.device = wp.get_device(device)
+        #: run each step block as one captured graph (default: on CUDA devices)
+        self.use_graph = self.device.is_cuda if graph is None else bool(graph)
+        self._graphs = {}
+        self._restore_buffers = {}
+        self.block_log = []  # (steps, graph replayed?) of recent blocks, for tests and benchmarks
         s = state.scalar
         self.scalar = s
         self.vec3 = state.vec3
@@ -124,7 +130,7 @@ class Solver:
         self.contacts.rebuild(self.state)
         self._forces(update_history=False, measure=True)
         self.forces_valid = True
-        self._raise_on_error(restore=None)
+        self._raise_on_error(self.error.numpy().copy(), restore=None)
 
     def add_projectiles(self, projectiles: Projectiles, *, sample_every: int = 1):
         """Put projectiles in the scene (compiles the force-kernel variant with projectile contacts) and
@@ -140,8 +146,8 @@ class Solver:
             self._samples = wp.zeros((slots, projectiles.count, 5), dtype=self.vec3, device=self.device)
         self.forces_valid = False  # the projectile's forces are not known yet: a setup evaluation follows
 
-    def step(self, *, measure=False):
-        """One velocity-Verlet step (physics.md §6.2)."""
+    def _launch_step(self, *, measure: bool):
+        """The launches of one velocity-Verlet step (physics.md §6.2); no host read, so a graph can hold it."""
         st, c, pj = self.state, self.contacts, self.projectiles
         n = st.grain_count
         # 1. initial_integrate: kick and drift (grains, then projectiles)
@@ -150,7 +156,7 @@ class Solver:
         if pj.count:
             wp.launch(self.integrate_initial, dim=pj.count, inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, self.dt],
                       outputs=[pj.x, pj.v, pj.w], device=self.device)
-        # 2. neighbour decision: rebuild when some grain moved more than skin/2
+        # 2. neighbour decision on the device: rebuild when some grain moved more than skin/2
         c.check_displacement(st)
         wp.capture_if(c.flag, on_true=self._rebuild)
         # 3-5. pair forces, walls, projectile contacts, gravity (with the half-step velocities)
@@ -162,19 +168,87 @@ class Solver:
             wp.launch(self.integrate_final, dim=pj.count,
                       inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, pj.x, self.dt],
                       outputs=[pj.v, pj.w, self.error], device=self.device)
-        self.step_count += 1
-        if pj.count and self.sample_every and self.step_count % self.sample_every == 0:
-            self._record_sample()
 
-    def _record_sample(self):
-        pj = self.projectiles
-        if self._sample_slot == self._samples.shape[0]:
-            self.drain_samples()
-        wp.launch(self.projectile_kernels[1], dim=pj.count,
-                  inputs=[self._sample_slot, pj.x, pj.v, pj.w, pj.contact_f, pj.contact_t],
-                  outputs=[self._samples], device=self.device)
-        self._sample_steps.append(self.step_count)
-        self._sample_slot += 1
+    def _sampled_steps(self, first: int, steps: int) -> list:
+        """Steps in (first, first + steps] at which the projectiles are sampled."""
+        every = self.sample_every if self.projectiles.count else 0
+        if not every:
+            return []
+        return list(range((first // every + 1) * every, first + steps + 1, every))
+
+    def _launch_block(self, first: int, steps: int):
+        """The launches of ``steps`` steps from step ``first``; the last one measures contacts and overlap."""
+        sampled = set(self._sampled_steps(first, steps))
+        slot = self._sample_slot
+        for k in range(steps):
+            self._launch_step(measure=(k == steps - 1))
+            if first + k + 1 in sampled:
+                pj = self.projectiles
+                wp.launch(self.projectile_kernels[1], dim=pj.count,
+                          inputs=[slot, pj.x, pj.v, pj.w, pj.contact_f, pj.contact_t],
+                          outputs=[self._samples], device=self.device)
+                slot += 1
+
+    def _run_block(self, steps: int):
+        """``steps`` steps: launched one by one, or as a graph captured once per block shape and memory layout
+        (replays need no Python per launch and no host read per step)."""
+        first = self.step_count
+        if self.projectiles.count and self.sample_every:
+            self.drain_samples()  # the block's samples start at slot 0
+        replayed = False
+        if self.use_graph:
+            every = self.sample_every if self.projectiles.count else 0
+            key = (steps, first % every if every else 0, self._layout_key())
+            graph = self._graphs.get(key)
+            if graph is None:
+                self._load_modules()
+                if len(self._graphs) >= 8:  # layouts change (reordering keeps them, restores and growth do not)
+                    self._graphs.clear()
+                with wp.ScopedCapture(device=self.device, force_module_load=False) as capture:
+                    self._launch_block(first, steps)
+                graph = self._graphs[key] = capture.graph
+            else:
+                replayed = True
+            wp.capture_launch(graph)
+        else:
+            self._launch_block(first, steps)
+        self._sample_steps += self._sampled_steps(first, steps)
+        self._sample_slot = len(self._sample_steps)
+        self.step_count = first + steps
+        self.block_log = (self.block_log + [(steps, replayed)])[-64:]
+
+    def step(self, *, measure=False):
+        """One velocity-Verlet step, launched directly (no graph and no error check: :meth:`advance` does both)."""
+        first = self.step_count
+        self._launch_step(measure=measure)
+        for step in self._sampled_steps(first, 1):
+            pj = self.projectiles
+            if self._sample_slot == self._samples.shape[0]:
+                self.drain_samples()
+            wp.launch(self.projectile_kernels[1], dim=pj.count,
+                      inputs=[self._sample_slot, pj.x, pj.v, pj.w, pj.contact_f, pj.contact_t],
+                      outputs=[self._samples], device=self.device)
+            self._sample_steps.append(step)
+            self._sample_slot += 1
+        self.step_count = first + 1
+
+    def _load_modules(self):
+        """Load every kernel a block may launch before capturing it (a graph cannot load modules)."""
+        kernels = [self.integrate_initial, self.integrate_final, self.force_kernel, *vars(self.contacts.kernels).values()]
+        if self.projectile_kernels:
+            kernels += list(self.projectile_kernels)
+        for kernel in kernels:
+            kernel.module.load(self.device)
+
+    def _layout_key(self) -> tuple:
+        """What a captured block depends on: the address and length of every array it touches, and the capacity."""
+        st, c, pj, t, w = self.state, self.contacts, self.projectiles, self.tables, self.walls
+        arrays = [getattr(st, name) for name in PER_GRAIN] + list(c.arrays().values()) + list(pj.arrays().values())
+        arrays += [c.flag, c._count, c._count_max, t.e, t.g, t.beta, t.mu, t.mu_r, w.kind, w.point, w.axis, w.radius,
+                   w.material, pj.radius, pj.mass, pj.inv_mass, pj.inv_inertia, pj.material, self.error,
+                   self.max_overlap, self.contact_count, self._samples]
+        arrays += list(c._scratch.values())
+        return (c.capacity, st.grain_count) + tuple((a.ptr, a.shape) for a in arrays if a is not None)
 
     def drain_samples(self):
         """Copy the projectile samples recorded on the device to :attr:`samples` (one host read)."""
@@ -188,18 +262,39 @@ class Solver:
         self._sample_steps = []
 
     def advance(self, steps: int):
-        """Advance ``steps`` steps in blocks of ``block_steps``, checking the error word after each block."""
+        """Advance ``steps`` steps in blocks of ``block_steps``, checking the error word after each block.
+
+        A neighbour row that outgrew the list's capacity sends the block back to its start: the rows grow
+        and the block runs again (the same steps, so the result does not depend on it).
+        """
         if not self.forces_valid:
             self.setup()
         left = int(steps)
         while left > 0:
             block = min(left, self.block_steps)
+            self._reorder_if_due()
             restore = self._restore_point() if self.keep_last_good else None
-            for k in range(block):
-                self.step(measure=(k == block - 1))
+            self.contacts.begin_block()
+            self._run_block(block)
+            err = self.error.numpy().copy()  # (on the CPU .numpy() is a view)
+            if err[ERROR_CAPACITY] and not err[ERROR_NONFINITE] and not err[ERROR_OVERLAP] and restore is not None:
+                self._grow_and_retry(restore)
+                continue
             left -= block
-            self._raise_on_error(restore=restore)
+            self._raise_on_error(err, restore=restore)
             self.drain_samples()
+
+    def _grow_and_retry(self, restore):
+        c = self.contacts
+        largest = c.largest_row
+        self._restore(restore)
+        self.error.zero_()
+        c.grow(int(np.ceil(largest * GROWTH)))
+        log.info("neighbour rows grew to %d slots (a row of %d partners); the block runs again", c.capacity, largest)
+
+    def _reorder_if_due(self):
+        if self.reorder_every and self.contacts.rebuilds - self.rebuilds_at_reorder >= self.reorder_every:
+            self.reorder()
 
     def _forces(self, *, update_history: bool, measure: bool):
         st, c, m, pj = self.state, self.contacts, self.model, self.projectiles
@@ -234,27 +329,25 @@ class Solver:
             )
 
     def _rebuild(self):
-        c = self.contacts
-        if self.reorder_every and c.rebuilds - self.rebuilds_at_reorder >= self.reorder_every:
-            self.reorder(rebuild=False)
-        c.rebuild(self.state, overlapping_only=self.model.keep_separated)
+        self.contacts.refresh(self.state, self.error, overlapping_only=self.model.keep_separated)
 
     def reorder(self, *, rebuild=True):
-        """Sort the grains by cell so that neighbours sit near in memory; ids and histories move along."""
+        """Sort the grains by cell so that neighbours sit near in memory; ids and histories move along
+        (in place: the arrays keep their memory, so captured blocks stay valid)."""
         st, c = self.state, self.contacts
         if st.grain_count == 0:
             return
         perm = c.reorder_permutation(st)
         for name in PER_GRAIN:
-            setattr(st, name, permuted(getattr(st, name), perm))
+            permute_in_place(getattr(st, name), perm, 1, c.scratch)
         c.permute(perm)
         pj = self.projectiles
         if pj.count:
-            pj.spring_t = permuted(pj.spring_t, perm, pj.count)
-            pj.spring_r = permuted(pj.spring_r, perm, pj.count)
-        self.rebuilds_at_reorder = c.rebuilds
+            permute_in_place(pj.spring_t, perm, pj.count, c.scratch)
+            permute_in_place(pj.spring_r, perm, pj.count, c.scratch)
         if rebuild:
             c.rebuild(st, overlapping_only=self.model.keep_separated)
+        self.rebuilds_at_reorder = c.rebuilds
 
     def override_friction(self, friction=None, rolling_friction=None):
         """Replace μ and/or μ_r of every material pair (None keeps the scene's); ``restore_friction`` undoes it."""
@@ -299,24 +392,41 @@ class Solver:
                            max_overlap_ratio=float(self.max_overlap.numpy()[0]),
                            max_displacement=float(self._displacement.numpy()[0]), rebuilds=self.contacts.rebuilds)
 
+    def _live_arrays(self) -> dict:
+        st, c, pj = self.state, self.contacts, self.projectiles
+        arrays = {("state", name): getattr(st, name) for name in PER_GRAIN}
+        arrays.update({("contacts", name): a for name, a in c.arrays().items()})
+        arrays.update({("projectiles", name): a for name, a in pj.arrays().items()})
+        return arrays
+
     def _restore_point(self):
-        st, c = self.state, self.contacts
-        arrays = {("state", name): wp.clone(getattr(st, name)) for name in PER_GRAIN}
-        arrays.update({("contacts", name): wp.clone(a) for name, a in c.arrays().items()})
-        arrays.update({("projectiles", name): wp.clone(a) for name, a in self.projectiles.arrays().items()})
-        return {"arrays": arrays, "capacity": c.capacity, "step": self.step_count, "rebuilds": c.rebuilds}
+        """Copies of the state, the contact history and the projectiles (into buffers reused block to block)."""
+        buffers = {}
+        for key, a in self._live_arrays().items():
+            buffer = self._restore_buffers.get(key)
+            if buffer is None or buffer.shape != a.shape or buffer.dtype != a.dtype:
+                buffer = wp.empty_like(a)
+            wp.copy(buffer, a)
+            buffers[key] = buffer
+        self._restore_buffers = buffers
+        return {"arrays": buffers, "capacity": self.contacts.capacity, "step": self.step_count}
 
     def _restore(self, point):
         st, c = self.state, self.contacts
         owners = {"state": st, "contacts": c, "projectiles": self.projectiles}
-        for (owner, name), a in point["arrays"].items():
-            setattr(owners[owner], name, a)
+        live = self._live_arrays()
+        for key, buffer in point["arrays"].items():
+            if live[key].shape == buffer.shape:
+                wp.copy(live[key], buffer)
+            else:  # the rows grew since the restore point: back to the old layout
+                setattr(owners[key[0]], key[1], wp.clone(buffer))
+        if c.capacity != point["capacity"]:
+            c.capacity = point["capacity"]
+            c._scratch.clear()
         self._sample_slot, self._sample_steps = 0, []  # samples past the restore point are void
-        c.capacity = point["capacity"]
         self.step_count = point["step"]
 
-    def _raise_on_error(self, restore):
-        err = self.error.numpy().copy()  # (on the CPU .numpy() is a view: zero_() below would clear it)
+    def _raise_on_error(self, err, restore):
         if not err.any():
             return
         bad_step = self.step_count
@@ -334,4 +444,9 @@ class Solver:
                 f"an overlap above solver.max_overlap_ratio = {self.model.max_overlap_ratio:g} of a grain radius by "
                 f"step {bad_step}; {kept}; reduce time_step (now {self.model.time_step:.3g} s) or check for "
                 f"overlapping initial grains"
+            )
+        if err[ERROR_CAPACITY]:
+            raise InstabilityError(
+                f"a neighbour row outgrew its {self.contacts.capacity} slots by step {bad_step} and no restore point "
+                f"was kept to step again from; {kept}; run with keep_last_good on"
             )

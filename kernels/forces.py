@@ -16,12 +16,8 @@ with atomics (deterministic on the CPU, order-dependent in the last bits on CUDA
 import warp as wp
 
 from .contact import make_contact_law
-from .types import make_types
+from .types import ERROR_OVERLAP, make_types
 from .walls import make_wall_geometry
-
-# error word slots (read by demwarp.solver once per step block)
-ERROR_NONFINITE = wp.constant(0)
-ERROR_OVERLAP = wp.constant(1)
 
 _kernels = {}
 _wall_sums = {}

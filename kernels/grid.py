@@ -8,6 +8,8 @@ per grain). A pair is listed when |x_i − x_j| ≤ R_i + R_j + skin (LIGGGHTS' 
 
 import warp as wp
 
+from .types import ERROR_CAPACITY
+
 _kernels = {}
 
 
@@ -159,6 +161,19 @@ def make_grid_kernels(scalar):
             b += 1
 
     @wp.kernel(module="unique")
+    def finish_build(
+        count_max: wp.array(dtype=wp.int32),
+        capacity: int,
+        # outputs
+        rebuilds: wp.array(dtype=wp.int32),
+        error: wp.array(dtype=wp.int32),
+    ):
+        """One thread: counts the build and raises error[ERROR_CAPACITY] when a row did not fit its slots."""
+        rebuilds[0] = rebuilds[0] + 1
+        if count_max[0] > capacity:
+            error[ERROR_CAPACITY] = 1
+
+    @wp.kernel(module="unique")
     def cell_keys(
         x: wp.array(dtype=vec3),
         origin: vec3,
@@ -187,6 +202,7 @@ def make_grid_kernels(scalar):
     g.count_neighbors = count_neighbors
     g.fill_neighbors = fill_neighbors
     g.remap_history = remap_history
+    g.finish_build = finish_build
     g.cell_keys = cell_keys
     _kernels[scalar] = g
     return g
@@ -196,7 +212,8 @@ _gathers = {}
 
 
 def make_gather(dtype):
-    """Return the kernels that permute a per-grain array, and a per-grain row of ``width`` slots, by ``perm``."""
+    """Return the kernels that permute a per-grain array and a per-grain row of ``width`` slots by ``perm``,
+    and the one that widens rows (``gather, gather_rows, widen_rows``)."""
     if dtype in _gathers:
         return _gathers[dtype]
 
@@ -223,5 +240,17 @@ def make_gather(dtype):
         i, k = wp.tid()
         dst[i * width + k] = src[perm[i] * width + k]
 
-    _gathers[dtype] = (gather, gather_rows)
+    @wp.kernel(module="unique")
+    def widen_rows(
+        src: wp.array(dtype=dtype),
+        width: int,
+        new_width: int,
+        # outputs
+        dst: wp.array(dtype=dtype),
+    ):
+        """Row i of src (``width`` slots) into the first slots of row i of dst (``new_width`` ≥ width)."""
+        i, k = wp.tid()
+        dst[i * new_width + k] = src[i * width + k]
+
+    _gathers[dtype] = (gather, gather_rows, widen_rows)
     return _gathers[dtype]

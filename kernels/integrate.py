@@ -6,6 +6,8 @@ velocities v(t+Δt/2), ω(t+Δt/2). Sphere orientation is not integrated.
 
 import warp as wp
 
+from .types import ERROR_NONFINITE
+
 _kernels = {}
 
 
@@ -50,7 +52,7 @@ def make_integrators(scalar):
     ):
         """``final_integrate``: v += Δt/2 F/m; ω += Δt/2 T/I (physics.md §6.1); flags a non-finite state.
 
-        error[0] is set to 1 when a position, velocity or angular velocity is not finite.
+        error[ERROR_NONFINITE] is set to 1 when a position, velocity or angular velocity is not finite.
         """
         i = wp.tid()
         half = scalar(0.5) * dt
@@ -60,7 +62,7 @@ def make_integrators(scalar):
         w[i] = wi
         s = wp.dot(vi, vi) + wp.dot(wi, wi) + wp.dot(x[i], x[i])
         if not wp.isfinite(s):
-            error[0] = 1
+            error[ERROR_NONFINITE] = 1
 
     _kernels[scalar] = (integrate_initial, integrate_final)
     return _kernels[scalar]

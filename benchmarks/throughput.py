@@ -1,0 +1,302 @@
+"""Throughput of demwarp on the study's bed with the projectile ploughing through it (issue 5).
+
+A settled, trimmed tile of ~1000 study grains (Table I sizes, Tables II-III materials, made by
+``benchmarks/make_tile.py``) is stacked into beds of 10^4-10^6 grains in a square steel box; a 15 mm
+steel sphere starts at the surface with the speed of a 0.5 m drop (V_p = 3.13 m/s), so the contact
+counts are those of a settled bed under impact. Full physics: Hertz-Mindlin with tangential history,
+EPSD2 rolling friction, walls, dt = 8e-7 s, projectile sampled every step.
+
+For each case it reports grain-steps per second and ms per step (warm: graphs captured, modules
+loaded), neighbour rebuilds per 1000 steps, the share of each phase of a step (timed launch by
+launch, outside the graph), the bytes a step must move at the least (the roofline estimate) and the
+device memory per grain. Run by hand, never as a test:
+
+    python benchmarks/throughput.py --device cuda:0 --sizes 1e4 1e5 1e6
+    python benchmarks/throughput.py --device cpu --sizes 1e4 --steps 200
+
+JSON goes to ``benchmarks/results/throughput_<device>_<date>.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import math
+import pathlib
+import platform
+import sys
+import time
+
+import numpy as np
+
+HERE = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+SCENE = """
+name: throughput
+precision: {precision}
+seed: 1
+gravity: [0.0, 0.0, -9.81]
+time_step: 8.0e-7
+materials:
+  sand:  {{youngs_modulus: 1.0e8,  poisson_ratio: 0.3, density: 2600}}
+  steel: {{youngs_modulus: 2.0e10, poisson_ratio: 0.3, density: 7865}}
+  wall:  {{youngs_modulus: 2.0e11, poisson_ratio: 0.3, density: 7865}}
+interactions:
+  - {{between: [sand, sand],  restitution: 0.6, friction: {mu_ss}, rolling_friction: {mur_ss}}}
+  - {{between: [sand, steel], restitution: 0.6, friction: {mu}, rolling_friction: {mur}}}
+  - {{between: [sand, wall],  restitution: 0.6, friction: {mu}, rolling_friction: {mur}}}
+  - {{between: [steel, wall], restitution: 0.6, friction: {mu}, rolling_friction: {mur}}}
+contact: {{rolling_model: epsd2}}
+container: {{shape: box, size: [{width}, {width}], material: wall}}
+grains: {{count: 1, diameters: [0.001], material: sand}}
+solver: {{skin: {skin}, block_steps: {block}}}
+stages:
+  - run: {{steps: 1}}
+"""
+DROP_HEIGHT = 0.5  # m
+PROJECTILE_DIAMETER = 0.015  # m
+
+
+def stacked_bed(n_target: int, tile_path: pathlib.Path):
+    """Copies of the tile side by side and on top of each other: about ``n_target`` grains, about 1.6 times
+    as wide as deep (the study's 125 mm x 75 mm). Returns (GrainSet, box width [m], surface height [m])."""
+    from demwarp.grains import GrainSet
+
+    tile = np.load(tile_path)
+    x, r, side, height = tile["x"], tile["radius"], float(tile["side"]), float(tile["height"])
+    per_tile = len(r)
+    tiles = max(1, math.ceil(n_target / per_tile))
+    nz = max(1, round((tiles / 2.56) ** (1 / 3)))
+    nx = max(1, math.ceil(math.sqrt(tiles / nz)))
+    offsets = np.array([((i - (nx - 1) / 2) * side, (j - (nx - 1) / 2) * side, k * height)
+                        for k in range(nz) for j in range(nx) for i in range(nx)])
+    pos = (x[None, :, :] + offsets[:, None, :]).reshape(-1, 3)
+    rad = np.tile(r, len(offsets))
+    n = len(rad)
+    rng = np.random.default_rng(0)
+    grains = GrainSet(position=pos, radius=rad, material=np.zeros(n, dtype=np.int32),
+                      velocity=rng.normal(0.0, 1e-4, (n, 3)), angular_velocity=np.zeros((n, 3)))
+    return grains, nx * side, nz * height
+
+
+def build(n_target, device, precision, friction, skin, block, graph, tile_path):
+    """A Simulation of the stacked bed with the projectile placed on its surface, moving down."""
+    from demwarp.config import load_scene_text
+    from demwarp.projectile import Projectiles
+    from demwarp.simulation import Simulation
+
+    grains, width, _ = stacked_bed(n_target, tile_path)
+    mu, mur, mu_ss, mur_ss = (0.5, 0.05, 0.52, 0.3) if friction else (0.0, 0.0, 0.0, 0.0)
+    text = SCENE.format(precision=precision, mu=mu, mur=mur, mu_ss=mu_ss, mur_ss=mur_ss, width=width + 1e-5,
+                        skin=skin, block=block)
+    scene = load_scene_text(text, source="<throughput>")
+    sim = Simulation.from_scene(scene, device=device, grains=grains)
+    sim.solver.use_graph = graph if graph is not None else sim.solver.use_graph
+    x, r = grains.position, grains.radius
+    r_p = 0.5 * PROJECTILE_DIAMETER
+    rho = np.hypot(x[:, 0], x[:, 1])
+    under = rho < r_p + r
+    z_c = float(np.max(x[under, 2] + np.sqrt((r_p + r[under]) ** 2 - rho[under] ** 2))) - 0.2 * float(r.min())
+    v_p = math.sqrt(2 * 9.81 * DROP_HEIGHT)
+    steel = sim.model.material_names.index("steel")
+    pj = Projectiles([[0.0, 0.0, z_c]], [[0.0, 0.0, -v_p]], [[0.0, 0.0, 0.0]], [r_p], [steel], [7865.0],
+                     sim.state.grain_count, len(sim.model.walls), sim.state.scalar, sim.device)
+    sim.solver.add_projectiles(pj, sample_every=1)
+    return sim
+
+
+def device_bytes(sim) -> dict:
+    """Bytes of every device array the run holds, by owner (state, contacts, scratch, projectiles, restore)."""
+    s, c = sim.solver, sim.contacts
+
+    def total(arrays):
+        return int(sum(a.capacity for a in arrays if a is not None and a.capacity))
+
+    from demwarp.state import PER_GRAIN
+
+    out = {
+        "state": total(getattr(sim.state, k) for k in PER_GRAIN),
+        "contacts": total(c.arrays().values()) + total([c.flag, c._count, c._count_max]),
+        "rebuild_scratch": total(c._scratch.values()),
+        "projectiles": total(s.projectiles.arrays().values()),
+        "restore_point": total(s._restore_buffers.values()),
+        "hash_grid": int(np.prod(c.dims)) * 8 + sim.state.grain_count * 3 * 2 * 4,
+    }
+    out["total"] = sum(out.values())
+    return out
+
+
+def step_bytes(sim, contacts_listed: float, touching: float) -> float:
+    """The least a step must move through device memory [bytes per grain], counted kernel by kernel.
+
+    Integration (two kicks, a drift): x, v, w, f, t, mass and inertia read and written; the skin check reads x
+    and x_at_build; the force kernel reads the grain's own data, every listed partner's index, position,
+    velocity, spin, radius and material (gathers, counted in full, no cache reuse), reads and writes both springs
+    of every listed slot and writes f, t; a rebuild amortised over its interval is left out (reported apart).
+    """
+    s = 8 if sim.state.scalar.__name__ == "float64" else 4
+    vec = 3 * s
+    integrate = 2 * (3 * vec * 2 + 2 * s) + vec  # two kernels: read x/v/w/f/t + scalars, write v/w (x once)
+    skin_check = 2 * vec
+    own = 3 * vec + 2 * s + 4 + 4  # x, v, w, radius, mass, material, count
+    partner = 4 + 3 * vec + s + 4  # index, x, v, w, radius, material
+    springs = 2 * 2 * vec * touching + 2 * vec * (contacts_listed - touching) * 0.5  # touching: r+w; else write 0
+    forces = own + contacts_listed * partner + springs + 2 * vec
+    return integrate + skin_check + forces
+
+
+def timed(fn, device, repeat):
+    """Seconds per call of ``fn`` (synchronised before and after ``repeat`` calls)."""
+    import warp as wp
+
+    fn()
+    wp.synchronize_device(device)
+    t = time.perf_counter()
+    for _ in range(repeat):
+        fn()
+    wp.synchronize_device(device)
+    return (time.perf_counter() - t) / repeat
+
+
+def phases(sim, repeat):
+    """Seconds per launch of each phase of a step, launched one by one (outside any graph)."""
+    import warp as wp
+    from demwarp.kernels.forces import make_grain_force_kernel
+
+    s, st, c, m = sim.solver, sim.state, sim.contacts, sim.model
+    dev = s.device
+    pj = s.projectiles
+
+    def integrate():
+        wp.launch(s.integrate_initial, dim=st.grain_count, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, s.dt],
+                  outputs=[st.x, st.v, st.w], device=dev)
+        wp.launch(s.integrate_final, dim=st.grain_count, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, st.x, s.dt],
+                  outputs=[st.v, st.w, s.error], device=dev)
+
+    def with_kernel(kernel, projectiles_on):
+        def run():
+            saved = s.force_kernel, s.projectiles
+            s.force_kernel = kernel
+            if not projectiles_on:
+                s.projectiles = type(pj).empty(s.scalar, dev) if not hasattr(s, "_no_pj") else s._no_pj
+                s._no_pj = s.projectiles
+            s._forces(update_history=True, measure=False)
+            s.force_kernel, s.projectiles = saved
+        return run
+
+    rm, fr = int(m.rolling_model), m.friction
+    bare = make_grain_force_kernel(s.scalar, rm, fr, False, False)
+    walls = make_grain_force_kernel(s.scalar, rm, fr, True, False)
+    for k in (bare, walls):
+        k.module.load(dev)
+    out = {
+        "integration": timed(integrate, dev, repeat),
+        "skin_check": timed(lambda: c.check_displacement(st), dev, repeat),
+        "grain_grain": timed(with_kernel(bare, False), dev, repeat),
+        "grain_grain+walls": timed(with_kernel(walls, False), dev, repeat),
+        "all_forces": timed(with_kernel(s.force_kernel, True), dev, repeat),
+        "rebuild": timed(lambda: c.refresh(st, s.error, overlapping_only=m.keep_separated), dev, max(2, repeat // 4)),
+        "frame_to_host": timed(lambda: st.to_host(("x", "v", "w")), dev, 2),
+    }
+    s.error.zero_()
+    return out
+
+
+def run_case(n, device, precision, friction, steps, skin, block, graph, tile_path):
+    import warp as wp
+
+    t0 = time.perf_counter()
+    sim = build(n, device, precision, friction, skin, block, graph, tile_path)
+    s = sim.solver
+    s.advance(2 * block)  # setup, module loads, the graph of a block captured and replayed once
+    s.samples.clear()
+    wp.synchronize_device(s.device)
+    built = time.perf_counter() - t0
+    rebuilds0 = sim.contacts.rebuilds
+    t = time.perf_counter()
+    s.advance(steps)
+    wp.synchronize_device(s.device)
+    wall = time.perf_counter() - t
+    rebuilds = sim.contacts.rebuilds - rebuilds0
+    obs = s.observables()
+    counts = sim.contacts.nbr_count.numpy()
+    n_act = sim.state.grain_count
+    touching = obs.contacts / n_act
+    listed = float(counts.mean())
+    ph = phases(sim, repeat=20 if n_act <= 2e5 else 10)
+    per_step = {
+        "integration": ph["integration"],
+        "skin_check": ph["skin_check"],
+        "grain_grain": ph["grain_grain"],
+        "walls": max(0.0, ph["grain_grain+walls"] - ph["grain_grain"]),
+        "projectile": max(0.0, ph["all_forces"] - ph["grain_grain+walls"]),
+        "rebuild": ph["rebuild"] * rebuilds / steps,
+    }
+    total = sum(per_step.values())
+    memory = device_bytes(sim)
+    bytes_step = step_bytes(sim, listed, touching)
+    ms = wall / steps * 1e3
+    record = {
+        "grains": n_act, "device": str(s.device), "precision": precision, "friction": friction, "graph": s.use_graph,
+        "steps": steps, "wall_s": wall, "ms_per_step": ms, "grain_steps_per_s": n_act * steps / wall,
+        "rebuilds_per_1000_steps": 1000 * rebuilds / steps, "listed_per_grain": listed,
+        "contacts_per_grain": touching, "capacity": sim.contacts.capacity,
+        "phase_ms_per_step": {k: v * 1e3 for k, v in per_step.items()},
+        "phase_share": {k: v / total for k, v in per_step.items()},
+        "rebuild_ms": ph["rebuild"] * 1e3, "frame_to_host_ms": ph["frame_to_host"] * 1e3,
+        "min_bytes_per_grain_step": bytes_step,
+        "achieved_GB_per_s": bytes_step * n_act / (wall / steps) / 1e9,
+        "memory_bytes": memory, "memory_bytes_per_grain": memory["total"] / n_act,
+        "build_and_warmup_s": built,
+        "projectile_depth_m": float(s.projectiles.x.numpy()[0, 2]),
+    }
+    del sim
+    return record
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--device", default="cuda:0")
+    p.add_argument("--sizes", nargs="+", type=float, default=[1e4, 1e5, 1e6])
+    p.add_argument("--precision", nargs="+", default=["float32"], choices=["float32", "float64"])
+    p.add_argument("--friction", nargs="+", default=["on"], choices=["on", "off"])
+    p.add_argument("--graph", choices=["auto", "on", "off"], default="auto")
+    p.add_argument("--steps", type=int, default=2000)
+    p.add_argument("--block", type=int, default=500, help="solver.block_steps")
+    p.add_argument("--skin", type=float, default=0.0003, help="solver.skin [m]")
+    p.add_argument("--tile", default=str(HERE / "data" / "tile.npz"))
+    p.add_argument("--out", default=str(HERE / "results"))
+    p.add_argument("--tag", default="")
+    a = p.parse_args(argv)
+    from demwarp.simulation import init_warp
+
+    wp = init_warp()
+    graph = {"auto": None, "on": True, "off": False}[a.graph]
+    dev = wp.get_device(a.device)
+    records = []
+    for prec in a.precision:
+        for fr in a.friction:
+            for n in a.sizes:
+                r = run_case(int(n), a.device, prec, fr == "on", a.steps, a.skin, a.block, graph, a.tile)
+                records.append(r)
+                print(f"N={r['grains']:>8} {prec} friction={fr:3} graph={r['graph']!s:5} "
+                      f"{r['ms_per_step']:8.3f} ms/step {r['grain_steps_per_s']:.3g} grain-steps/s "
+                      f"rebuilds/1000={r['rebuilds_per_1000_steps']:.1f} listed={r['listed_per_grain']:.1f} "
+                      f"touching={r['contacts_per_grain']:.2f} mem={r['memory_bytes_per_grain']:.0f} B/grain "
+                      f"{r['achieved_GB_per_s']:.0f} GB/s(min) shares="
+                      + " ".join(f"{k}:{v:.0%}" for k, v in r["phase_share"].items()), flush=True)
+    out = pathlib.Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    date = datetime.date.today().isoformat()
+    name = "cuda" if dev.is_cuda else "cpu"
+    path = out / f"throughput_{name}{a.tag}_{date}.json"
+    meta = {"date": date, "device_name": dev.name, "warp": wp.config.version, "python": platform.python_version(),
+            "command": " ".join(["python", "benchmarks/throughput.py", *(argv or sys.argv[1:])])}
+    path.write_text(json.dumps({"meta": meta, "records": records}, indent=1))
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()

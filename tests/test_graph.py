@@ -1,0 +1,60 @@
+"""Step blocks replayed as captured graphs give the eager launches' result bit for bit (DESIGN §4).
+
+Warp captures graphs on the CPU too (recorded and replayed), so the CUDA path's logic — rebuilds
+under a conditional node, in-place reordering at block boundaries, rows that outgrow their slots
+and send the block back to its start, projectile samples — is tested here on every device.
+"""
+
+import numpy as np
+from conftest import bed_simulation, random_bed
+
+from demwarp.projectile import Projectiles
+
+
+def _impact(tmp_path, device, graph, squeeze=0.0):
+    # a loose, fast cloud collapsing under gravity (and squeezed towards its centre [1/s]): the list is rebuilt often
+    g = random_bed(343, d_min=1.0e-3, d_max=1.4e-3, spacing=1.3, speed=0.4)
+    g.velocity[:] -= squeeze * (g.position - g.position.mean(axis=0))
+    sim = bed_simulation(tmp_path, g, device, reorder_every=3, extra=["solver.block_steps=50"])
+    sim.solver.use_graph = graph
+    top = float((g.position[:, 2] + g.radius).max())
+    pj = Projectiles([[0.0, 0.0, top + 0.004]], [[0.0, 0.0, -2.0]], [[0.0, 30.0, 0.0]], [0.003], [1], [7865.0],
+                     sim.state.grain_count, len(sim.model.walls), sim.state.scalar, sim.device)
+    sim.solver.add_projectiles(pj, sample_every=3)
+    return sim
+
+
+def test_graph_replay_equals_eager_launches(device, tmp_path):
+    eager, graph = _impact(tmp_path, device, False), _impact(tmp_path, device, True)
+    for sim in (eager, graph):
+        sim.solver.advance(1000)
+        sim.solver.drain_samples()
+    s = graph.solver
+    assert any(replayed for _, replayed in s.block_log)  # graphs were captured once and replayed
+    assert graph.contacts.rebuilds == eager.contacts.rebuilds > 5
+    assert graph.solver.rebuilds_at_reorder > 0  # reordered at block boundaries
+    assert [step for step, _, _ in s.samples] == [step for step, _, _ in eager.solver.samples] == list(
+        range(3, 1001, 3))
+    assert np.array_equal(np.array([d for _, _, d in s.samples]), np.array([d for _, _, d in eager.solver.samples]))
+    a, b = eager.state.to_host(("x", "v", "w")), graph.state.to_host(("x", "v", "w"))
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k
+    assert graph.solver.observables().contacts > 10
+    assert np.abs(np.array([d for _, _, d in s.samples])[:, 0, 3]).max() > 0  # the projectile hit grains
+
+
+def test_rows_that_outgrow_their_slots_rerun_the_block(device, tmp_path):
+    """A neighbour row longer than the list's capacity is caught on the device; the block runs again with wider
+    rows and the trajectory equals that of a run whose rows were wide from the start."""
+    wide, narrow = (_impact(tmp_path, device, True, squeeze=150.0) for _ in range(2))
+    wide.solver.setup()
+    wide.contacts.grow(64)
+    narrow.solver.setup()
+    start = narrow.contacts.capacity
+    for sim in (wide, narrow):
+        sim.solver.advance(1000)
+    assert narrow.contacts.capacity > start  # grew on the way
+    assert wide.contacts.capacity == 64
+    a, b = wide.state.to_host(("x", "v", "w")), narrow.state.to_host(("x", "v", "w"))
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k
