@@ -127,6 +127,86 @@ def projectile_metrics(time, position, velocity, contact_force, *, surface_heigh
     }
 
 
+def surface_height_map(position, radius, container, cell, margin=0.0):
+    """The bed's surface as a height map: the top of the highest grain (z + R) [m] in each square column of
+    side ``cell`` [m] (NaN outside the container, within ``margin`` of its walls, or where a column is empty).
+
+    Returns (x centres (n,), y centres (n,), heights (n, n) indexed [iy, ix]) [m] — the study's Fig. 9 top view.
+    """
+    half = 0.5 * (container.diameter if container.shape == "cylinder" else max(container.size))
+    n = max(1, int(math.ceil(2 * half / cell)))
+    mids = -half + cell * (np.arange(n) + 0.5)
+    ix = np.clip(np.floor((position[:, 0] + half) / cell).astype(int), 0, n - 1)
+    iy = np.clip(np.floor((position[:, 1] + half) / cell).astype(int), 0, n - 1)
+    tops = np.full(n * n, np.nan)
+    np.fmax.at(tops, iy * n + ix, position[:, 2] + radius)
+    gx, gy = np.meshgrid(mids, mids)
+    inside = _inside(np.column_stack([gx.ravel(), gy.ravel()]), container, margin + 0.5 * cell)
+    tops[~inside] = np.nan
+    return mids, mids.copy(), tops.reshape(n, n)
+
+
+def crater_depth(profile_r, profile_h, surface_height) -> float:
+    """Depth of the crater [m]: the undisturbed surface height minus the lowest point of the azimuthally
+    averaged profile (NaN for an empty profile)."""
+    h = np.asarray(profile_h, dtype=float)
+    return float(surface_height - np.nanmin(h)) if np.isfinite(h).any() else float("nan")
+
+
+def temperature_field(position, velocity, cell, origin=None):
+    """The granular temperature θ (the study's Eq. 14) coarse-grained on cubic cells of side ``cell`` [m]:
+    in each cell, θ = (1/3) <|u − ū|²> over its grains, ū their mean velocity.
+
+    Returns (cell index (M, 3) int, cell centres (M, 3) [m], θ (M,) [m²/s²], grains per cell (M,)) for the
+    M occupied cells; ``origin`` [m] sets the grid's corner (default: the lowest corner of the grains).
+    """
+    x = np.asarray(position, dtype=float)
+    u = np.asarray(velocity, dtype=float)
+    o = x.min(axis=0) if origin is None else np.asarray(origin, dtype=float)
+    key = np.floor((x - o) / cell).astype(np.int64)
+    cells, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    inverse = inverse.reshape(-1)
+    mean = np.stack([np.bincount(inverse, weights=u[:, k]) / counts for k in range(3)], axis=1)
+    fluct = u - mean[inverse]
+    theta = np.bincount(inverse, weights=np.einsum("ij,ij->i", fluct, fluct)) / counts / 3.0
+    return cells, o + (cells + 0.5) * cell, theta, counts
+
+
+def temperature_slice(position, velocity, cell, *, axis=1, at=0.0, thickness=None, extent=None):
+    """θ on a vertical slice: the grains within ``thickness``/2 (default: one cell) of the plane
+    ``position[:, axis] = at`` [m], coarse-grained on square cells of side ``cell`` [m] in the slice's other
+    horizontal axis and z (the study's Fig. 6 panels).
+
+    Returns (horizontal centres (nh,), z centres (nz,), θ (nz, nh) [m²/s²], NaN in empty cells). ``extent``
+    ((h_min, h_max), (z_min, z_max)) fixes the grid, e.g. to compare snapshots; default: the grains' range.
+    """
+    x = np.asarray(position, dtype=float)
+    u = np.asarray(velocity, dtype=float)
+    half = 0.5 * (cell if thickness is None else thickness)
+    sel = np.abs(x[:, axis] - at) <= half
+    h_axis = 0 if axis == 1 else 1
+    xs, us = x[sel], u[sel]
+    if extent is None:
+        if not len(xs):
+            raise ValueError("no grain in the slice")
+        extent = ((xs[:, h_axis].min(), xs[:, h_axis].max() + 1e-12), (xs[:, 2].min(), xs[:, 2].max() + 1e-12))
+    (h0, h1), (z0, z1) = extent
+    nh = max(1, int(math.ceil((h1 - h0) / cell)))
+    nz = max(1, int(math.ceil((z1 - z0) / cell)))
+    ih = np.floor((xs[:, h_axis] - h0) / cell).astype(int)
+    iz = np.floor((xs[:, 2] - z0) / cell).astype(int)
+    ok = (ih >= 0) & (ih < nh) & (iz >= 0) & (iz < nz)
+    flat = iz[ok] * nh + ih[ok]
+    counts = np.bincount(flat, minlength=nh * nz)
+    us = us[ok]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = np.stack([np.bincount(flat, weights=us[:, k], minlength=nh * nz) / counts for k in range(3)], axis=1)
+        fluct = us - mean[flat]
+        theta = np.bincount(flat, weights=np.einsum("ij,ij->i", fluct, fluct), minlength=nh * nz) / counts / 3.0
+    theta[counts == 0] = np.nan
+    return h0 + (np.arange(nh) + 0.5) * cell, z0 + (np.arange(nz) + 0.5) * cell, theta.reshape(nz, nh)
+
+
 def crater_profile(position, radius, container, *, cell, margin, bin_width, centre=(0.0, 0.0)):
     """Azimuthally averaged surface profile about the impact axis: the mean column top (see
     :func:`column_tops`) in annuli of ``bin_width`` [m]. Returns (annulus mid-radii, heights) [m]."""
