@@ -1,7 +1,8 @@
 """HDF5 output in H5MD 1.1 (DESIGN §7): grain time series, scalar observables, the scene, the stages.
 
 The file is flushed after every frame and sample, so a run stopped at any moment leaves a
-readable file. Grain arrays are written in stable-id order, chunked by about 65536 grains.
+readable file. Grain arrays are written in stable-id order, chunked by one frame of about 65536 grains
+(style.md): float series uncompressed (gzip saved ~20 % at ~35x the write time), integer arrays gzip.
 """
 
 from __future__ import annotations
@@ -69,9 +70,10 @@ class WriterH5MD:
         self.file.create_group("stages")
         self.file.flush()
 
-    def particles(self, group: str, radius, species, ids, species_names):
+    def particles(self, group: str, radius, species, ids, species_names, frame_dtype=np.float64):
         """Create ``/particles/<group>``: box, radius, species, id and the position/velocity/
-        angular_velocity time series, for ``len(radius)`` grains in stable-id order."""
+        angular_velocity time series (in ``frame_dtype``: a float32 run writes float32 frames, half the
+        bytes), for ``len(radius)`` grains in stable-id order."""
         n = len(radius)
         g = self.file["particles"].create_group(group)
         box = g.create_group("box")
@@ -86,7 +88,7 @@ class WriterH5MD:
         g.create_dataset("id", data=np.asarray(ids, dtype=np.int32), chunks=chunk if n else None,
                          compression="gzip" if n else None)
         for name in ("position", "velocity", "angular_velocity"):
-            _series(g, name, (n, 3), np.float64, UNITS[name])
+            _series(g, name, (n, 3), frame_dtype, UNITS[name])
         self.file.flush()
 
     @classmethod

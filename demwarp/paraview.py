@@ -133,6 +133,7 @@ def write_xdmf(h5file, xdmf_path, group="grains"):
     n = g["position/value"].shape[1]
     frames = g["position/value"].shape[0]
     src = Path(h5file.filename).name
+    precision = {name: g[f"{name}/value"].dtype.itemsize for name in ("position", "velocity", "angular_velocity")}
 
     def slab(name, k, width):
         dims = f"1 {n} {width}" if width else f"1 {n}"
@@ -142,7 +143,7 @@ def write_xdmf(h5file, xdmf_path, group="grains"):
         full = f"{frames} {n} {width}" if width else f"{frames} {n}"
         return (f'<DataItem ItemType="HyperSlab" Dimensions="{dims}" Type="HyperSlab">'
                 f'<DataItem Dimensions="3 {3 if width else 2}" Format="XML">{start} {stride} {count}</DataItem>'
-                f'<DataItem Dimensions="{full}" NumberType="Float" Precision="8" Format="HDF">'
+                f'<DataItem Dimensions="{full}" NumberType="Float" Precision="{precision[name]}" Format="HDF">'
                 f"{src}:/particles/{group}/{name}/value</DataItem></DataItem>")
 
     grids = []

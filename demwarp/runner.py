@@ -82,7 +82,8 @@ class Runner:
             (self.out_dir / "scene.yaml").write_text(self.scene_yaml)
             self.writer = WriterH5MD(self.out_dir / "result.h5", self.scene_yaml)
             g = sim.grains
-            self.writer.particles("grains", g.radius, g.material, range(g.count), sim.model.material_names)
+            self.writer.particles("grains", g.radius, g.material, range(g.count), sim.model.material_names,
+                                 frame_dtype=_frame_dtype(sim))
         else:
             a = resume["attrs"]
             self.writer = WriterH5MD.reopen(self.out_dir / "result.h5", int(a["step"]))
@@ -238,7 +239,8 @@ class Runner:
         self.sim = sim
         self.solver = sim.solver
         g = sim.grains
-        self.writer.particles("grains", g.radius, g.material, range(g.count), sim.model.material_names)
+        self.writer.particles("grains", g.radius, g.material, range(g.count), sim.model.material_names,
+                                 frame_dtype=_frame_dtype(sim))
         self._last_frame_step = None
         self.frame()
 
@@ -258,3 +260,8 @@ class Runner:
 
     def close(self):
         self.writer.close()
+
+
+def _frame_dtype(sim):
+    """The dtype of the grain frames in result.h5: the run's precision."""
+    return np.float32 if sim.model.precision == "float32" else np.float64

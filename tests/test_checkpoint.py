@@ -126,3 +126,35 @@ def test_resume_inside_impact_equals_straight_run(tmp_path, monkeypatch):
         assert ra.keys() == rb.keys()
         for k in ra:
             assert np.array_equal(ra[k], rb[k], equal_nan=True), k
+
+
+def test_sigkill_leaves_a_readable_result(tmp_path):
+    """A run killed without warning (SIGKILL: no handler runs) still leaves a result.h5 that opens, with every
+    time series complete up to its last flushed sample (H5MD datasets step/time/value of equal length)."""
+    scene = tmp_path / "long.yaml"
+    scene.write_text(BED.replace("  - settle: {friction: 0.2, max_time: 0.4, kinetic_energy_per_grain: 2.0e-9, "
+                                 "check_every: 0.01}\n  - trim: {}\n  - relax: {time: 0.005}\n",
+                                 "  - run: {steps: 200000}\n")
+                     .replace("output: {observables_every: 200}", "output: {observables_every: 200, snapshot_every: 0.002, "
+                              "vtk: false}"))
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "demwarp.scenario", str(scene), "--quiet", "--device", "cpu", "--out", str(out)]
+    p = subprocess.Popen(cmd, cwd=ROOT, stderr=subprocess.DEVNULL, env={**os.environ, "HDF5_USE_FILE_LOCKING": "FALSE"})
+    frames, deadline = 0, time.time() + 120
+    while frames < 3 and time.time() < deadline and p.poll() is None:
+        time.sleep(0.3)
+        try:
+            with h5py.File(out / "result.h5", "r", locking=False) as f:
+                frames = f["particles/grains/position/value"].shape[0]
+        except (OSError, KeyError):
+            pass
+    p.kill()
+    p.wait(timeout=60)
+    assert frames >= 3, "the run did not write frames in time"
+    with h5py.File(out / "result.h5", "r") as f:
+        def complete(name, obj):
+            if isinstance(obj, h5py.Group) and "value" in obj and "step" in obj:
+                assert obj["value"].shape[0] == obj["step"].shape[0] == obj["time"].shape[0], name
+        f.visititems(complete)
+        assert np.isfinite(f["particles/grains/position/value"][-1]).all()
+        assert "parameters" in f and "h5md" in f
