@@ -1,0 +1,171 @@
+"""Reading a run's ``result.h5`` for analysis (DESIGN §7-8): the scene, the results, the projectile's
+trajectory and the grain frames, as plain arrays in SI units.
+
+    from demwarp.results import open_result
+    with open_result("runs/impact-small/result.h5") as r:
+        print(r.results["penetration_depth"])
+        traj = r.trajectory()            # t since contact, depth y, V_y, a_y, ...
+        frame = r.frame(-1)              # the last grain snapshot of the last bed
+
+Nothing here writes; a file still being written (or cut short by a killed run) opens too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import h5py
+import numpy as np
+
+from . import analysis
+
+
+@dataclass
+class Trajectory:
+    """The projectile's trajectory from its first contact (the study's t = 0), SI units.
+
+    time: [s] since contact; depth: y = z_s − (z_c − R) [m], positive downward (the study's y);
+    velocity_y: V_y [m/s] (negative downward); deceleration: a_y = F_c,z/m_p − g [m/s²], positive upward;
+    position, velocity, angular_velocity, force: the raw (S, 3) samples from contact on.
+    """
+
+    time: np.ndarray
+    depth: np.ndarray
+    velocity_y: np.ndarray
+    deceleration: np.ndarray
+    position: np.ndarray
+    velocity: np.ndarray
+    angular_velocity: np.ndarray
+    force: np.ndarray
+
+
+class Result:
+    """An open ``result.h5`` (read-only). Use as a context manager or call :meth:`close`."""
+
+    def __init__(self, path):
+        self.path = str(path)
+        self.file = h5py.File(self.path, "r", locking=False)
+        from .config import load_scene_text
+
+        self.scene_yaml = str(self.file["parameters"].attrs["scene_yaml"])
+        self.scene = load_scene_text(self.scene_yaml, source=self.path)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def close(self):
+        self.file.close()
+
+    # ---------------------------------------------------------------- scalars
+    @property
+    def results(self) -> dict:
+        """``/results`` (SI; NaN where a measure is undefined); empty while a run is going on."""
+        return {k: float(v) for k, v in self.file["results"].attrs.items()} if "results" in self.file else {}
+
+    @property
+    def stages(self) -> dict:
+        """``/stages/<NN_kind>`` attributes (steps, wall time, simulated times, stage results) by stage name."""
+        if "stages" not in self.file:
+            return {}
+        return {name: dict(g.attrs) for name, g in self.file["stages"].items()}
+
+    def observable(self, name: str):
+        """(time [s], value) of ``/observables/<name>``."""
+        g = self.file["observables"][name]
+        return g["time"][...], g["value"][...]
+
+    # ---------------------------------------------------------------- projectile
+    @property
+    def has_projectile(self) -> bool:
+        return "observables/projectile/position" in self.file
+
+    def projectile_series(self) -> dict:
+        """The projectile's samples: time [s] (S,), position, velocity, angular_velocity, force, torque (S, 3)."""
+        g = self.file["observables/projectile"]
+        out = {"time": g["position/time"][...]}
+        for name in ("position", "velocity", "angular_velocity", "force", "torque"):
+            out[name] = g[f"{name}/value"][...]
+        return out
+
+    def projectile_mass(self) -> float:
+        """m_p [kg] from the scene's impact stage (material density, diameter)."""
+        spec = self.impact_spec()
+        rho = self.scene.materials[spec.material].density
+        return rho * np.pi / 6.0 * spec.diameter**3
+
+    def impact_spec(self):
+        """The projectile block of the scene's (last) impact stage."""
+        stages = [s for s in self.scene.stages if s.kind == "impact"]
+        if not stages:
+            raise ValueError(f"{self.path}: the scene has no impact stage")
+        return stages[-1].projectile
+
+    @property
+    def gravity(self) -> float:
+        return float(np.linalg.norm(self.scene.gravity))
+
+    def trajectory(self) -> Trajectory:
+        """The projectile's trajectory from its first contact (see :class:`Trajectory`)."""
+        s = self.projectile_series()
+        touching = np.nonzero(np.linalg.norm(s["force"], axis=1) > 0)[0]
+        if touching.size == 0:
+            raise ValueError(f"{self.path}: the projectile never touched a grain")
+        k0 = int(touching[0])
+        spec = self.impact_spec()
+        z_s = self.results.get("surface_height", np.nan)
+        cut = {k: v[k0:] for k, v in s.items()}
+        return Trajectory(
+            time=cut["time"] - cut["time"][0],
+            depth=z_s - (cut["position"][:, 2] - 0.5 * spec.diameter),
+            velocity_y=cut["velocity"][:, 2],
+            deceleration=analysis.vertical_deceleration(cut["force"][:, 2], self.projectile_mass(), self.gravity),
+            position=cut["position"], velocity=cut["velocity"], angular_velocity=cut["angular_velocity"],
+            force=cut["force"],
+        )
+
+    # ---------------------------------------------------------------- grains
+    def beds(self) -> list:
+        """Names of the particle groups (one per bed: ``settled`` before the trim, ``grains`` after)."""
+        return list(self.file["particles"].keys())
+
+    def frame_times(self, bed: str = "grains") -> np.ndarray:
+        return self.file[f"particles/{bed}/position/time"][...]
+
+    def frame(self, k: int = -1, bed: str = "grains") -> dict:
+        """Grain snapshot ``k`` of ``bed`` (stable-id order): time [s], x, v, w (N, 3), radius (N,), species (N,)."""
+        g = self.file[f"particles/{bed}"]
+        frames = g["position/value"].shape[0]
+        if frames == 0:
+            raise ValueError(f"{self.path}: /particles/{bed} holds no frame")
+        k = k % frames
+        return {"time": float(g["position/time"][k]), "x": g["position/value"][k].astype(np.float64),
+                "v": g["velocity/value"][k].astype(np.float64), "w": g["angular_velocity/value"][k].astype(np.float64),
+                "radius": g["radius"][...], "species": g["species"][...]}
+
+    def frame_near(self, time: float, bed: str = "grains") -> dict:
+        """The snapshot closest to simulated ``time`` [s]."""
+        return self.frame(int(np.argmin(np.abs(self.frame_times(bed) - time))), bed)
+
+    @property
+    def container(self):
+        return self.scene.container
+
+    def grain_density(self) -> float:
+        """ρ [kg/m³] of the grains' material (the first grain's)."""
+        f = self.frame(0, self.beds()[-1])
+        names = [n.decode() if isinstance(n, bytes) else str(n)
+                 for n in self.file[f"particles/{self.beds()[-1]}/species"].attrs["names"]]
+        return self.scene.materials[names[int(f["species"][0])]].density
+
+
+def open_result(path) -> Result:
+    """Open a run's ``result.h5`` (a path to the file or to the run's directory)."""
+    import pathlib
+
+    p = pathlib.Path(path)
+    if p.is_dir():
+        p = p / "result.h5"
+    return Result(p)

@@ -1,0 +1,66 @@
+"""demwarp.plot draws each of the study's figure types from synthetic measures (and the result reader feeds it)."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from demwarp import analysis, plot  # noqa: E402
+from demwarp.results import Trajectory  # noqa: E402
+
+
+def _table():
+    rows = []
+    for phi in (0.554, 0.600):
+        for h in (0.075, 0.25, 0.5, 1.0):
+            delta = 0.01 * h ** (1 / 3) / phi**4.5 * 0.554**4.5
+            rows.append({"drop_height": h, "packing_fraction": phi, "penetration_depth": delta,
+                         "crater_diameter": 0.05 * h**0.25, "peak_deceleration": 300 * h})
+    return rows
+
+
+def _trajectory(scale=1.0):
+    t = np.linspace(0, 0.04, 400)
+    v = -3.0 * scale * np.cos(np.pi * t / 0.05) * np.exp(-t / 0.01)
+    return Trajectory(time=t, depth=np.cumsum(-v) * (t[1] - t[0]), velocity_y=v, deceleration=np.gradient(v, t),
+                      position=np.zeros((400, 3)), velocity=np.zeros((400, 3)), angular_velocity=np.zeros((400, 3)),
+                      force=np.zeros((400, 3)))
+
+
+def test_morphology_and_collapse():
+    fig = plot.morphology(_table(), grain_density=2600, projectile_density=7865, projectile_diameter=0.015)
+    a, b = fig.axes[:2]
+    assert len(a.lines) == 3 and len(b.lines) == 4  # two φ series + correlations
+    x, y = a.lines[0].get_data()
+    assert np.allclose(y, 0.05 * np.array([0.075, 0.25, 0.5, 1.0]) ** 0.25 * 1e3)  # mm
+    fig = plot.depth_collapse(_table())
+    ys = [line.get_data()[1] for line in fig.axes[0].lines]
+    assert np.allclose(ys[0], ys[1])  # the synthetic δ ∝ φ^{-9/2} collapses exactly
+
+
+def test_dynamics_figures():
+    trs = [_trajectory(1.0), _trajectory(0.7)]
+    fig = plot.deceleration(trs, ["h = 1", "h = 0.5"], drop_heights=[1.0, 0.5], peaks=[600.0, 300.0])
+    assert len(fig.axes[0].lines) == 2 and len(fig.axes[1].lines) == 2
+    fig = plot.velocity(trs, ["a", "b"])
+    assert len(fig.axes[0].child_axes) == 1  # the rebound inset
+    fig = plot.friction_cases(trs, ["frictionless", "frictional"])
+    assert fig.axes[0].yaxis_inverted()
+
+
+def test_temperature_spin_and_top_view():
+    rng = np.random.default_rng(0)
+    x = rng.uniform(-0.01, 0.01, (4000, 3))
+    v = rng.normal(0, 0.1, (4000, 3))
+    s = analysis.temperature_slice(x, v, 0.002, axis=1, at=0.0, thickness=0.004)
+    fig = plot.temperature_snapshots([s, s], [0.001, 0.002], _trajectory())
+    assert len(fig.axes) >= 3
+    table = {"spin_ratio": [0.1, 0.5, 1.0, 2.0] * 2, "penetration_depth": np.linspace(0.01, 0.02, 8),
+             "revolution_angle": np.linspace(0, 300, 8), "spin_axis_label": ["vertical"] * 4 + ["horizontal"] * 4}
+    fig = plot.spin(table)
+    assert len(fig.axes[0].lines) == 2 and len(fig.axes[1].lines) == 2
+    mx, my, h = np.arange(3.0), np.arange(3.0), np.ones((3, 3))
+    fig = plot.crater_top_view(mx, my, h, surface_height=1.0)
+    assert fig.axes[0].collections[0].get_array().max() == pytest.approx(0.0)
