@@ -169,3 +169,50 @@ def open_result(path) -> Result:
     if p.is_dir():
         p = p / "result.h5"
     return Result(p)
+
+
+def run_row(result: Result) -> dict:
+    """One row of a results table: the run's name and directory, its impact parameters (drop height h,
+    projectile diameter, V_p, spin ω, K_ω/K_v, spin axis label, the friction of each material pair) and every
+    ``/results`` measure, plus the revolution angle α about the spin axis."""
+    sc = result.scene
+    row = {"name": sc.name, "run": str(__import__("pathlib").Path(result.path).parent)}
+    for inter in sc.interactions:
+        a, b = inter.between
+        row[f"friction_{a}_{b}"] = inter.friction
+        row[f"rolling_friction_{a}_{b}"] = inter.rolling_friction
+    row.update(result.results)
+    if any(s.kind == "impact" for s in sc.stages):
+        spec = result.impact_spec()
+        g = result.gravity
+        v_p = float(np.sqrt(2 * g * spec.drop_height))
+        if spec.spin_ratio is not None:
+            omega = analysis.spin_for_ratio(spec.spin_ratio, v_p, spec.diameter) * np.asarray(spec.spin_axis, float)
+        else:
+            omega = np.asarray(spec.spin, dtype=float)
+        axis = omega / np.linalg.norm(omega) if np.linalg.norm(omega) > 0 else np.array([0.0, 0.0, 1.0])
+        row.update(drop_height=spec.drop_height, projectile_diameter=spec.diameter, impact_speed=v_p,
+                   spin=float(np.linalg.norm(omega)), spin_ratio=analysis.spin_ratio(np.linalg.norm(omega), v_p,
+                                                                                     spec.diameter),
+                   spin_axis_label="none" if not np.any(omega) else
+                   ("vertical" if abs(axis[2]) > 0.99 else "horizontal" if abs(axis[2]) < 0.01 else "oblique"))
+        if result.has_projectile and np.any(omega):
+            try:
+                tr = result.trajectory()
+                row["revolution_angle"] = analysis.revolution_angle(tr.time, tr.angular_velocity, axis)
+            except ValueError:
+                row["revolution_angle"] = float("nan")
+    return row
+
+
+def table(directory) -> list:
+    """A results table (list of :func:`run_row` dicts) of every ``*/result.h5`` under ``directory`` (one level,
+    sorted by path); runs without ``/results`` yet (still going, or killed) are left out."""
+    import pathlib
+
+    rows = []
+    for path in sorted(pathlib.Path(directory).glob("*/result.h5")):
+        with open_result(path) as r:
+            if r.results:
+                rows.append(run_row(r))
+    return rows

@@ -111,13 +111,24 @@ def stage_relax(runner, stage, index):
 
 
 def _surface_height(runner):
-    """z_s: the trim's surface height if a trim ran, else the flat-surface height of the bed now."""
+    """z_s: the trim's surface height if a trim ran, else the flat-surface height of the bed now — then the
+    bed's bulk and core packing fractions are measured too (a bed seeded from a file reports them as well)."""
     if "surface_height" in runner.results:
         return float(runner.results["surface_height"])
     sim = runner.sim
     d_max = 2 * sim.model.radius_max
     h = sim.state.to_host(("x", "radius"))
-    return analysis.flat_surface_height(h["x"], h["radius"], sim.scene.container, 2 * d_max, d_max)
+    z_s = analysis.flat_surface_height(h["x"], h["radius"], sim.scene.container, 2 * d_max, d_max)
+    measures = {"surface_height": z_s,
+                "packing_fraction": analysis.bulk_packing_fraction(h["radius"], sim.scene.container, z_s)}
+    try:
+        measures["packing_fraction_core"] = analysis.core_packing_fraction(h["x"], h["radius"], sim.scene.container,
+                                                                           z_s, margin=2 * d_max)
+    except ValueError:
+        pass
+    runner.results.update(measures)
+    runner.writer.results(runner.results)
+    return z_s
 
 
 def place_projectile(runner, spec):
