@@ -45,9 +45,11 @@ with results.open_result(pathlib.Path(morph[0]["run"])) as first:
     rho_p = first.scene.materials[spec.material].density
 for r in sorted(morph, key=lambda r: (r["packing_fraction"], r["drop_height"])):
     big_h = r["drop_height"] + r["penetration_depth"]
+    delta_u = analysis.uehara_depth(rho_p, rho, plot.MU_REP, spec.diameter, big_h)
+    d_u = analysis.uehara_crater_diameter(rho_p, rho, plot.MU_REP, spec.diameter, big_h)
     print(f"{r['name']:>28}  φ={r['packing_fraction']:.3f}  h={r['drop_height']:.3f} m  "
-          f"δ={r['penetration_depth'] * 1e3:6.2f} mm (Uehara {analysis.uehara_depth(rho_p, rho, plot.MU_REP, spec.diameter, big_h) * 1e3:6.2f})  "
-          f"D_c={r['crater_diameter'] * 1e3:6.1f} mm (Uehara {analysis.uehara_crater_diameter(rho_p, rho, plot.MU_REP, spec.diameter, big_h) * 1e3:6.1f})")
+          f"δ={r['penetration_depth'] * 1e3:6.2f} mm (Uehara {delta_u * 1e3:6.2f})  "
+          f"D_c={r['crater_diameter'] * 1e3:6.1f} mm (Uehara {d_u * 1e3:6.1f})")
 
 # %%
 fig = plot.morphology(morph, grain_density=rho, projectile_density=rho_p, projectile_diameter=spec.diameter)

@@ -3,13 +3,11 @@ of runs made here: one settled bed, impacts from it at two drop heights, a frict
 frictionless case, and spins about a horizontal and the vertical axis (the study's figure families)."""
 
 import copy
-import os
-import pathlib
 
 import pytest
 import yaml
-
 from conftest import ROOT
+
 from demwarp.config import load_scene
 from demwarp.scenario import run_scene
 
