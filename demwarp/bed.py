@@ -39,8 +39,8 @@ def lattice_sites(container, pitch, count, floor_gap):
     if container.shape == "cylinder":
         r_max = 0.5 * container.diameter - 0.5 * pitch
         k = int(math.floor(r_max / pitch))
-        ij = np.array([(i, j) for j in range(-k, k + 1) for i in range(-k, k + 1)], dtype=float) * pitch
-        layer = ij[np.hypot(ij[:, 0], ij[:, 1]) <= r_max]
+        ij = np.array([(i, j) for j in range(-k, k + 1) for i in range(-k, k + 1)], dtype=float).reshape(-1, 2) * pitch
+        layer = ij[np.hypot(ij[:, 0], ij[:, 1]) <= r_max]  # (empty when not even one cell fits)
     elif container.shape == "box":
         lx, ly = container.size
         nx, ny = int(math.floor(lx / pitch)), int(math.floor(ly / pitch))

@@ -341,12 +341,23 @@ class _Check:
         self.lines = {}
 
     def fail(self, path, line, message):
+        """Record a problem at dotted ``path``, unless one was found at that key or above it already (one cause
+        gives one line: a missing or malformed mapping does not also report each of its keys)."""
+        failed = getattr(self, "_failed", None)
+        if failed is None:
+            failed = self._failed = []
+        if any(path == f or path.startswith((f + ".", f + "[")) for f in failed if f):
+            return
+        failed.append(path)
         where = f"{self.source}:{line}: {path}" if line else f"{self.source}: {path}"
         self.problems.append((where, message))
 
     def mapping(self, value, path, line, allowed, required=()):
         """Check that ``value`` is a mapping with only ``allowed`` keys (None: any) and every ``required`` one."""
         if value is None:
+            if required and path:
+                self.fail(path, line, f"required key is missing (a mapping with {', '.join(required)})")
+                return None
             value = LineDict(line=line)
         if not isinstance(value, dict):
             self.fail(path, line, f"must be a mapping, got {_kind(value)}")
@@ -572,7 +583,10 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
     interactions = []
     inter_raw = top.get("interactions", [])
     iline = c.line(top, "interactions", None)
-    if not isinstance(inter_raw, list):
+    if "interactions" not in top:
+        c.fail("interactions", iline, "required key is missing (a list of material pairs: "
+                                      "- {between: [a, b], restitution: …, friction: …, rolling_friction: …})")
+    elif not isinstance(inter_raw, list):
         c.fail("interactions", iline, f"must be a list of pairs, got {_kind(inter_raw)}")
         inter_raw = []
     seen_pairs = {}
@@ -745,6 +759,8 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
         else:
             stages.append(_impact(c, bd, path, line, material_name))
 
+    _check_stage_order(c, stages, st_raw, sline, generated=count is not None, container=container)
+
     od = c.mapping(top.get("output"), "output", c.line(top, "output", None),
                    ("directory", "snapshot_every", "observables_every", "checkpoint_every", "projectile_every", "vtk"))
     output = Output(
@@ -827,6 +843,29 @@ def _list_index(node, part, where, parts, depth):
     if len(matches) > 1:
         raise ConfigError([("--set", f"{where}: {len(matches)} stages of kind '{kind}'; use {kind}#1, {kind}#2, …")])
     return matches[0]
+
+
+def _check_stage_order(c, stages, raw, line, *, generated, container):
+    """Stage order and geometry that no single key shows: one impact per scene; a generated bed (a loose lattice
+    column) must fall first (settle or run); the projectile must fit in the container."""
+    kinds = [st.kind for st in stages]
+    if len(stages) != len(raw):
+        return  # a malformed stage was reported already
+    impacts = [k for k, kind in enumerate(kinds) if kind == "impact"]
+    if len(impacts) > 1:
+        k = impacts[1]
+        c.fail(f"stages[{k}]", c.line(raw, k, line), "only one impact stage per scene (one projectile); run the next "
+               "impact as its own scene on the bed: grains: {file: …/checkpoint.h5}")
+    if generated and kinds and kinds[0] not in ("settle", "run"):
+        c.fail("stages[0]", c.line(raw, 0, line), f"a generated bed is a loose column of grains: the first stage must "
+               f"be settle (or run), not {kinds[0]}")
+    width = container.diameter if container.shape == "cylinder" else (
+        min(container.size) if container.shape == "box" and container.size else None)
+    for k in impacts:
+        d = stages[k].projectile.diameter
+        if width is not None and d >= width:
+            c.fail(f"stages[{k}].impact.projectile.diameter", c.line(raw, k, line),
+                   f"{d:g} m does not fit in the container ({width:g} m wide)")
 
 
 def load_scene(path, overrides=()) -> Scene:

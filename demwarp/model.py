@@ -205,14 +205,13 @@ def build_model(scene, grains, *, radius_max=None) -> Model:
                 touching.add((min(a, pm), max(a, pm)))
             for wall in walls:
                 touching.add((min(pm, wall.material), max(pm, wall.material)))
-    problems = []
-    for a, b in sorted(touching):
-        if not defined[a, b]:
-            problems.append((scene.line_of("interactions"),
-                             f"no interaction between {names[a]} and {names[b]}, which can touch "
-                             f"(add - {{between: [{names[a]}, {names[b]}], restitution: …}})"))
-    if problems:
-        raise ConfigError(problems)
+    missing = [(a, b) for a, b in sorted(touching) if not defined[a, b]]
+    if missing:
+        pairs = ", ".join(f"{names[a]}-{names[b]}" for a, b in missing)
+        a, b = missing[0]
+        raise ConfigError([(scene.line_of("interactions"),
+                            f"no interaction between {pairs}, which can touch "
+                            f"(add - {{between: [{names[a]}, {names[b]}], restitution: …}})")])
 
     used = sorted(touching)
     # a stage that overrides μ or μ_r (settle) needs the code for them too
