@@ -172,7 +172,8 @@ def phases(sim, repeat):
     def integrate():
         wp.launch(s.integrate_initial, dim=st.grain_count, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, s.dt],
                   outputs=[st.x, st.v, st.w], device=dev)
-        wp.launch(s.integrate_final, dim=st.grain_count, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, st.x, s.dt],
+        wp.launch(s.integrate_final, dim=st.grain_count, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, st.x, s.dt,
+                                                                      s.max_speed_sq],
                   outputs=[st.v, st.w, s.error], device=dev)
 
     def with_kernel(kernel, projectiles_on):

@@ -202,13 +202,15 @@ class TimeStep:
 @dataclass(frozen=True)
 class SolverOptions:
     """Numerics: Verlet ``skin`` [m] (None: a quarter of the largest grain diameter), grain reordering every
-    ``reorder_every`` rebuilds (0: never), ``block_steps`` steps between host checks, and the overlap
-    δ/min(R_i, R_j) above which the run is stopped as unstable."""
+    ``reorder_every`` rebuilds (0: never), ``block_steps`` steps between host checks, the overlap
+    δ/min(R_i, R_j) above which the run is stopped as unstable, and ``max_speed`` [m/s]: a grain or projectile
+    faster than this is an explosion (stops the run; the study's impacts stay below 5 m/s)."""
 
     skin: float | None = None
     reorder_every: int = 20
     block_steps: int = 200
     max_overlap_ratio: float = 0.5
+    max_speed: float = 100.0
 
 
 @dataclass(frozen=True)
@@ -713,6 +715,7 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
         reorder_every=c.number(sd, "reorder_every", "solver", 20, integer=True, lo=0),
         block_steps=c.number(sd, "block_steps", "solver", 200, integer=True, lo=1),
         max_overlap_ratio=c.number(sd, "max_overlap_ratio", "solver", 0.5, lo=0.0, hi=1.0, lo_open=True),
+        max_speed=c.number(sd, "max_speed", "solver", 100.0, lo=0.0, lo_open=True),
     )
 
     # stages

@@ -101,7 +101,7 @@ class Model:
         friction: whether tangential code is compiled (False when every used μ is 0).
         limit_force, tangential_damping, cap_total, keep_separated: runtime switches (physics.md §11).
         skin: Verlet skin [m]; radius_max: largest grain radius [m].
-        max_overlap_ratio: δ/min(R) that stops the run as unstable.
+        max_overlap_ratio: δ/min(R) that stops the run as unstable; max_speed [m/s]: a faster body is an explosion.
     """
 
     precision: str
@@ -125,6 +125,7 @@ class Model:
     skin: float
     radius_max: float
     max_overlap_ratio: float
+    max_speed: float
 
     @property
     def material_count(self) -> int:
@@ -265,6 +266,7 @@ def build_model(scene, grains, *, radius_max=None) -> Model:
         skin=float(skin),
         radius_max=radius_max,
         max_overlap_ratio=scene.solver.max_overlap_ratio,
+        max_speed=scene.solver.max_speed,
     )
 
 

@@ -50,6 +50,10 @@ class Runner:
     """
 
     def __init__(self, sim, out_dir, *, quiet=False, resume=None):
+        if resume is None:
+            from .simulation import check_initial_overlaps
+
+            check_initial_overlaps(sim)  # bad input stops here, before any file is written
         self.sim = sim
         self.solver = sim.solver
         self.out_dir = Path(out_dir)

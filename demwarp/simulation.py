@@ -145,3 +145,43 @@ def remove_grains(sim: Simulation, remove) -> Simulation:
     solver.time_origin = old.time_origin
     solver.tables.mu, solver.tables.mu_r = old.tables.mu, old.tables.mu_r
     return Simulation(sim.scene, sim.device, grains, sim.model, state, contacts, solver)
+
+
+#: initial overlaps above this fraction of the smaller radius are refused as bad input
+INITIAL_OVERLAP_LIMIT = 0.1
+
+
+def check_initial_overlaps(sim, limit=INITIAL_OVERLAP_LIMIT):
+    """Refuse a bed whose grains overlap each other (or a wall) by more than ``limit`` of the smaller radius at
+    the start: such overlaps hold elastic energy that would blow the bed apart. The largest overlap is measured on
+    the device; only when it is too large are the worst pair and the count found on the host (for the message).
+    demwarp does not push overlapping grains apart: the input has to be fixed."""
+    import numpy as np
+
+    from .errors import InstabilityError
+
+    s = sim.solver
+    try:
+        s.setup()
+        ratio = float(s.max_overlap.numpy()[0])
+    except InstabilityError:  # an overlap beyond solver.max_overlap_ratio already
+        ratio = float("inf")
+    s.forces_valid = False  # the run's own first stage sets up again (with its friction)
+    if ratio <= limit:
+        return
+    from scipy.spatial import cKDTree
+
+    x, r = sim.grains.position, sim.grains.radius
+    pairs = cKDTree(x).query_pairs(2 * float(r.max()), output_type="ndarray")
+    where = sim.scene.line_of("grains")
+    if len(pairs):
+        d = np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1)
+        ov = (r[pairs[:, 0]] + r[pairs[:, 1]] - d) / np.minimum(r[pairs[:, 0]], r[pairs[:, 1]])
+        bad = ov > limit
+        if bad.any():
+            k = int(np.argmax(ov))
+            raise ConfigError([(where, f"{int(bad.sum())} pairs of initial grains overlap by more than {limit:g} of "
+                                       f"the smaller radius (worst: grains {pairs[k, 0]} and {pairs[k, 1]}, "
+                                       f"{ov[k]:.3g}); separate them in the input")])
+    raise ConfigError([(where, f"initial grains overlap the container's walls by up to {ratio:.3g} of their radius "
+                               f"(more than {limit:g}); move them inside")])

@@ -18,7 +18,7 @@ from demwarp.kernels.forces import make_grain_force_kernel
 from demwarp.kernels.integrate import make_integrators
 from demwarp.kernels.projectile import make_projectile_kernels
 from demwarp.kernels.reduce import make_reductions
-from demwarp.kernels.types import ERROR_CAPACITY, ERROR_NONFINITE, ERROR_OVERLAP, make_types
+from demwarp.kernels.types import ERROR_CAPACITY, ERROR_NONFINITE, ERROR_OVERLAP, ERROR_SPEED, make_types
 
 from .contacts import GROWTH, Contacts, permute_in_place
 from .errors import InstabilityError
@@ -73,6 +73,7 @@ class Solver:
         self.scalar = s
         self.vec3 = state.vec3
         self.dt = s(model.time_step)
+        self.max_speed_sq = s(model.max_speed**2)
         self.gravity = self.vec3(*model.gravity)
         self.force_kernel = make_grain_force_kernel(s, int(model.rolling_model), model.friction, bool(model.walls))
         self.projectiles = Projectiles.empty(s, device)
@@ -162,11 +163,12 @@ class Solver:
         # 3-5. pair forces, walls, projectile contacts, gravity (with the half-step velocities)
         self._forces(update_history=True, measure=measure)
         # 6. final_integrate: second kick
-        wp.launch(self.integrate_final, dim=n, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, st.x, self.dt],
+        wp.launch(self.integrate_final, dim=n,
+                  inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, st.x, self.dt, self.max_speed_sq],
                   outputs=[st.v, st.w, self.error], device=self.device)
         if pj.count:
             wp.launch(self.integrate_final, dim=pj.count,
-                      inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, pj.x, self.dt],
+                      inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, pj.x, self.dt, self.max_speed_sq],
                       outputs=[pj.v, pj.w, self.error], device=self.device)
 
     def _sampled_steps(self, first: int, steps: int) -> list:
@@ -277,7 +279,8 @@ class Solver:
             self.contacts.begin_block()
             self._run_block(block)
             err = self.error.numpy().copy()  # (on the CPU .numpy() is a view)
-            if err[ERROR_CAPACITY] and not err[ERROR_NONFINITE] and not err[ERROR_OVERLAP] and restore is not None:
+            if err[ERROR_CAPACITY] and not (err[ERROR_NONFINITE] or err[ERROR_OVERLAP] or err[ERROR_SPEED]) \
+                    and restore is not None:
                 self._grow_and_retry(restore)
                 continue
             left -= block
@@ -444,6 +447,12 @@ class Solver:
                 f"an overlap above solver.max_overlap_ratio = {self.model.max_overlap_ratio:g} of a grain radius by "
                 f"step {bad_step}; {kept}; reduce time_step (now {self.model.time_step:.3g} s) or check for "
                 f"overlapping initial grains"
+            )
+        if err[ERROR_SPEED]:
+            raise InstabilityError(
+                f"a grain or projectile moved faster than solver.max_speed = {self.model.max_speed:g} m/s by step "
+                f"{bad_step} (an explosion); {kept}; reduce time_step (now {self.model.time_step:.3g} s) or raise "
+                f"solver.max_speed if such speeds are real"
             )
         if err[ERROR_CAPACITY]:
             raise InstabilityError(

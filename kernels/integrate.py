@@ -6,7 +6,7 @@ velocities v(t+Δt/2), ω(t+Δt/2). Sphere orientation is not integrated.
 
 import warp as wp
 
-from .types import ERROR_NONFINITE
+from .types import ERROR_NONFINITE, ERROR_SPEED
 
 _kernels = {}
 
@@ -45,6 +45,7 @@ def make_integrators(scalar):
         inv_inertia: wp.array(dtype=scalar),
         x: wp.array(dtype=vec3),
         dt: scalar,
+        max_speed_sq: scalar,
         # outputs
         v: wp.array(dtype=vec3),
         w: wp.array(dtype=vec3),
@@ -52,7 +53,8 @@ def make_integrators(scalar):
     ):
         """``final_integrate``: v += Δt/2 F/m; ω += Δt/2 T/I (physics.md §6.1); flags a non-finite state.
 
-        error[ERROR_NONFINITE] is set to 1 when a position, velocity or angular velocity is not finite.
+        error[ERROR_NONFINITE] is set to 1 when a position, velocity or angular velocity is not finite, and
+        error[ERROR_SPEED] when a speed exceeds sqrt(max_speed_sq) [m/s] (an explosion).
         """
         i = wp.tid()
         half = scalar(0.5) * dt
@@ -63,6 +65,8 @@ def make_integrators(scalar):
         s = wp.dot(vi, vi) + wp.dot(wi, wi) + wp.dot(x[i], x[i])
         if not wp.isfinite(s):
             error[ERROR_NONFINITE] = 1
+        if wp.dot(vi, vi) > max_speed_sq:
+            error[ERROR_SPEED] = 1
 
     _kernels[scalar] = (integrate_initial, integrate_final)
     return _kernels[scalar]

@@ -9,6 +9,7 @@ import warp as wp
 ERROR_NONFINITE = wp.constant(0)  # a non-finite position or velocity
 ERROR_OVERLAP = wp.constant(1)  # an overlap above the solver's max_overlap_ratio
 ERROR_CAPACITY = wp.constant(2)  # a neighbour row longer than the list's fixed capacity
+ERROR_SPEED = wp.constant(3)  # a grain faster than the solver's max_speed: an explosion
 
 _types = {}
 

@@ -215,3 +215,29 @@ def test_valid_mutation_runs(mutate, tmp_path, capsys):
 def test_base_scene_runs(tmp_path, capsys):
     code, err = _run(tmp_path, copy.deepcopy(_base()), capsys)
     assert code == 0, err
+
+
+def test_overlapping_initial_grains_are_refused(tmp_path, capsys):
+    """Two inline grains overlapping by half a radius: one error line naming grains and the overlap, exit 2,
+    before any output is written."""
+    scene = _base()
+    scene["grains"] = {"material": "sand", "inline": [{"position": [0.0, 0.0, 0.002], "radius": 0.001},
+                                                      {"position": [0.0015, 0.0, 0.002], "radius": 0.001}]}
+    scene["stages"] = [{"run": {"steps": 10}}]
+    code, err = _run(tmp_path, scene, capsys)
+    assert code == 2 and len(err) == 1, err
+    assert "overlap" in err[0] and "grains 0 and 1" in err[0] and "0.5" in err[0]
+    assert not (tmp_path / "out" / "result.h5").exists()
+
+
+def test_explosion_stops_the_run(tmp_path, capsys):
+    """A grain flung faster than solver.max_speed stops the run (exit 3) with the last good state checkpointed."""
+    scene = _base()
+    scene["grains"] = {"material": "sand", "inline": [{"position": [0.0, 0.0, 0.005], "radius": 0.001,
+                                                       "velocity": [0.0, 0.0, 30.0]}]}
+    scene["solver"] = {"max_speed": 20.0}
+    scene["stages"] = [{"run": {"steps": 1000}}]
+    code, err = _run(tmp_path, scene, capsys)
+    assert code == 3, err
+    assert "max_speed" in err[-1] and "explosion" in err[-1]
+    assert (tmp_path / "out" / "checkpoint.h5").exists()

@@ -83,11 +83,12 @@ def test_resolved_scene_runs_again(tmp_path, capsys):
 
 
 def test_overlapping_initial_grains_are_reported(device, capsys, tmp_path):
-    """Grains that start overlapping beyond solver.max_overlap_ratio stop the run with exit status 3."""
+    """Grains that start overlapping (beyond a tenth of a radius) are bad input: exit status 2, the pair named."""
     code = main([str(VALIDATION / "chung_test1_glass.yaml"), "--quiet", "--device", device, "--out", str(tmp_path),
                  "--set", "grains.inline.0.position=[-0.004, 0.0, 0.0]"])
-    assert code == 3
-    assert "overlap" in capsys.readouterr().err
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "overlap" in err and "grains 0 and 1" in err
 
 
 def test_explosion_stops_with_last_good_state(device):
