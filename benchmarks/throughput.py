@@ -31,7 +31,10 @@ import time
 import numpy as np
 
 HERE = pathlib.Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
+try:
+    import demwarp.kernels  # noqa: F401  (installed, or on PYTHONPATH with its kernels)
+except ImportError:  # a plain checkout: the package from the repository
+    sys.path.insert(0, str(HERE.parent))
 
 SCENE = """
 name: throughput
