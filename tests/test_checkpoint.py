@@ -158,3 +158,37 @@ def test_sigkill_leaves_a_readable_result(tmp_path):
         f.visititems(complete)
         assert np.isfinite(f["particles/grains/position/value"][-1]).all()
         assert "parameters" in f and "h5md" in f
+
+
+def test_sigterm_at_random_moments_resumes_to_the_straight_result(tmp_path):
+    """SIGTERM at random moments (seeded) of a settle → trim → relax run: each time the result stays readable and
+    the checkpoint resumes to a final state equal bit for bit to the straight run's."""
+    scene = tmp_path / "short.yaml"
+    scene.write_text(SHORT)
+    straight = tmp_path / "straight"
+    run_scene(load_scene_text(SHORT), out=straight, quiet=True, device="cpu")
+    reference = _final(straight)
+    rng = np.random.default_rng(7)
+    interrupted = 0
+    for trial, delay in enumerate(rng.uniform(0.5, 6.0, 3)):
+        out = tmp_path / f"cut{trial}"
+        cmd = [sys.executable, "-m", "demwarp.scenario", str(scene), "--quiet", "--device", "cpu", "--out", str(out)]
+        p = subprocess.Popen(cmd, cwd=ROOT, stderr=subprocess.PIPE, text=True)
+        deadline = time.time() + 120
+        while not (out / "result.h5").exists() and time.time() < deadline and p.poll() is None:
+            time.sleep(0.05)
+        time.sleep(delay)
+        if p.poll() is None:
+            os.kill(p.pid, signal.SIGTERM)
+        _, err = p.communicate(timeout=300)
+        assert p.returncode in (0, 130), err
+        with h5py.File(out / "result.h5") as f:
+            assert f["particles/grains/position/value"].shape[0] >= 1
+        if p.returncode == 130:
+            interrupted += 1
+            r = subprocess.run([sys.executable, "-m", "demwarp.scenario", str(scene), "--quiet", "--resume", str(out)],
+                               cwd=ROOT, capture_output=True, text=True, timeout=600)
+            assert r.returncode == 0, r.stderr
+        for x, y in zip(reference, _final(out)):
+            assert np.array_equal(x, y), f"trial {trial} (SIGTERM after {delay:.2f} s)"
+    assert interrupted >= 1  # at least one trial was really cut

@@ -1,0 +1,190 @@
+"""Run time against error (issue 6), run by hand:
+
+    python benchmarks/accuracy.py [--device cpu] [--quick]
+
+The standard impact: four copies of the benchmarks' settled tile side by side (5176 study grains, Table I sizes,
+Tables II-III materials, in a 20 mm steel box, 13 mm deep) struck by a 6 mm steel sphere from h = 10 cm
+(V_p = 1.40 m/s); relax 2 ms, then 8 ms of impact. The reference is float64 at Δt = 0.0125 T_R; the convergence runs (0.025, 0.05 T_R) show that halving
+the step changes nothing measurable there. Each variant is timed (wall time of the whole run, warm kernel cache)
+and compared with the reference on the penetration depth δ, the time of the first stop, the peak deceleration,
+the rebound, the crater diameter D_c and the trajectory z_p(t) (relative L2 over the impact). Variants: time step
+0.05-0.3 T_R, float32, softened grains (E/10, E/100, the step following T_R), the neighbour skin, the reordering
+policy, and the rolling model.
+
+Writes ``benchmarks/results/accuracy_<device>_<date>.json`` and ``docs/accuracy_pareto.png``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import pathlib
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+HERE = pathlib.Path(__file__).resolve().parent
+try:
+    import demwarp.kernels  # noqa: F401  (installed, or on PYTHONPATH with its kernels)
+except ImportError:
+    sys.path.insert(0, str(HERE.parent))
+
+SCENE = """
+name: accuracy
+precision: float64
+seed: 1
+gravity: [0.0, 0.0, -9.81]
+time_step: {rayleigh_fraction: 0.1}
+materials:
+  sand:  {youngs_modulus: 1.0e8,  poisson_ratio: 0.3, density: 2600}
+  steel: {youngs_modulus: 2.0e10, poisson_ratio: 0.3, density: 7865}
+  wall:  {youngs_modulus: 2.0e11, poisson_ratio: 0.3, density: 7865}
+interactions:
+  - {between: [sand, sand],  restitution: 0.6, friction: 0.52, rolling_friction: 0.3}
+  - {between: [sand, steel], restitution: 0.6, friction: 0.5,  rolling_friction: 0.05}
+  - {between: [sand, wall],  restitution: 0.6, friction: 0.5,  rolling_friction: 0.05}
+  - {between: [steel, wall], restitution: 0.6, friction: 0.5,  rolling_friction: 0.05}
+contact: {rolling_model: epsd2}
+container: {shape: box, size: [0.02001, 0.02001], material: wall}
+grains: {file: tile.csv, material: sand}
+solver: {skin: 0.0003}
+stages:
+  - relax: {time: 0.002}
+  - impact:
+      projectile: {material: steel, diameter: 0.006, drop_height: 0.1}
+      duration: 0.008
+output: {observables_every: 1000, projectile_every: 5, vtk: false}
+"""
+
+REFERENCE = ("reference (f64, 0.0125 T_R)", ["time_step={rayleigh_fraction: 0.0125}"])
+CONVERGENCE = [("0.025 T_R", ["time_step={rayleigh_fraction: 0.025}"]),
+               ("0.05 T_R", ["time_step={rayleigh_fraction: 0.05}"])]
+VARIANTS = [
+    ("0.1 T_R (default)", []),
+    ("0.2 T_R", ["time_step={rayleigh_fraction: 0.2}"]),
+    ("0.3 T_R", ["time_step={rayleigh_fraction: 0.3}"]),
+    ("float32, 0.1 T_R", ["precision=float32"]),
+    ("float32, 0.2 T_R", ["precision=float32", "time_step={rayleigh_fraction: 0.2}"]),
+    ("E/10, 0.1 T_R", ["materials.sand.youngs_modulus=1.0e7"]),
+    ("E/100, 0.1 T_R", ["materials.sand.youngs_modulus=1.0e6"]),
+    ("E/10, float32, 0.2 T_R", ["materials.sand.youngs_modulus=1.0e7", "precision=float32",
+                                "time_step={rayleigh_fraction: 0.2}"]),
+    ("skin 0.1 mm", ["solver.skin=0.0001"]),
+    ("skin 0.6 mm", ["solver.skin=0.0006"]),
+    ("no reordering", ["solver.reorder_every=0"]),
+    ("rolling CDT", ["contact.rolling_model=cdt"]),
+    ("no rolling resistance", ["contact.rolling_model=none"]),
+]
+MEASURES = ("penetration_depth", "first_stop_time", "peak_deceleration", "rebound", "crater_diameter")
+
+
+def run(label, overrides, device, workdir):
+    from demwarp.config import load_scene_text
+    from demwarp.results import open_result
+    from demwarp.scenario import run_scene
+
+    out = workdir / label.replace(" ", "_").replace("/", "_").replace(",", "").replace("(", "").replace(")", "")
+    scene = load_scene_text(SCENE, overrides=[*overrides, f"output.directory={out}"],
+                            source=str(workdir / "accuracy.yaml"), base_dir=str(workdir))
+    t = time.perf_counter()
+    run_scene(scene, device=device, quiet=True)
+    wall = time.perf_counter() - t
+    with open_result(out) as r:
+        res = r.results
+        tr = r.trajectory()
+        steps = sum(int(st.get("steps", 0)) for st in r.stages.values())
+    return {"label": label, "overrides": overrides, "wall_s": wall, "steps": steps,
+            **{k: float(res.get(k, np.nan)) for k in MEASURES},
+            "traj_t": tr.time, "traj_z": tr.position[:, 2]}
+
+
+def compare(ref, r):
+    err = {}
+    for k in MEASURES:
+        a, b = ref[k], r[k]
+        err[k] = abs(b - a) / abs(a) if np.isfinite(a) and np.isfinite(b) and a != 0 else float("nan")
+    t_end = min(ref["traj_t"][-1], r["traj_t"][-1])
+    t = ref["traj_t"][ref["traj_t"] <= t_end]
+    z_ref = ref["traj_z"][: len(t)]
+    z = np.interp(t, r["traj_t"], r["traj_z"])
+    depth = z_ref[0] - z_ref  # displacement from the contact point
+    err["trajectory_L2"] = float(np.linalg.norm(z - z_ref) / np.linalg.norm(depth)) if np.any(depth) else float("nan")
+    return err
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--quick", action="store_true", help="reference at 0.025 T_R and fewer variants (a smoke run)")
+    p.add_argument("--out", default=str(HERE / "results"))
+    p.add_argument("--plot", default=str(HERE.parent / "docs" / "accuracy_pareto.png"))
+    a = p.parse_args(argv)
+    from demwarp.grains import GrainSet, write_grain_csv
+    from demwarp.simulation import init_warp
+
+    wp = init_warp()
+    work = pathlib.Path(tempfile.mkdtemp(prefix="demwarp-accuracy-"))
+    sys.path.insert(0, str(HERE))
+    from throughput import stacked_bed
+
+    bed, width, _ = stacked_bed(4 * 1294, HERE / "data" / "tile.npz")
+    assert abs(width - 0.020) < 1e-9, width
+    n = bed.count
+    write_grain_csv(work / "tile.csv", GrainSet(position=bed.position, radius=bed.radius,
+                                                material=np.zeros(n, dtype=np.int32), velocity=np.zeros((n, 3)),
+                                                angular_velocity=np.zeros((n, 3))), ("sand",))
+    reference, convergence, variants = REFERENCE, CONVERGENCE, VARIANTS
+    if a.quick:
+        reference, convergence, variants = CONVERGENCE[0], [], VARIANTS[:2]
+    run("warm-up", ["stages.impact.duration=0.0005", "stages.relax.time=0.0001"], a.device, work)  # compile
+    ref = run(reference[0], reference[1], a.device, work)
+    rows = []
+    for label, ov in [*convergence, *variants]:
+        r = run(label, ov, a.device, work)
+        r["error"] = compare(ref, r)
+        r["speedup"] = ref["wall_s"] / r["wall_s"]
+        rows.append(r)
+        e = r["error"]
+        print(f"{label:>28}: {r['wall_s']:7.1f} s  δ {e['penetration_depth']:.2e}  t_stop {e['first_stop_time']:.2e}  "
+              f"a_peak {e['peak_deceleration']:.2e}  rebound {e['rebound']:.2e}  D_c {e['crater_diameter']:.2e}  "
+              f"z(t) L2 {e['trajectory_L2']:.2e}", flush=True)
+    print(f"reference: {ref['wall_s']:.1f} s, δ = {ref['penetration_depth'] * 1e3:.4f} mm, first stop "
+          f"{ref['first_stop_time'] * 1e3:.3f} ms, a_peak {ref['peak_deceleration']:.1f} m/s², D_c "
+          f"{ref['crater_diameter'] * 1e3:.2f} mm")
+    date = datetime.date.today().isoformat()
+    dev = wp.get_device(a.device)
+    out = pathlib.Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    def clean(r):
+        return {k: v for k, v in r.items() if not k.startswith("traj_")}
+
+    path = out / f"accuracy_{'cuda' if dev.is_cuda else 'cpu'}_{date}.json"
+    path.write_text(json.dumps({"meta": {"date": date, "device_name": dev.name,
+                                         "command": " ".join(["python", "benchmarks/accuracy.py", *sys.argv[1:]])},
+                                "reference": clean(ref), "runs": [clean(r) for r in rows]}, indent=1))
+    print(f"wrote {path}")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
+    for r in rows:
+        err = max(r["error"]["trajectory_L2"], 1e-7)
+        ax.plot(r["wall_s"], err, "o")
+        ax.annotate(r["label"], (r["wall_s"], err), fontsize=7, xytext=(4, 2), textcoords="offset points")
+    ax.axvline(ref["wall_s"], color="0.6", ls=":", label="reference run time")
+    ax.set(xscale="log", yscale="log", xlabel=f"run time (s, {dev.name})",
+           ylabel="projectile trajectory error (relative L2)", title=f"run time against error ({n} grains)")
+    ax.legend(fontsize="small")
+    pathlib.Path(a.plot).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(a.plot, dpi=140)
+    print(f"wrote {a.plot}")
+
+
+if __name__ == "__main__":
+    main()
