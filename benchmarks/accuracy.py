@@ -4,12 +4,13 @@
 
 The standard impact: four copies of the benchmarks' settled tile side by side (5176 study grains, Table I sizes,
 Tables II-III materials, in a 20 mm steel box, 13 mm deep) struck by a 6 mm steel sphere from h = 10 cm
-(V_p = 1.40 m/s); relax 2 ms, then 8 ms of impact. The reference is float64 at Δt = 0.0125 T_R; the convergence runs (0.025, 0.05 T_R) show that halving
+(V_p = 1.40 m/s); relax 2 ms, then 12 ms of impact. The reference is float64 at Δt = 0.0125 T_R; the convergence runs (0.025, 0.05 T_R) show that halving
 the step changes nothing measurable there. Each variant is timed (wall time of the whole run, warm kernel cache)
 and compared with the reference on the penetration depth δ, the time of the first stop, the peak deceleration,
 the rebound, the crater diameter D_c and the trajectory z_p(t) (relative L2 over the impact). Variants: time step
 0.05-0.3 T_R, float32, softened grains (E/10, E/100, the step following T_R), the neighbour skin, the reordering
-policy, and the rolling model.
+policy, and the rolling model. A run whose only change is one grain moved by 1 nm measures the noise floor of
+the measures (granular dynamics amplify any difference: below that floor a variant's error means nothing).
 
 Writes ``benchmarks/results/accuracy_<device>_<date>.json`` and ``docs/accuracy_pareto.png``.
 """
@@ -55,7 +56,7 @@ stages:
   - relax: {time: 0.002}
   - impact:
       projectile: {material: steel, diameter: 0.006, drop_height: 0.1}
-      duration: 0.008
+      duration: 0.012
 output: {observables_every: 1000, projectile_every: 5, vtk: false}
 """
 
@@ -72,6 +73,7 @@ VARIANTS = [
     ("E/100, 0.1 T_R", ["materials.sand.youngs_modulus=1.0e6"]),
     ("E/10, float32, 0.2 T_R", ["materials.sand.youngs_modulus=1.0e7", "precision=float32",
                                 "time_step={rayleigh_fraction: 0.2}"]),
+    ("one grain moved 1 nm", ["grains.file=tile_perturbed.csv"]),
     ("skin 0.1 mm", ["solver.skin=0.0001"]),
     ("skin 0.6 mm", ["solver.skin=0.0006"]),
     ("no reordering", ["solver.reorder_every=0"]),
@@ -133,9 +135,11 @@ def main(argv=None):
     bed, width, _ = stacked_bed(4 * 1294, HERE / "data" / "tile.npz")
     assert abs(width - 0.020) < 1e-9, width
     n = bed.count
-    write_grain_csv(work / "tile.csv", GrainSet(position=bed.position, radius=bed.radius,
-                                                material=np.zeros(n, dtype=np.int32), velocity=np.zeros((n, 3)),
-                                                angular_velocity=np.zeros((n, 3))), ("sand",))
+    for name, shift in (("tile.csv", 0.0), ("tile_perturbed.csv", 1e-9)):
+        x = bed.position.copy()
+        x[0, 0] += shift
+        write_grain_csv(work / name, GrainSet(position=x, radius=bed.radius, material=np.zeros(n, dtype=np.int32),
+                                              velocity=np.zeros((n, 3)), angular_velocity=np.zeros((n, 3))), ("sand",))
     reference, convergence, variants = REFERENCE, CONVERGENCE, VARIANTS
     if a.quick:
         reference, convergence, variants = CONVERGENCE[0], [], VARIANTS[:2]

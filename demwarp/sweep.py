@@ -1,0 +1,356 @@
+"""Parameter sweeps on Dask (DESIGN §10): ``python -m demwarp.sweep SWEEP.yaml [--scheduler local|ADDRESS] [--out DIR]``.
+
+A sweep file names a base scene and the overrides to vary, in ``--set`` syntax::
+
+    base: ../impact.yaml              # the base scene (relative to this file)
+    out: runs/sweep-morphology        # where the runs go (--out wins)
+    device: auto                      # each run's --device (cuda: one Dask worker per GPU)
+    impact_keys: [stages.impact, stages.relax]   # keys that do not change the bed (prefixes)
+    grid:                             # every combination...
+      stages.impact.projectile.drop_height: [0.075, 0.25, 0.5, 1.0]
+      stages.settle.friction: [0.52, 0.1, 0.0]
+    runs:                             # ...and/or listed runs (each a mapping of overrides)
+      - {stages.impact.projectile.spin: "{ratio: 1.0, axis: [0, 1, 0]}"}
+
+The base scene's stages are split at its first ``relax`` or ``impact``: the stages before (settle, trim)
+make the bed, computed once per distinct set of bed overrides (every override whose key is not under an
+``impact_keys`` prefix); each impact then starts from that bed's checkpoint (``grains: {file: …}``) and runs the
+remaining stages. Every run is ``python -m demwarp.scenario`` in a subprocess of a Dask task: a crash, a bad
+override or an instability fails that run alone (its one-line error goes to the table) and the others go on.
+
+Output under ``out``: ``beds/bed-<hash>/``, ``runs/run-<hash>/`` (each with ``result.h5``, ``overrides.json``
+and ``done.json`` once finished), and ``table.csv`` / ``table.h5``: one row per run with its overrides
+(``set:<key>`` columns), status, error and ``/results``, rewritten as runs finish. A sweep run again skips what
+is done (an interrupted sweep resumes). Progress lines give the done / running / failed counts; the Dask
+dashboard address is printed at the start.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import hashlib
+import itertools
+import json
+import logging
+import os
+import pathlib
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import ConfigError
+
+log = logging.getLogger(__name__)
+
+SWEEP_KEYS = ("base", "out", "device", "impact_keys", "grid", "runs", "name", "workers")
+
+
+@dataclass
+class Sweep:
+    """A parsed sweep file (see the module docstring)."""
+
+    source: pathlib.Path
+    base: pathlib.Path
+    out: pathlib.Path
+    device: str = "auto"
+    impact_keys: tuple = ("stages.impact", "stages.relax")
+    runs: list = field(default_factory=list)  # list of dicts {key: value-as-YAML-text}
+    workers: int | None = None
+
+
+def _text(value) -> str:
+    """An override value in --set syntax (YAML text)."""
+    if isinstance(value, str):
+        return value
+    return json.dumps(value)
+
+
+def load_sweep(path, out=None) -> Sweep:
+    """Read and check a sweep file; one ConfigError line per problem."""
+    from .config import load_yaml
+
+    path = pathlib.Path(path)
+    if not path.exists():
+        raise ConfigError([("", f"sweep file {path} does not exist")])
+    raw = load_yaml(path.read_text(), str(path))
+    where = str(path)
+    if not isinstance(raw, dict):
+        raise ConfigError([(where, "a sweep file is a mapping with base, grid and/or runs")])
+    unknown = [k for k in raw if k not in SWEEP_KEYS]
+    if unknown:
+        raise ConfigError([(f"{where}: {unknown[0]}", f"unknown key; known keys: {', '.join(SWEEP_KEYS)}")])
+    if "base" not in raw:
+        raise ConfigError([(f"{where}: base", "required key is missing (the base scene file)")])
+    base = (path.parent / str(raw["base"])).resolve()
+    if not base.exists():
+        raise ConfigError([(f"{where}: base", f"scene file {base} does not exist")])
+    grid = raw.get("grid") or {}
+    if not isinstance(grid, dict) or any(not isinstance(v, list) or not v for v in grid.values()):
+        raise ConfigError([(f"{where}: grid", "must map each key to a non-empty list of values")])
+    listed = raw.get("runs") or []
+    if not isinstance(listed, list) or any(not isinstance(r, dict) for r in listed):
+        raise ConfigError([(f"{where}: runs", "must be a list of mappings of overrides")])
+    keys = list(grid)
+    combos = [dict(zip(keys, (_text(v) for v in values))) for values in itertools.product(*grid.values())]
+    runs = (combos if grid else []) + [{k: _text(v) for k, v in r.items()} for r in listed]
+    if not runs:
+        runs = [{}]
+    out_dir = pathlib.Path(out) if out else pathlib.Path(str(raw.get("out", f"runs/sweep-{path.stem}")))
+    impact_keys = tuple(raw.get("impact_keys", ("stages.impact", "stages.relax")))
+    return Sweep(source=path, base=base, out=out_dir, device=str(raw.get("device", "auto")),
+                 impact_keys=impact_keys, runs=runs, workers=raw.get("workers"))
+
+
+def _digest(obj) -> str:
+    return hashlib.sha1(json.dumps(obj, sort_keys=True).encode()).hexdigest()[:10]
+
+
+def plan(sweep: Sweep):
+    """Validate every run's scene and split it into (bed, impact) jobs.
+
+    Returns (beds: {bed_id: job}, impacts: [job]); a job is a dict with its scene dict, out dir and overrides.
+    Every run's scene is validated here: a bad override fails that run at once (status "invalid").
+    """
+    import yaml
+
+    from .config import apply_override, load_yaml, validate
+
+    base_text = sweep.base.read_text()
+    beds, impacts = {}, []
+    for overrides in sweep.runs:
+        run_id = "run-" + _digest(overrides)
+        job = {"id": run_id, "overrides": overrides, "dir": str(sweep.out / "runs" / run_id)}
+        raw = load_yaml(base_text, str(sweep.base))
+        try:
+            for key, value in overrides.items():
+                apply_override(raw, f"{key}={value}")
+            validate(copy.deepcopy(raw), source=str(sweep.base), base_dir=str(sweep.base.parent))
+        except ConfigError as exc:
+            job.update(status="invalid", error=exc.lines()[0])
+            impacts.append(job)
+            continue
+        stages = raw["stages"]
+        kinds = [next(iter(s)) for s in stages]
+        split = next((k for k, kind in enumerate(kinds) if kind in ("relax", "impact")), len(stages))
+        bed_over = {k: v for k, v in overrides.items() if not any(k == p or k.startswith(p + ".")
+                                                                  for p in sweep.impact_keys)}
+        if split == 0:  # nothing to share: the run is one scene
+            job["scene"] = _plain(raw, sweep.base.parent)
+            impacts.append(job)
+            continue
+        bed_raw = load_yaml(base_text, str(sweep.base))
+        for key, value in bed_over.items():
+            apply_override(bed_raw, f"{key}={value}")
+        bed_raw["stages"] = bed_raw["stages"][:split]
+        bed_raw["name"] = f"{raw.get('name', 'scene')}-bed"
+        bed_id = "bed-" + _digest(bed_over)
+        bed_dir = sweep.out / "beds" / bed_id
+        beds.setdefault(bed_id, {"id": bed_id, "overrides": bed_over, "dir": str(bed_dir),
+                                 "scene": _plain(bed_raw, sweep.base.parent)})
+        raw["stages"] = stages[split:]
+        raw["grains"] = {"file": str((bed_dir / "checkpoint.h5").resolve())}
+        job.update(bed=bed_id, scene=_plain(raw, sweep.base.parent))
+        impacts.append(job)
+    _ = yaml
+    return beds, impacts
+
+
+def _plain(raw, base_dir):
+    """A raw scene tree as plain YAML-dumpable data, with relative grain files made absolute."""
+    data = json.loads(json.dumps(raw, default=lambda o: o if not hasattr(o, "items") else dict(o)))
+    grains = data.get("grains") or {}
+    if isinstance(grains, dict) and "file" in grains and not os.path.isabs(str(grains["file"])):
+        grains["file"] = str((pathlib.Path(base_dir) / grains["file"]).resolve())
+    return data
+
+
+def _worker_device(device: str) -> str:
+    """cuda on a worker of a local per-GPU cluster: the GPU of the worker's index."""
+    if device != "cuda":
+        return device
+    try:
+        from distributed import get_worker
+
+        name = get_worker().name
+        index = int(name) if str(name).isdigit() else 0
+    except (ImportError, ValueError):
+        index = 0
+    count = int(os.environ.get("DEMWARP_GPUS", "1"))
+    return f"cuda:{index % max(count, 1)}"
+
+
+def run_job(job: dict, device: str, after=None) -> dict:
+    """Run one scene in a subprocess (a Dask task): writes scene.yaml, overrides.json and, on success, done.json.
+    Returns the job's outcome: status ok / failed / skipped, the error line, the wall time. ``after`` is the
+    outcome of the bed this run starts from (a failed bed fails the run)."""
+    import yaml
+
+    out = pathlib.Path(job["dir"])
+    if (out / "done.json").exists():
+        return {**json.loads((out / "done.json").read_text()), "skipped": True}
+    if after is not None and after.get("status") != "ok":
+        return {"id": job["id"], "status": "failed", "error": f"its bed {after['id']} failed: {after.get('error')}"}
+    out.mkdir(parents=True, exist_ok=True)
+    scene_path = out / "scene_in.yaml"
+    scene_path.write_text(yaml.safe_dump(job["scene"], sort_keys=False))
+    (out / "overrides.json").write_text(json.dumps(job["overrides"], indent=1))
+    t = time.perf_counter()
+    cmd = [sys.executable, "-m", "demwarp.scenario", str(scene_path), "--quiet", "--out", str(out),
+           "--device", _worker_device(device)]
+    if (out / "checkpoint.h5").exists() and (out / "result.h5").exists():  # an interrupted run: continue it
+        cmd = [sys.executable, "-m", "demwarp.scenario", str(scene_path), "--quiet", "--resume", str(out),
+               "--device", _worker_device(device)]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    wall = time.perf_counter() - t
+    if p.returncode != 0:
+        lines = [ln for ln in p.stderr.strip().splitlines() if ln.startswith("error:")] or \
+            p.stderr.strip().splitlines()[-1:] or [f"exit status {p.returncode}"]
+        return {"id": job["id"], "status": "failed", "error": lines[-1], "exit_status": p.returncode, "wall_s": wall}
+    outcome = {"id": job["id"], "status": "ok", "error": "", "wall_s": wall}
+    (out / "done.json").write_text(json.dumps(outcome))
+    return outcome
+
+
+def write_table(sweep: Sweep, impacts, outcomes):
+    """``table.csv`` and ``table.h5``: one row per run (overrides, status, error, wall time, /results)."""
+    import csv
+
+    import h5py
+
+    from .results import open_result, run_row
+
+    rows = []
+    for job in impacts:
+        o = outcomes.get(job["id"], {"status": job.get("status", "pending"), "error": job.get("error", "")})
+        row = {"run": job["id"], "status": o.get("status"), "error": o.get("error", ""),
+               "wall_s": o.get("wall_s", np.nan)}
+        row.update({f"set:{k}": v for k, v in job["overrides"].items()})
+        result = pathlib.Path(job["dir"]) / "result.h5"
+        if o.get("status") == "ok" and result.exists():
+            with open_result(result) as r:
+                row.update({k: v for k, v in run_row(r).items() if k not in ("run", "name")})
+        rows.append(row)
+    keys = []
+    for row in rows:
+        keys += [k for k in row if k not in keys]
+    sweep.out.mkdir(parents=True, exist_ok=True)
+    tmp = sweep.out / "table.csv.tmp"
+    with open(tmp, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        for row in rows:
+            w.writerow({k: row.get(k, "") for k in keys})
+    tmp.replace(sweep.out / "table.csv")
+    tmp = sweep.out / "table.h5.tmp"
+    with h5py.File(tmp, "w") as f:
+        for k in keys:
+            col = [row.get(k, np.nan) for row in rows]
+            if all(isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, bool) for v in col):
+                f.create_dataset(k, data=np.asarray(col, dtype=np.float64))
+            else:
+                f.create_dataset(k, data=np.array(["" if v is None or (isinstance(v, float) and np.isnan(v)) else
+                                                   str(v) for v in col], dtype=h5py.string_dtype()))
+    tmp.replace(sweep.out / "table.h5")
+    return rows
+
+
+def client_for(scheduler: str, workers: int | None, device: str):
+    """A Dask client: a new local cluster (one worker per GPU for cuda, else per CPU core) or an existing
+    scheduler at ``scheduler`` (an address such as tcp://host:8786)."""
+    from distributed import Client, LocalCluster
+
+    if scheduler != "local":
+        return Client(scheduler)
+    if workers is None:
+        if device.startswith("cuda") or device == "auto":
+            try:
+                from .simulation import init_warp
+
+                gpus = init_warp().get_cuda_device_count()
+            except Exception:  # noqa: BLE001  (no Warp CUDA: count the CPU)
+                gpus = 0
+        else:
+            gpus = 0
+        workers = gpus if gpus else max(1, (os.cpu_count() or 1))
+        os.environ["DEMWARP_GPUS"] = str(gpus)
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
+                           silence_logs=logging.WARNING)
+    return Client(cluster)
+
+
+def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, quiet=False) -> list:
+    """Plan the sweep, run the beds then the impacts on Dask, keep the table up to date; returns its rows."""
+    from distributed import as_completed
+
+    beds, impacts = plan(sweep)
+    device = "cuda" if sweep.device in ("cuda", "auto") and _has_cuda() else sweep.device
+    if device == "auto":
+        device = "cpu"
+    outcomes = {j["id"]: {"status": "invalid", "error": j["error"]} for j in impacts if j.get("status") == "invalid"}
+    write_table(sweep, impacts, outcomes)
+    todo = [j for j in impacts if j.get("status") != "invalid"]
+    say = (lambda *a: None) if quiet else (lambda msg: print(msg, flush=True))
+    with client_for(scheduler, workers or sweep.workers, device) as client:
+        say(f"demwarp sweep: {len(beds)} bed(s), {len(todo)} impact run(s) ({len(outcomes)} invalid); "
+            f"dashboard {client.dashboard_link}")
+        bed_futures = {bid: client.submit(run_job, job, device, key=f"{bid}", pure=False) for bid, job in beds.items()}
+        futures = {}
+        for job in todo:
+            after = bed_futures.get(job.get("bed"))
+            futures[client.submit(run_job, job, device, after, key=job["id"], pure=False)] = job["id"]
+        done = failed = 0
+        for fut in as_completed(list(futures)):
+            try:
+                o = fut.result()
+            except Exception as exc:  # noqa: BLE001  (a worker lost: report the run, go on)
+                o = {"id": futures[fut], "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
+            outcomes[futures[fut]] = o
+            done += o["status"] == "ok"
+            failed += o["status"] != "ok"
+            write_table(sweep, impacts, outcomes)
+            running = len(futures) - done - failed
+            say(f"  {o['id']}: {o['status']}{' (already done)' if o.get('skipped') else ''}"
+                f"{' — ' + o['error'] if o.get('error') else ''}   [done {done}, running {running}, "
+                f"failed {failed + len([1 for v in outcomes.values() if v['status'] == 'invalid'])}]")
+    rows = write_table(sweep, impacts, outcomes)
+    say(f"table: {sweep.out / 'table.csv'}")
+    return rows
+
+
+def _has_cuda() -> bool:
+    try:
+        from .simulation import init_warp
+
+        return init_warp().get_cuda_device_count() > 0
+    except Exception:  # noqa: BLE001
+        return False
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m demwarp.sweep", description="Run a demwarp parameter sweep on Dask.")
+    p.add_argument("sweep", help="sweep file (YAML)")
+    p.add_argument("--scheduler", default="local", help="local (a new local cluster) or a scheduler address")
+    p.add_argument("--workers", type=int, help="workers of the local cluster (default: one per GPU, else per core)")
+    p.add_argument("--out", help="output directory (default: the sweep's out)")
+    p.add_argument("--quiet", action="store_true")
+    a = p.parse_args(argv)
+    logging.basicConfig(level=logging.WARNING)
+    try:
+        sweep = load_sweep(a.sweep, out=a.out)
+        rows = run_sweep(sweep, scheduler=a.scheduler, workers=a.workers, quiet=a.quiet)
+    except ConfigError as exc:
+        for line in exc.lines():
+            print(f"error: {line}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("error: interrupted; finished runs are kept, run the sweep again to go on", file=sys.stderr)
+        return 130
+    return 0 if all(r["status"] == "ok" for r in rows) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
