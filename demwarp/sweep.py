@@ -1,4 +1,6 @@
-"""Parameter sweeps on Dask (DESIGN §10): ``python -m demwarp.sweep SWEEP.yaml [--scheduler local|ADDRESS] [--out DIR]``.
+"""Parameter sweeps on Dask (DESIGN §10).
+
+    python -m demwarp.sweep SWEEP.yaml [--scheduler local|ADDRESS] [--workers N] [--out DIR]
 
 A sweep file names a base scene and the overrides to vary, in ``--set`` syntax::
 
