@@ -6,8 +6,10 @@ The standard impact: four copies of the benchmarks' settled tile side by side (5
 Tables II-III materials, in a 20 mm steel box, 13 mm deep) struck by a 6 mm steel sphere from h = 10 cm
 (V_p = 1.40 m/s); relax 2 ms, then 12 ms of impact. The reference is float64 at Δt = 0.0125 T_R; the convergence runs (0.025, 0.05 T_R) show that halving
 the step changes nothing measurable there. Each variant is timed (wall time of the whole run, warm kernel cache)
-and compared with the reference on the penetration depth δ, the time of the first stop, the peak deceleration,
-the rebound, the crater diameter D_c and the trajectory z_p(t) (relative L2 over the impact). Variants: time step
+and compared with the reference on the penetration depth δ, the slow-down time t_20 (from contact until the
+speed is below 20 % of V_p: the projectile then sinks slowly on, so the rest time t_c lies beyond the window and
+t_20 stands for it), the peak deceleration, the rebound, the crater diameter D_c and the trajectory z_p(t)
+(relative L2 over the impact). Variants: time step
 0.05-0.3 T_R, float32, softened grains (E/10, E/100, the step following T_R), the neighbour skin, the reordering
 policy, and the rolling model. A run whose only change is one grain moved by 1 nm measures the noise floor of
 the measures (granular dynamics amplify any difference: below that floor a variant's error means nothing).
@@ -80,7 +82,8 @@ VARIANTS = [
     ("rolling CDT", ["contact.rolling_model=cdt"]),
     ("no rolling resistance", ["contact.rolling_model=none"]),
 ]
-MEASURES = ("penetration_depth", "first_stop_time", "peak_deceleration", "rebound", "crater_diameter")
+MEASURES = ("penetration_depth", "stopping_time", "first_stop_time", "peak_deceleration", "rebound", "crater_diameter")
+RELATIVE = ("penetration_depth", "slowdown_time", "peak_deceleration", "crater_diameter")
 
 
 def run(label, overrides, device, workdir):
@@ -100,14 +103,23 @@ def run(label, overrides, device, workdir):
         steps = sum(int(st.get("steps", 0)) for st in r.stages.values())
     return {"label": label, "overrides": overrides, "wall_s": wall, "steps": steps,
             **{k: float(res.get(k, np.nan)) for k in MEASURES},
+            "slowdown_time": _slowdown_time(tr.time, tr.velocity_y),
             "traj_t": tr.time, "traj_z": tr.position[:, 2]}
+
+
+def _slowdown_time(t, vy, fraction=0.2):
+    """Time [s] from the first contact until the projectile is slower than ``fraction`` of its impact speed (a
+    stopping time the 12 ms window always contains: the projectile then sinks slowly, t_c lies beyond it)."""
+    slow = np.nonzero(np.abs(vy) < fraction * abs(vy[0]))[0]
+    return float(t[slow[0]]) if slow.size else float("nan")
 
 
 def compare(ref, r):
     err = {}
-    for k in MEASURES:
+    for k in RELATIVE:
         a, b = ref[k], r[k]
         err[k] = abs(b - a) / abs(a) if np.isfinite(a) and np.isfinite(b) and a != 0 else float("nan")
+    err["rebound_abs_m"] = abs(r["rebound"] - ref["rebound"])  # (the reference's rebound may be 0)
     t_end = min(ref["traj_t"][-1], r["traj_t"][-1])
     t = ref["traj_t"][ref["traj_t"] <= t_end]
     z_ref = ref["traj_z"][: len(t)]
@@ -152,12 +164,12 @@ def main(argv=None):
         r["speedup"] = ref["wall_s"] / r["wall_s"]
         rows.append(r)
         e = r["error"]
-        print(f"{label:>28}: {r['wall_s']:7.1f} s  δ {e['penetration_depth']:.2e}  t_stop {e['first_stop_time']:.2e}  "
-              f"a_peak {e['peak_deceleration']:.2e}  rebound {e['rebound']:.2e}  D_c {e['crater_diameter']:.2e}  "
-              f"z(t) L2 {e['trajectory_L2']:.2e}", flush=True)
-    print(f"reference: {ref['wall_s']:.1f} s, δ = {ref['penetration_depth'] * 1e3:.4f} mm, first stop "
-          f"{ref['first_stop_time'] * 1e3:.3f} ms, a_peak {ref['peak_deceleration']:.1f} m/s², D_c "
-          f"{ref['crater_diameter'] * 1e3:.2f} mm")
+        print(f"{label:>28}: {r['wall_s']:7.1f} s  δ {e['penetration_depth']:.2e}  t_20 {e['slowdown_time']:.2e}  "
+              f"a_peak {e['peak_deceleration']:.2e}  rebound ±{e['rebound_abs_m'] * 1e6:.1f} µm  "
+              f"D_c {e['crater_diameter']:.2e}  z(t) L2 {e['trajectory_L2']:.2e}", flush=True)
+    print(f"reference: {ref['wall_s']:.1f} s, δ = {ref['penetration_depth'] * 1e3:.4f} mm (at 12 ms), t_20 "
+          f"{ref['slowdown_time'] * 1e3:.3f} ms, a_peak {ref['peak_deceleration']:.1f} m/s², rebound "
+          f"{ref['rebound'] * 1e6:.1f} µm, D_c {ref['crater_diameter'] * 1e3:.2f} mm")
     date = datetime.date.today().isoformat()
     dev = wp.get_device(a.device)
     out = pathlib.Path(a.out)

@@ -12,7 +12,8 @@ from demwarp.config import load_scene
 from demwarp.errors import InstabilityError
 from demwarp.scenario import main
 
-SCENES = sorted(p for p in (ROOT / "scenarios").rglob("*.yaml") if "paper" not in p.parts)
+SCENES = sorted(p for p in (ROOT / "scenarios").rglob("*.yaml")
+                if "paper" not in p.parts and not p.stem.startswith("sweep_") or p.stem == "sweep_small_base")
 
 
 @pytest.mark.parametrize("path", SCENES, ids=[p.stem for p in SCENES])
@@ -21,7 +22,8 @@ def test_scene_runs_and_writes_h5md(path, tmp_path, device, capsys):
     shorten = {"rolling_on_plane": ["stages.0.time=0.02"],
                "bed_small": ["stages.settle.max_time=0.02", "grains.count=300", "stages.relax.time=0.002"],
                "impact": ["grains.count=600", "container.diameter=0.03", "stages.settle.max_time=0.06",
-                          "stages.relax.time=0.002", "stages.impact.duration=0.01"]}
+                          "stages.relax.time=0.002", "stages.impact.duration=0.01"],
+               "sweep_small_base": ["grains.count=600", "stages.settle.max_time=0.06", "stages.impact.duration=0.005"]}
     shorten = shorten.get(path.stem, [])
     code = main([str(path), "--quiet", "--device", device, "--out", str(tmp_path), *[a for s in shorten
                                                                                      for a in ("--set", s)]])
@@ -66,7 +68,7 @@ def test_impact_scene_writes_projectile_and_results(tmp_path, capsys):
         assert "/particles/settled" in f and len(f["particles/grains/radius"]) < 600
 
 
-@pytest.mark.parametrize("path", sorted((ROOT / "scenarios" / "paper").glob("*.yaml")), ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", sorted((ROOT / "scenarios" / "paper").glob("impact*.yaml")), ids=lambda p: p.stem)
 def test_paper_scenes_validate(path):
     """The full-scale scenes of scenarios/paper/ (GPU, not run here) are valid scene files of the study's sizes."""
     sc = load_scene(path)

@@ -42,10 +42,10 @@ def test_sweep_runs_and_reports_failures(sweep_file, capsys):
     assert code == 1  # some runs failed
     assert "dashboard" in printed and "done" in printed
     rows = _table(out)
-    assert len(rows) == 5
+    assert len(rows) == 7
     status = {r["set:stages.impact.projectile.drop_height"] or r.get("set:solver.max_speed"): r for r in rows}
     ok = [r for r in rows if r["status"] == "ok"]
-    assert len(ok) == 3
+    assert len(ok) == 5
     bad = [r for r in rows if r["status"] == "invalid"]
     assert len(bad) == 1 and "drop_height" in bad[0]["error"]
     failed = [r for r in rows if r["status"] == "failed"]
@@ -65,7 +65,7 @@ def test_sweep_resumes_without_redoing(sweep_file, capsys):
     stamps = {p: p.stat().st_mtime for p in out.glob("runs/*/result.h5")}
     main([str(path), "--out", str(out), "--workers", "1"])
     printed = capsys.readouterr().out
-    assert printed.count("already done") == 3
+    assert printed.count("already done") == 5
     assert {p: p.stat().st_mtime for p in out.glob("runs/*/result.h5")} == stamps
     assert json.loads(next(out.glob("runs/*/done.json")).read_text())["status"] == "ok"
 
