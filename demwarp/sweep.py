@@ -279,8 +279,15 @@ def client_for(scheduler: str, workers: int | None, device: str):
             gpus = 0
         workers = gpus if gpus else max(1, (os.cpu_count() or 1))
         os.environ["DEMWARP_GPUS"] = str(gpus)
+    def quiet():  # the in-process scheduler's INFO lines
+        for name in list(logging.root.manager.loggerDict):
+            if name.startswith("distributed"):
+                logging.getLogger(name).setLevel(logging.WARNING)
+
+    quiet()
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
                            silence_logs=logging.WARNING)
+    quiet()
     return Client(cluster)
 
 
@@ -341,6 +348,8 @@ def main(argv=None) -> int:
     p.add_argument("--quiet", action="store_true")
     a = p.parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
+    for name in ("distributed", "tornado", "bokeh"):
+        logging.getLogger(name).setLevel(logging.WARNING)
     try:
         sweep = load_sweep(a.sweep, out=a.out)
         rows = run_sweep(sweep, scheduler=a.scheduler, workers=a.workers, quiet=a.quiet)
