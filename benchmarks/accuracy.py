@@ -135,7 +135,11 @@ def main(argv=None):
     p.add_argument("--quick", action="store_true", help="reference at 0.025 T_R and fewer variants (a smoke run)")
     p.add_argument("--out", default=str(HERE / "results"))
     p.add_argument("--plot", default=str(HERE.parent / "docs" / "accuracy_pareto.png"))
+    p.add_argument("--replot", metavar="JSON", help="only redraw the plot from an earlier run's JSON")
     a = p.parse_args(argv)
+    if a.replot:
+        replot(a.replot, a.plot)
+        return
     from demwarp.grains import GrainSet, write_grain_csv
     from demwarp.simulation import init_warp
 
@@ -179,27 +183,41 @@ def main(argv=None):
         return {k: v for k, v in r.items() if not k.startswith("traj_")}
 
     path = out / f"accuracy_{'cuda' if dev.is_cuda else 'cpu'}_{date}.json"
-    path.write_text(json.dumps({"meta": {"date": date, "device_name": dev.name,
+    path.write_text(json.dumps({"meta": {"date": date, "device_name": dev.name, "grains": n,
                                          "command": " ".join(["python", "benchmarks/accuracy.py", *sys.argv[1:]])},
                                 "reference": clean(ref), "runs": [clean(r) for r in rows]}, indent=1))
     print(f"wrote {path}")
+    plot_pareto(clean(ref), [clean(r) for r in rows], n, dev.name, a.plot)
+
+
+def plot_pareto(ref, rows, grains, device_name, path):
+    """Run time against the trajectory error, one point per variant; the 1 nm run marks the noise floor."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
+    fig, ax = plt.subplots(figsize=(6.8, 4.6), constrained_layout=True)
     for r in rows:
         err = max(r["error"]["trajectory_L2"], 1e-7)
         ax.plot(r["wall_s"], err, "o")
         ax.annotate(r["label"], (r["wall_s"], err), fontsize=7, xytext=(4, 2), textcoords="offset points")
+    floor = [r["error"]["trajectory_L2"] for r in rows if "1 nm" in r["label"]]
+    if floor:
+        ax.axhline(floor[0], color="0.5", ls="--", lw=0.8, label="noise floor (one grain moved 1 nm)")
     ax.axvline(ref["wall_s"], color="0.6", ls=":", label="reference run time")
-    ax.set(xscale="log", yscale="log", xlabel=f"run time (s, {dev.name})",
-           ylabel="projectile trajectory error (relative L2)", title=f"run time against error ({n} grains)")
-    ax.legend(fontsize="small")
-    pathlib.Path(a.plot).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(a.plot, dpi=140)
-    print(f"wrote {a.plot}")
+    ax.set(xscale="log", yscale="log", xlabel=f"run time (s, {device_name})",
+           ylabel="projectile trajectory error (relative L2)", title=f"run time against error ({grains} grains)")
+    ax.legend(fontsize="small", loc="upper right")
+    pathlib.Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=140)
+    print(f"wrote {path}")
+
+
+def replot(json_path, path):
+    """Redraw the plot from a JSON this script wrote (``--replot``)."""
+    data = json.loads(pathlib.Path(json_path).read_text())
+    plot_pareto(data["reference"], data["runs"], data["meta"].get("grains", 5176), data["meta"]["device_name"], path)
 
 
 if __name__ == "__main__":
