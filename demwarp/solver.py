@@ -206,11 +206,16 @@ class Solver:
                 self._load_modules()
                 if len(self._graphs) >= 8:  # layouts change (reordering keeps them, restores and growth do not)
                     self._graphs.clear()
-                with wp.ScopedCapture(device=self.device, force_module_load=False) as capture:
-                    self._launch_block(first, steps)
-                graph = self._graphs[key] = capture.graph
+                try:
+                    with wp.ScopedCapture(device=self.device, force_module_load=False) as capture:
+                        self._launch_block(first, steps)
+                    graph = self._graphs[key] = capture.graph
+                except Exception as exc:  # noqa: BLE001  (e.g. a driver without conditional graph nodes)
+                    log.warning("graph capture failed on %s (%s): stepping without graphs", self.device, exc)
+                    self.use_graph = False
             else:
                 replayed = True
+        if self.use_graph:
             wp.capture_launch(graph)
         else:
             self._launch_block(first, steps)
