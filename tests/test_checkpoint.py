@@ -166,11 +166,13 @@ def test_sigterm_at_random_moments_resumes_to_the_straight_result(tmp_path):
     scene = tmp_path / "short.yaml"
     scene.write_text(SHORT)
     straight = tmp_path / "straight"
+    t = time.perf_counter()
     run_scene(load_scene_text(SHORT), out=straight, quiet=True, device="cpu")
+    duration = time.perf_counter() - t  # (the subprocess runs as long once its result.h5 exists)
     reference = _final(straight)
     rng = np.random.default_rng(7)
     interrupted = 0
-    for trial, delay in enumerate(rng.uniform(0.5, 6.0, 3)):
+    for trial, delay in enumerate(rng.uniform(0.1, 0.7, 3) * duration):
         out = tmp_path / f"cut{trial}"
         cmd = [sys.executable, "-m", "demwarp.scenario", str(scene), "--quiet", "--device", "cpu", "--out", str(out)]
         p = subprocess.Popen(cmd, cwd=ROOT, stderr=subprocess.PIPE, text=True)
