@@ -69,6 +69,8 @@ class Solver:
         self._graphs = {}
         self._restore_buffers = {}
         self.block_log = []  # (steps, graph replayed?) of recent blocks, for tests and benchmarks
+        self.grow_fill = 0.9  # rows grow before a block when the longest one fills more than this share
+        self.reruns = 0  # blocks run again because a row outgrew its slots
         s = state.scalar
         self.scalar = s
         self.vec3 = state.vec3
@@ -280,6 +282,7 @@ class Solver:
         while left > 0:
             block = min(left, self.block_steps)
             self._reorder_if_due()
+            self._grow_if_nearly_full()
             restore = self._restore_point() if self.keep_last_good else None
             self.contacts.begin_block()
             self._run_block(block)
@@ -293,12 +296,21 @@ class Solver:
             self.drain_samples()
 
     def _grow_and_retry(self, restore):
+        self.reruns += 1
         c = self.contacts
         largest = c.largest_row
         self._restore(restore)
         self.error.zero_()
         c.grow(int(np.ceil(largest * GROWTH)))
         log.info("neighbour rows grew to %d slots (a row of %d partners); the block runs again", c.capacity, largest)
+
+    def _grow_if_nearly_full(self):
+        """Widen the rows before a block when the last block's longest row filled more than :attr:`grow_fill` of
+        them, so that a compacting bed rarely overflows them mid-block (an overflow reruns the whole block)."""
+        c = self.contacts
+        largest = c.largest_row
+        if largest > self.grow_fill * c.capacity:
+            c.grow(int(np.ceil(largest * GROWTH)))
 
     def _reorder_if_due(self):
         if self.reorder_every and self.contacts.rebuilds - self.rebuilds_at_reorder >= self.reorder_every:

@@ -2,7 +2,7 @@
 # grains (Table I proportions at twice the study's sizes: 1.2-2.8 mm) in a 60 mm steel cylinder;
 # settle (low friction, as the study did to pack the bed) -> trim -> relax -> impact.
 # Sand is softened to E = 1e7 Pa (the study: 1e8) so the Rayleigh step 0.1 T_R is 5.3e-6 s.
-# Expected run time: about 4 minutes on one CPU core of the project's 2-core machine (measured 3 min 59 s,
+# Expected run time: about 4 minutes on one CPU core of the project's 2-core machine (measured 3 min 40 s,
 # 2026-12-14, warm kernel cache; a first run compiles for about 30 s more). Full-scale: scenarios/paper/.
 # Measured then: 9928 grains after trim, surface at 25.9 mm, bulk packing fraction 0.600 (core 0.631),
 # penetration 4.6-4.7 mm (the projectile's reaction sum depends on the memory order in its last bits),

@@ -50,10 +50,12 @@ def test_rows_that_outgrow_their_slots_rerun_the_block(device, tmp_path):
     wide.solver.setup()
     wide.contacts.grow(64)
     narrow.solver.setup()
+    narrow.solver.grow_fill = float("inf")  # no growth ahead of a block: the overflow path itself is tested
     start = narrow.contacts.capacity
     for sim in (wide, narrow):
         sim.solver.advance(1000)
     assert narrow.contacts.capacity > start  # grew on the way
+    assert narrow.solver.reruns >= 1
     assert wide.contacts.capacity == 64
     a, b = wide.state.to_host(("x", "v", "w")), narrow.state.to_host(("x", "v", "w"))
     for k in a:
