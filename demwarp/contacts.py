@@ -151,11 +151,7 @@ class Contacts:
         if not counted:  # (else rebuild() has built the grid and counted the rows)
             self.grid.build(state.x, self.cell)
             self._count_rows(state)
-        new_index = self.scratch(wp.int32, n * capacity, 0)
-        new_partner = self.scratch(wp.int32, n * capacity, 1)
-        new_count = self.scratch(wp.int32, n, 0)
-        new_t = self.scratch(self.vec3, n * capacity, 0)
-        new_r = self.scratch(self.vec3, n * capacity, 1)
+        new_index, new_partner, new_count, new_t, new_r = self.refresh_buffers()
         wp.launch(k.fill_neighbors, dim=n,
                   inputs=[self.grid.id, state.x, state.radius, state.grain_id, *cut_args, capacity],
                   outputs=[new_index, new_partner, new_count], device=self.device)
@@ -168,6 +164,14 @@ class Contacts:
             wp.copy(live, new)
         wp.launch(k.finish_build, dim=1, inputs=[self._count_max, capacity], outputs=[self._rebuilds, error],
                   device=self.device)
+
+    def refresh_buffers(self):
+        """The scratch rows :meth:`refresh` fills (allocated once per capacity; call it before capturing a graph, so
+        that no allocation happens inside one)."""
+        n, capacity = self.grain_count, self.capacity
+        return (self.scratch(wp.int32, n * capacity, 0), self.scratch(wp.int32, n * capacity, 1),
+                self.scratch(wp.int32, n, 0), self.scratch(self.vec3, n * capacity, 0),
+                self.scratch(self.vec3, n * capacity, 1))
 
     def grow(self, capacity: int):
         """Widen every row to ``capacity`` slots, keeping its partners and springs (new arrays)."""

@@ -201,6 +201,7 @@ class Solver:
             self.drain_samples()  # the block's samples start at slot 0
         replayed = False
         if self.use_graph:
+            self.contacts.refresh_buffers()  # (allocated here, never inside the capture)
             every = self.sample_every if self.projectiles.count else 0
             key = (steps, first % every if every else 0, self._layout_key())
             graph = self._graphs.get(key)
