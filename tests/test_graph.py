@@ -2,13 +2,21 @@
 
 Warp captures graphs on the CPU too (recorded and replayed), so the CUDA path's logic — rebuilds
 under a conditional node, in-place reordering at block boundaries, rows that outgrow their slots
-and send the block back to its start, projectile samples — is tested here on every device.
+and send the block back to its start, projectile samples — is tested here on every device. The
+projectile's reaction is summed with atomics, whose order on a GPU varies from run to run: on CUDA the
+comparisons use a projectile of enormous density, which falls freely whatever the grains do (its contacts
+are computed, their reaction cannot move it), so the grains' trajectories must match bit for bit; the
+projectile that the grains slow down is compared on the CPU.
 """
 
 import numpy as np
 from conftest import bed_simulation, random_bed
 
 from demwarp.projectile import Projectiles
+
+
+def _moving(device):
+    return str(device).startswith("cpu")
 
 
 def _impact(tmp_path, device, graph, squeeze=0.0):
@@ -18,7 +26,9 @@ def _impact(tmp_path, device, graph, squeeze=0.0):
     sim = bed_simulation(tmp_path, g, device, reorder_every=3, extra=["solver.block_steps=50"])
     sim.solver.use_graph = graph
     top = float((g.position[:, 2] + g.radius).max())
-    pj = Projectiles([[0.0, 0.0, top + 0.004]], [[0.0, 0.0, -2.0]], [[0.0, 30.0, 0.0]], [0.003], [1], [7865.0],
+    moving = _moving(device)
+    pj = Projectiles([[0.0, 0.0, top + (0.004 if moving else 0.0031)]], [[0.0, 0.0, -2.0 if moving else 0.0]],
+                     [[0.0, 30.0 if moving else 0.0, 0.0]], [0.003], [1], [7865.0 if moving else 1.0e30],
                      sim.state.grain_count, len(sim.model.walls), sim.state.scalar, sim.device)
     sim.solver.add_projectiles(pj, sample_every=3)
     return sim
@@ -35,7 +45,9 @@ def test_graph_replay_equals_eager_launches(device, tmp_path):
     assert graph.solver.rebuilds_at_reorder > 0  # reordered at block boundaries
     assert [step for step, _, _ in s.samples] == [step for step, _, _ in eager.solver.samples] == list(
         range(3, 1001, 3))
-    assert np.array_equal(np.array([d for _, _, d in s.samples]), np.array([d for _, _, d in eager.solver.samples]))
+    if _moving(device):
+        assert np.array_equal(np.array([d for _, _, d in s.samples]),
+                              np.array([d for _, _, d in eager.solver.samples]))
     a, b = eager.state.to_host(("x", "v", "w")), graph.state.to_host(("x", "v", "w"))
     for k in a:
         assert np.array_equal(a[k], b[k]), k
