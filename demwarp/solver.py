@@ -50,7 +50,7 @@ class Observables:
 class Solver:
     """Advances a :class:`State` and its :class:`Contacts` under a :class:`Model`.
 
-    ``step()`` is one velocity-Verlet step in LIGGGHTS order: first kick and drift, neighbour
+    A step (``_launch_step``) is one velocity-Verlet step in LIGGGHTS order: first kick and drift, neighbour
     check (rebuild when a grain moved more than skin/2), forces (pairs, walls, gravity), second kick.
     """
 
@@ -59,7 +59,6 @@ class Solver:
         self.model = model
         self.state = state
         self.contacts = contacts
-        self.device = device
         self.reorder_every = reorder_every
         self.block_steps = block_steps
         self.keep_last_good = keep_last_good
@@ -226,21 +225,6 @@ class Solver:
         self._sample_slot = len(self._sample_steps)
         self.step_count = first + steps
         self.block_log = (self.block_log + [(steps, replayed)])[-64:]
-
-    def step(self, *, measure=False):
-        """One velocity-Verlet step, launched directly (no graph and no error check: :meth:`advance` does both)."""
-        first = self.step_count
-        self._launch_step(measure=measure)
-        for step in self._sampled_steps(first, 1):
-            pj = self.projectiles
-            if self._sample_slot == self._samples.shape[0]:
-                self.drain_samples()
-            wp.launch(self.projectile_kernels[1], dim=pj.count,
-                      inputs=[self._sample_slot, pj.x, pj.v, pj.w, pj.contact_f, pj.contact_t],
-                      outputs=[self._samples], device=self.device)
-            self._sample_steps.append(step)
-            self._sample_slot += 1
-        self.step_count = first + 1
 
     def _load_modules(self):
         """Load every kernel a block may launch before capturing it (a graph cannot load modules)."""
