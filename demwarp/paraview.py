@@ -19,19 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .analysis import granular_temperature  # noqa: F401  (the VTK frames' per-grain θ)
+
 log = logging.getLogger(__name__)
-
-
-def granular_temperature(position, velocity, cell) -> np.ndarray:
-    """θ = (1/3)|u − ū|² per grain [m²/s²] (the study's Eq. 14), with ū the mean velocity of the grains in
-    the same cubic cell of side ``cell`` [m] (a local ensemble, physics.md §12.3)."""
-    key = np.floor(np.asarray(position) / cell).astype(np.int64)
-    _, inverse = np.unique(key, axis=0, return_inverse=True)
-    inverse = inverse.reshape(-1)
-    counts = np.bincount(inverse)
-    mean = np.stack([np.bincount(inverse, weights=velocity[:, k]) / counts for k in range(3)], axis=1)
-    u = velocity - mean[inverse]
-    return np.einsum("ij,ij->i", u, u) / 3.0
 
 
 def container_surface(container, height):
