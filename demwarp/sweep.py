@@ -117,8 +117,6 @@ def plan(sweep: Sweep):
     Returns (beds: {bed_id: job}, impacts: [job]); a job is a dict with its scene dict, out dir and overrides.
     Every run's scene is validated here: a bad override fails that run at once (status "invalid").
     """
-    import yaml
-
     from .config import apply_override, load_yaml, validate
 
     base_text = sweep.base.read_text()
@@ -157,7 +155,6 @@ def plan(sweep: Sweep):
         raw["grains"] = {"file": str((bed_dir / "checkpoint.h5").resolve())}
         job.update(bed=bed_id, scene=_plain(raw, sweep.base.parent))
         impacts.append(job)
-    _ = yaml
     return beds, impacts
 
 
@@ -217,13 +214,23 @@ def run_job(job: dict, device: str, after=None) -> dict:
     return outcome
 
 
+def measures(job) -> dict:
+    """A finished run's parameters and ``/results`` (:func:`demwarp.results.run_row`), read once from its file."""
+    from .results import open_result, run_row
+
+    result = pathlib.Path(job["dir"]) / "result.h5"
+    if not result.exists():
+        return {}
+    with open_result(result) as r:
+        return {k: v for k, v in run_row(r).items() if k not in ("run", "name")}
+
+
 def write_table(sweep: Sweep, impacts, outcomes):
-    """``table.csv`` and ``table.h5``: one row per run (overrides, status, error, wall time, /results)."""
+    """``table.csv`` and ``table.h5``: one row per run (overrides, status, error, wall time, and the
+    ``measures`` its outcome carries once it finished)."""
     import csv
 
     import h5py
-
-    from .results import open_result, run_row
 
     rows = []
     for job in impacts:
@@ -231,10 +238,7 @@ def write_table(sweep: Sweep, impacts, outcomes):
         row = {"run": job["id"], "status": o.get("status"), "error": o.get("error", ""),
                "wall_s": o.get("wall_s", np.nan)}
         row.update({f"set:{k}": v for k, v in job["overrides"].items()})
-        result = pathlib.Path(job["dir"]) / "result.h5"
-        if o.get("status") == "ok" and result.exists():
-            with open_result(result) as r:
-                row.update({k: v for k, v in run_row(r).items() if k not in ("run", "name")})
+        row.update(o.get("measures", {}))
         rows.append(row)
     keys = []
     for row in rows:
@@ -268,17 +272,10 @@ def client_for(scheduler: str, workers: int | None, device: str):
     if scheduler != "local":
         return Client(scheduler)
     if workers is None:
-        if device.startswith("cuda") or device == "auto":
-            try:
-                from .simulation import init_warp
-
-                gpus = init_warp().get_cuda_device_count()
-            except Exception:  # noqa: BLE001  (no Warp CUDA: count the CPU)
-                gpus = 0
-        else:
-            gpus = 0
+        gpus = _gpu_count() if device.startswith("cuda") else 0
         workers = gpus if gpus else max(1, (os.cpu_count() or 1))
         os.environ["DEMWARP_GPUS"] = str(gpus)
+
     def quiet():  # the in-process scheduler's INFO lines
         for name in list(logging.root.manager.loggerDict):
             if name.startswith("distributed"):
@@ -296,9 +293,9 @@ def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, quiet=False) -> 
     from distributed import as_completed
 
     beds, impacts = plan(sweep)
-    device = "cuda" if sweep.device in ("cuda", "auto") and _has_cuda() else sweep.device
-    if device == "auto":
-        device = "cpu"
+    device = sweep.device
+    if device in ("cuda", "auto"):
+        device = "cuda" if _gpu_count() else "cpu"
     outcomes = {j["id"]: {"status": "invalid", "error": j["error"]} for j in impacts if j.get("status") == "invalid"}
     write_table(sweep, impacts, outcomes)
     todo = [j for j in impacts if j.get("status") != "invalid"]
@@ -308,6 +305,7 @@ def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, quiet=False) -> 
             f"dashboard {client.dashboard_link}")
         bed_futures = {bid: client.submit(run_job, job, device, key=f"{bid}", pure=False) for bid, job in beds.items()}
         futures = {}
+        jobs = {job["id"]: job for job in todo}
         for job in todo:
             after = bed_futures.get(job.get("bed"))
             futures[client.submit(run_job, job, device, after, key=job["id"], pure=False)] = job["id"]
@@ -317,6 +315,8 @@ def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, quiet=False) -> 
                 o = fut.result()
             except Exception as exc:  # noqa: BLE001  (a worker lost: report the run, go on)
                 o = {"id": futures[fut], "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
+            if o["status"] == "ok":
+                o = {**o, "measures": measures(jobs[futures[fut]])}
             outcomes[futures[fut]] = o
             done += o["status"] == "ok"
             failed += o["status"] != "ok"
@@ -330,13 +330,14 @@ def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, quiet=False) -> 
     return rows
 
 
-def _has_cuda() -> bool:
+def _gpu_count() -> int:
+    """CUDA devices Warp sees here (0 without a driver)."""
     try:
         from .simulation import init_warp
 
-        return init_warp().get_cuda_device_count() > 0
-    except Exception:  # noqa: BLE001
-        return False
+        return init_warp().get_cuda_device_count()
+    except Exception:  # noqa: BLE001  (no Warp CUDA: the CPU does the work)
+        return 0
 
 
 def main(argv=None) -> int:
