@@ -179,13 +179,13 @@ def phases(sim, repeat):
                                                                       s.max_speed_sq],
                   outputs=[st.v, st.w, s.error], device=dev)
 
+    no_projectile = type(pj).empty(s.scalar, dev)
+
     def with_kernel(kernel, projectiles_on):
         def run():
             saved = s.force_kernel, s.projectiles
             s.force_kernel = kernel
-            if not projectiles_on:
-                s.projectiles = type(pj).empty(s.scalar, dev) if not hasattr(s, "_no_pj") else s._no_pj
-                s._no_pj = s.projectiles
+            s.projectiles = pj if projectiles_on else no_projectile
             s._forces(update_history=True, measure=False)
             s.force_kernel, s.projectiles = saved
         return run
