@@ -3,11 +3,12 @@
 The scene: the settled bed of a demwarp run (default: the default crater scene's, ``runs/impact-small``;
 made first if missing), with the default scene's materials and contact model (Hertz + tangential
 history + EPSD2, primitive floor and cylinder walls, gravity, nve/sphere) and time step. Both codes run
-WARM steps to warm up (demwarp also compiles its kernels), then STEPS timed steps; LIGGGHTS' time is
-its "Loop time" of the timed run, demwarp's the wall time of ``Solver.advance``. Prints both, the
-grain-steps per second and the ratio, and writes JSON.
+WARM steps to warm up (demwarp also compiles its kernels), then STEPS timed steps, REPEAT times,
+interleaved; LIGGGHTS' time is its "Loop time" of the timed run, demwarp's the wall time of
+``Solver.advance``. Prints the medians, the grain-steps per second and the ratio, and writes JSON.
 
-    python benchmarks/cpu_vs_liggghts.py [--bed runs/impact-small/result.h5] [--steps 2000] [--json out.json]
+    python benchmarks/cpu_vs_liggghts.py [--bed runs/impact-small/result.h5] [--steps 2000] [--repeat 3]
+        [--precision float32|float64] [--pair-list auto|full|half] [--json out.json]
 
 Needs the ``liggghts`` executable (Debian: ``apt-get install liggghts``). Timings on shared machines are
 noisy: compare the ratio, measured in one run.
@@ -69,6 +70,8 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--warm", type=int, default=200)
     ap.add_argument("--precision", default="float64", choices=("float32", "float64"))
+    ap.add_argument("--repeat", type=int, default=3, help="interleaved timed runs of each code (medians reported)")
+    ap.add_argument("--pair-list", default="auto", choices=("auto", "full", "half"), help="demwarp's solver.pair_list")
     ap.add_argument("--json", default=None)
     args = ap.parse_args(argv)
 
@@ -82,20 +85,24 @@ def main(argv=None):
         subprocess.run([sys.executable, "-m", "demwarp.scenario", str(ROOT / "scenarios" / "impact.yaml"), "--quiet",
                         "--device", "cpu", "--out", str(bed.parent), "--set", "output.vtk=false"], check=True)
     scene = load_scene(ROOT / "scenarios" / "impact.yaml",
-                       [f"precision={args.precision}", "output.vtk=false", "stages=[{run: {steps: 1}}]"])
+                       [f"precision={args.precision}", "output.vtk=false", "stages=[{run: {steps: 1}}]",
+                        f"solver.pair_list={args.pair_list}"])
     grains = read_grain_h5(bed, tuple(scene.materials), "--bed")
     sim = Simulation.from_scene(scene, device="cpu", grains=grains)
     dt, skin, rc = sim.model.time_step, sim.model.skin, 0.5 * scene.container.diameter
     sim.solver.advance(args.warm)
-    t = time.perf_counter()
-    sim.solver.advance(args.steps)
-    t_demwarp = time.perf_counter() - t
-    contacts = sim.solver.observables().contacts
-
+    times_demwarp, times_liggghts = [], []
     with tempfile.TemporaryDirectory() as tmp:
         data = Path(tmp) / "bed.data"
         write_data(data, grains, scene.materials["sand"].density, rc)
-        t_liggghts, _ = run_liggghts(data, dt, skin, rc, args.steps, args.warm)
+        for _ in range(args.repeat):  # interleaved, so that a slow spell of the machine hits both codes
+            t = time.perf_counter()
+            sim.solver.advance(args.steps)
+            times_demwarp.append(time.perf_counter() - t)
+            times_liggghts.append(run_liggghts(data, dt, skin, rc, args.steps, args.warm)[0])
+    contacts = sim.solver.observables().contacts
+    t_demwarp, t_liggghts = float(np.median(times_demwarp)), float(np.median(times_liggghts))
+    pair_ratios = [b / a for a, b in zip(times_demwarp, times_liggghts)]
 
     n = grains.count
     out = {
@@ -105,12 +112,17 @@ def main(argv=None):
         "demwarp_grain_steps_per_s": n * args.steps / t_demwarp,
         "liggghts_grain_steps_per_s": n * args.steps / t_liggghts,
         "ratio_liggghts_over_demwarp": t_liggghts / t_demwarp,
+        "pair_list": "half" if sim.contacts.half else "full",
+        "repeat": args.repeat, "demwarp_runs_s": times_demwarp, "liggghts_runs_s": times_liggghts,
+        "ratio_per_pair": pair_ratios,
     }
-    print(f"{n} grains, {contacts} contacts, {args.steps} steps of {dt:.3g} s, skin {skin:.3g} m, demwarp {args.precision}")
+    print(f"{n} grains, {contacts} contacts, {args.steps} steps of {dt:.3g} s, skin {skin:.3g} m, demwarp {args.precision}"
+          f" ({out['pair_list']} list); median of {args.repeat} interleaved runs each")
     print(f"demwarp  (Warp CPU, 1 core): {t_demwarp:8.2f} s  {out['demwarp_grain_steps_per_s']:.3g} grain-steps/s")
     print(f"LIGGGHTS 3.8 (serial):       {t_liggghts:8.2f} s  {out['liggghts_grain_steps_per_s']:.3g} grain-steps/s")
     print(f"ratio LIGGGHTS time / demwarp time: {out['ratio_liggghts_over_demwarp']:.2f} "
-          f"({'demwarp faster' if t_demwarp < t_liggghts else 'LIGGGHTS faster'})")
+          f"({'demwarp faster' if t_demwarp < t_liggghts else 'LIGGGHTS faster'}); run by run: "
+          + " ".join(f"{r:.2f}" for r in pair_ratios))
     if args.json:
         Path(args.json).write_text(json.dumps(out, indent=2))
 

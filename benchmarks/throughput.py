@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import itertools
 import json
 import math
 import pathlib
@@ -54,7 +55,7 @@ interactions:
 contact: {{rolling_model: epsd2}}
 container: {{shape: box, size: [{width}, {width}], material: wall}}
 grains: {{count: 1, diameters: [0.001], material: sand}}
-solver: {{skin: {skin}, block_steps: {block}}}
+solver: {{skin: {skin}, block_steps: {block}, pair_list: {pair_list}}}
 stages:
   - run: {{steps: 1}}
 """
@@ -84,7 +85,7 @@ def stacked_bed(n_target: int, tile_path: pathlib.Path):
     return grains, nx * side, nz * height
 
 
-def build(n_target, device, precision, friction, skin, block, graph, tile_path):
+def build(n_target, device, precision, friction, skin, block, graph, tile_path, pair_list="auto"):
     """A Simulation of the stacked bed with the projectile placed on its surface, moving down."""
     from demwarp.config import load_scene_text
     from demwarp.projectile import Projectiles
@@ -93,7 +94,7 @@ def build(n_target, device, precision, friction, skin, block, graph, tile_path):
     grains, width, _ = stacked_bed(n_target, tile_path)
     mu, mur, mu_ss, mur_ss = (0.5, 0.05, 0.52, 0.3) if friction else (0.0, 0.0, 0.0, 0.0)
     text = SCENE.format(precision=precision, mu=mu, mur=mur, mu_ss=mu_ss, mur_ss=mur_ss, width=width + 1e-5,
-                        skin=skin, block=block)
+                        skin=skin, block=block, pair_list=pair_list)
     scene = load_scene_text(text, source="<throughput>")
     sim = Simulation.from_scene(scene, device=device, grains=grains)
     sim.solver.use_graph = graph if graph is not None else sim.solver.use_graph
@@ -191,8 +192,8 @@ def phases(sim, repeat):
         return run
 
     rm, fr = int(m.rolling_model), m.friction
-    bare = make_grain_force_kernel(s.scalar, rm, fr, False, False)
-    walls = make_grain_force_kernel(s.scalar, rm, fr, True, False)
+    bare = make_grain_force_kernel(s.scalar, rm, fr, False, False, c.half)
+    walls = make_grain_force_kernel(s.scalar, rm, fr, True, False, c.half)
     for k in (bare, walls):
         k.module.load(dev)
     out = {
@@ -208,11 +209,11 @@ def phases(sim, repeat):
     return out
 
 
-def run_case(n, device, precision, friction, steps, skin, block, graph, tile_path):
+def run_case(n, device, precision, friction, steps, skin, block, graph, tile_path, pair_list="auto"):
     import warp as wp
 
     t0 = time.perf_counter()
-    sim = build(n, device, precision, friction, skin, block, graph, tile_path)
+    sim = build(n, device, precision, friction, skin, block, graph, tile_path, pair_list)
     s = sim.solver
     s.advance(2 * block)  # setup, module loads, the graph of a block captured and replayed once
     s.samples.clear()
@@ -244,6 +245,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     ms = wall / steps * 1e3
     record = {
         "grains": n_act, "device": str(s.device), "precision": precision, "friction": friction, "graph": s.use_graph,
+        "pair_list": "half" if sim.contacts.half else "full",
         "steps": steps, "wall_s": wall, "ms_per_step": ms, "grain_steps_per_s": n_act * steps / wall,
         "rebuilds_per_1000_steps": 1000 * rebuilds / steps, "listed_per_grain": listed,
         "contacts_per_grain": touching, "capacity": sim.contacts.capacity,
@@ -267,6 +269,8 @@ def main(argv=None):
     p.add_argument("--precision", nargs="+", default=["float32"], choices=["float32", "float64"])
     p.add_argument("--friction", nargs="+", default=["on"], choices=["on", "off"])
     p.add_argument("--graph", choices=["auto", "on", "off"], default="auto")
+    p.add_argument("--pair-list", nargs="+", default=["auto"], choices=["auto", "full", "half"],
+                   help="solver.pair_list (auto: half on the CPU, full on CUDA)")
     p.add_argument("--steps", type=int, default=2000)
     p.add_argument("--block", type=int, default=500, help="solver.block_steps")
     p.add_argument("--skin", type=float, default=0.0003, help="solver.skin [m]")
@@ -280,17 +284,15 @@ def main(argv=None):
     graph = {"auto": None, "on": True, "off": False}[a.graph]
     dev = wp.get_device(a.device)
     records = []
-    for prec in a.precision:
-        for fr in a.friction:
-            for n in a.sizes:
-                r = run_case(int(n), a.device, prec, fr == "on", a.steps, a.skin, a.block, graph, a.tile)
-                records.append(r)
-                print(f"N={r['grains']:>8} {prec} friction={fr:3} graph={r['graph']!s:5} "
-                      f"{r['ms_per_step']:8.3f} ms/step {r['grain_steps_per_s']:.3g} grain-steps/s "
-                      f"rebuilds/1000={r['rebuilds_per_1000_steps']:.1f} listed={r['listed_per_grain']:.1f} "
-                      f"touching={r['contacts_per_grain']:.2f} mem={r['memory_bytes_per_grain']:.0f} B/grain "
-                      f"{r['achieved_GB_per_s']:.0f} GB/s(min) shares="
-                      + " ".join(f"{k}:{v:.0%}" for k, v in r["phase_share"].items()), flush=True)
+    for prec, fr, n, pl in itertools.product(a.precision, a.friction, a.sizes, a.pair_list):
+        r = run_case(int(n), a.device, prec, fr == "on", a.steps, a.skin, a.block, graph, a.tile, pl)
+        records.append(r)
+        print(f"N={r['grains']:>8} {prec} friction={fr:3} graph={r['graph']!s:5} list={r['pair_list']} "
+              f"{r['ms_per_step']:8.3f} ms/step {r['grain_steps_per_s']:.3g} grain-steps/s "
+              f"rebuilds/1000={r['rebuilds_per_1000_steps']:.1f} listed={r['listed_per_grain']:.1f} "
+              f"touching={r['contacts_per_grain']:.2f} mem={r['memory_bytes_per_grain']:.0f} B/grain "
+              f"{r['achieved_GB_per_s']:.0f} GB/s(min) shares="
+              + " ".join(f"{k}:{v:.0%}" for k, v in r["phase_share"].items()), flush=True)
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     date = datetime.date.today().isoformat()

@@ -204,13 +204,16 @@ class SolverOptions:
     """Numerics: Verlet ``skin`` [m] (None: a quarter of the largest grain diameter), grain reordering every
     ``reorder_every`` rebuilds (0: never), ``block_steps`` steps between host checks, the overlap
     δ/min(R_i, R_j) above which the run is stopped as unstable, and ``max_speed`` [m/s]: a grain or projectile
-    faster than this is an explosion (stops the run; the study's impacts stay below 5 m/s)."""
+    faster than this is an explosion (stops the run; the study's impacts stay below 5 m/s), and ``pair_list``:
+    ``full`` (every pair in both grains' rows), ``half`` (once, the reaction added to the partner) or ``auto``
+    (half on the CPU, full on CUDA)."""
 
     skin: float | None = None
     reorder_every: int = 20
     block_steps: int = 200
     max_overlap_ratio: float = 0.5
     max_speed: float = 100.0
+    pair_list: str = "auto"
 
 
 @dataclass(frozen=True)
@@ -716,6 +719,7 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
         block_steps=c.number(sd, "block_steps", "solver", 200, integer=True, lo=1),
         max_overlap_ratio=c.number(sd, "max_overlap_ratio", "solver", 0.5, lo=0.0, hi=1.0, lo_open=True),
         max_speed=c.number(sd, "max_speed", "solver", 100.0, lo=0.0, lo_open=True),
+        pair_list=c.choice(sd, "pair_list", "solver", "auto", ("auto", "full", "half")),
     )
 
     # stages

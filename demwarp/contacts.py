@@ -1,9 +1,12 @@
 """Persistent contacts: the Verlet neighbour list and the springs it carries (DESIGN §4, physics.md §7).
 
 Row i of the list holds grain i's neighbours within R_i + R_j + skin, sorted by the partner's
-stable id, with the pair's tangential spring ξ and rolling history M seen from i. A rebuild
-finds every old spring again by partner id, so histories survive rebuilds and reordering.
-Walls keep one spring pair per (grain, wall).
+stable id, with the pair's tangential spring ξ and rolling history M seen from i. A full list has
+every pair in both rows (each grain sums its own force: no atomics, sums independent of memory
+order); a half list has it only in the row of the smaller stable id (each pair evaluated once, the
+reaction added to the partner: half the work, sums in memory order). A rebuild finds every old
+spring again by partner id, so histories survive rebuilds and reordering. Walls keep one spring
+pair per (grain, wall).
 """
 
 from __future__ import annotations
@@ -25,10 +28,22 @@ GROWTH = 1.25
 MAX_GRID_DIM = 128
 
 
+def half_list(pair_list: str, device) -> bool:
+    """Whether ``solver.pair_list`` (``full``, ``half`` or ``auto``) means a half list on ``device``.
+
+    ``auto``: half on the CPU (each pair once: half the work of a full list on one core), full on CUDA
+    (gather sums, no atomics, results independent of the memory order).
+    """
+    if pair_list == "auto":
+        return not wp.get_device(device).is_cuda
+    return pair_list == "half"
+
+
 class Contacts:
     """Neighbour list and contact history of a scene.
 
     Attributes:
+        half: a half list (each pair in one row only), else a full one (see :func:`half_list`).
         capacity: slots per grain row K.
         nbr_index: (N*K,) int32, current index of each row's partners.
         nbr_partner: (N*K,) int32, stable id of each partner (rows sorted by it).
@@ -51,6 +66,7 @@ class Contacts:
         self.radius_max = model.radius_max
         self.cell = max(2.0 * model.radius_max + model.skin, 1e-12)
         self.wall_count = len(model.walls)
+        self.half = half_list(model.pair_list, device)
         self.capacity = 0
         self._scratch = {}
         self._rebuilds = wp.zeros(1, dtype=wp.int32, device=device)
@@ -133,7 +149,8 @@ class Contacts:
 
     def _count_rows(self, state):
         wp.launch(self.kernels.count_neighbors, dim=self.grain_count,
-                  inputs=[self.grid.id, state.x, state.radius, self.scalar(self.radius_max), self.scalar(self.skin)],
+                  inputs=[self.grid.id, state.x, state.radius, state.grain_id, self.scalar(self.radius_max),
+                          self.scalar(self.skin), int(self.half)],
                   outputs=[self._count, self._count_max], device=self.device)
 
     def refresh(self, state, error, *, overlapping_only=False, counted=False):
@@ -147,7 +164,7 @@ class Contacts:
         if n == 0:
             return
         k = self.kernels
-        cut_args = [self.scalar(self.radius_max), self.scalar(self.skin)]
+        cut_args = [self.scalar(self.radius_max), self.scalar(self.skin), int(self.half)]
         if not counted:  # (else rebuild() has built the grid and counted the rows)
             self.grid.build(state.x, self.cell)
             self._count_rows(state)
@@ -213,8 +230,9 @@ class Contacts:
                 permute_in_place(getattr(self, name), perm, width, self.scratch)
 
     def history_rows(self, state) -> dict:
-        """The contact history on the host in stable-id order: ``count`` (N,), ``partner`` (N, K) (stable ids),
-        ``spring_t``, ``spring_r`` (N, K, 3), ``wall_spring_t``, ``wall_spring_r`` (N, W, 3)."""
+        """The contact history on the host in stable-id order, as a full list whatever :attr:`half` (a half list's
+        pairs also appear in the partner's row, with the opposite springs): ``count`` (N,), ``partner`` (N, K)
+        (stable ids), ``spring_t``, ``spring_r`` (N, K, 3), ``wall_spring_t``, ``wall_spring_r`` (N, W, 3)."""
         order = state.order()
         k, w, n = self.capacity, self.wall_count, self.grain_count
         walls = {name: (getattr(self, name).numpy().reshape(-1, w, 3)[order] if w else np.zeros((n, 0, 3)))
@@ -224,7 +242,10 @@ class Contacts:
         partner = np.where(used, self.nbr_partner.numpy().reshape(-1, k)[order], 0)
         springs = {name: np.where(used[:, :, None], getattr(self, name).numpy().reshape(-1, k, 3)[order], 0)
                    for name in ("spring_t", "spring_r")}
-        return {"count": count, "partner": partner, **springs, **walls}
+        rows = {"count": count, "partner": partner, **springs}
+        if self.half:
+            rows = mirrored_rows(rows)
+        return {**rows, **walls}
 
     def load_history(self, state, rows, *, overlapping_only=False, x_at_build=None, rebuilds=None):
         """Install history rows of :meth:`history_rows`'s layout (stable-id order) into the state's memory order.
@@ -236,6 +257,8 @@ class Contacts:
         """
         dev = self.device
         ids = state.grain_id.numpy()  # stable id at each memory index
+        if self.half:
+            rows = {**rows, **owned_rows(rows)}
         k = rows["partner"].shape[1]
         self._allocate_rows(k)
         partner = rows["partner"][ids].astype(np.int32)
@@ -270,3 +293,54 @@ def permute_in_place(array, perm, width, scratch):
     else:
         wp.launch(gather_rows, dim=(n, width), inputs=[array, perm, width], outputs=[buffer], device=array.device)
     wp.copy(array, buffer)
+
+
+def owner_is_first(id_a, id_b):
+    """Whether a half list keeps the pair (id_a, id_b) in id_a's row (the host mirror of ``owns`` in
+    :mod:`demwarp.kernels.grid`): the smaller id's row when the sum is even, the larger's when odd."""
+    id_a, id_b = np.asarray(id_a), np.asarray(id_b)
+    return np.where((id_a + id_b) % 2 == 0, id_a < id_b, id_a > id_b)
+
+
+def _rows_from_pairs(n, owner, partner, springs, width=None):
+    """Rows (stable-id order, each sorted by partner id) from flat pair entries (owner, partner, springs)."""
+    order = np.lexsort((partner, owner))
+    owner, partner = owner[order], partner[order]
+    count = np.bincount(owner, minlength=n).astype(np.int32)
+    start = np.concatenate(([0], np.cumsum(count)[:-1]))
+    slot = np.arange(len(owner)) - start[owner]
+    width = max(int(count.max()) if n else 0, 1) if width is None else width
+    out = {"count": count, "partner": np.zeros((n, width), dtype=np.int32)}
+    out["partner"][owner, slot] = partner
+    for name, value in springs.items():
+        out[name] = np.zeros((n, width, 3), dtype=value.dtype)
+        out[name][owner, slot] = value[order]
+    return out
+
+
+def _pair_entries(rows):
+    """The used slots of history rows as flat arrays: owner id, partner id and the springs by name."""
+    count, partner = rows["count"], rows["partner"]
+    used = np.arange(partner.shape[1])[None, :] < count[:, None]
+    owner = np.nonzero(used)[0]
+    return owner, partner[used].astype(np.int64), {name: rows[name][used] for name in ("spring_t", "spring_r")}
+
+
+def mirrored_rows(rows):
+    """A half list's history rows as a full list: every pair also in its partner's row, with opposite springs
+    (physics.md §7.2)."""
+    n = rows["count"].shape[0]
+    owner, partner, springs = _pair_entries(rows)
+    both = {name: np.concatenate((v, -v)) for name, v in springs.items()}
+    return _rows_from_pairs(n, np.concatenate((owner, partner)), np.concatenate((partner, owner)), both)
+
+
+def owned_rows(rows):
+    """Full-list history rows cut to a half list's: each pair kept in its owner's row only (``owner_is_first``),
+    the rows as wide as :data:`GROWTH` times the longest."""
+    n = rows["count"].shape[0]
+    owner, partner, springs = _pair_entries(rows)
+    mine = owner_is_first(owner, partner)
+    longest = int(np.bincount(owner[mine], minlength=n).max()) if n else 0
+    width = max(MIN_CAPACITY, int(math.ceil(longest * GROWTH)))
+    return _rows_from_pairs(n, owner[mine], partner[mine], {name: v[mine] for name, v in springs.items()}, width)

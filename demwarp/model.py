@@ -102,6 +102,7 @@ class Model:
         limit_force, tangential_damping, cap_total, keep_separated: runtime switches (physics.md §11).
         skin: Verlet skin [m]; radius_max: largest grain radius [m].
         max_overlap_ratio: δ/min(R) that stops the run as unstable; max_speed [m/s]: a faster body is an explosion.
+        pair_list: ``solver.pair_list``: ``full``, ``half`` or ``auto`` (see :func:`demwarp.contacts.half_list`).
     """
 
     precision: str
@@ -126,6 +127,7 @@ class Model:
     radius_max: float
     max_overlap_ratio: float
     max_speed: float
+    pair_list: str = "auto"
 
     @property
     def material_count(self) -> int:
@@ -267,6 +269,7 @@ def build_model(scene, grains, *, radius_max=None) -> Model:
         radius_max=radius_max,
         max_overlap_ratio=scene.solver.max_overlap_ratio,
         max_speed=scene.solver.max_speed,
+        pair_list=scene.solver.pair_list,
     )
 
 

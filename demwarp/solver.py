@@ -63,8 +63,9 @@ class Solver:
         self.block_steps = block_steps
         self.keep_last_good = keep_last_good
         self.device = wp.get_device(device)
-        #: run each step block as one captured graph (default: on CUDA devices)
-        self.use_graph = self.device.is_cuda if graph is None else bool(graph)
+        #: run each step block as one captured graph (default: on every device; Warp replays graphs on the CPU
+        #: too, without Python per launch)
+        self.use_graph = True if graph is None else bool(graph)
         self._graphs = {}
         self._restore_buffers = {}
         self.block_log = []  # (steps, graph replayed?) of recent blocks, for tests and benchmarks
@@ -76,7 +77,8 @@ class Solver:
         self.dt = s(model.time_step)
         self.max_speed_sq = s(model.max_speed**2)
         self.gravity = self.vec3(*model.gravity)
-        self.force_kernel = make_grain_force_kernel(s, int(model.rolling_model), model.friction, bool(model.walls))
+        self.force_kernel = make_grain_force_kernel(s, int(model.rolling_model), model.friction, bool(model.walls),
+                                                    False, contacts.half)
         self.projectiles = Projectiles.empty(s, device)
         self.projectile_kernels = None
         self.sample_every = 0
@@ -140,7 +142,7 @@ class Solver:
         m = self.model
         self.projectiles = projectiles
         self.force_kernel = make_grain_force_kernel(self.scalar, int(m.rolling_model), m.friction, bool(m.walls),
-                                                    True)
+                                                    True, self.contacts.half)
         self.projectile_kernels = make_projectile_kernels(self.scalar, int(m.rolling_model), m.friction)
         self.sample_every = sample_every
         if sample_every:
@@ -309,6 +311,9 @@ class Solver:
         if pj.count:
             pj.f.zero_()
             pj.t.zero_()
+        if c.half:  # (the scatter loop adds every pair's reaction to the partner's force)
+            st.f.zero_()
+            st.t.zero_()
         wp.launch(
             self.force_kernel,
             dim=st.grain_count,

@@ -1,11 +1,16 @@
 """Force and torque on every grain: grain-grain contacts, walls and gravity (physics.md §2-6).
 
-Gather style: one thread per grain walks its own row of the neighbour list (a full list: each
-pair appears in both rows) and sums the force on itself, so no atomics are needed and the sum
-runs in the order of the partners' stable ids (the neighbour rows are sorted by id). The result is
-the same bit for bit after a neighbour rebuild or a reordering of the grains. Each row owns its
-view of the pair's springs; the two views stay opposite (physics.md §7.2) because every operation
-on them is antisymmetric in i and j.
+Two variants of the pair loop (``solver.pair_list``):
+
+- gather (full list: each pair appears in both rows): one thread per grain walks its own row and
+  sums the force on itself, so no atomics are needed and the sum runs in the order of the partners'
+  stable ids (the neighbour rows are sorted by id). The result is the same bit for bit after a
+  neighbour rebuild or a reordering of the grains. Each row owns its view of the pair's springs; the
+  two views stay opposite (physics.md §7.2) because every operation on them is antisymmetric in i and j.
+- scatter (half list: each pair in the row of its smaller stable id, as LIGGGHTS' list): each pair is
+  evaluated once and its reaction added to the partner with atomics, half the work of a full list; the
+  partner's sum then runs in memory order (reordering the grains changes its last bits). The force
+  arrays must be zero before the launch.
 
 Order of the sum as LIGGGHTS (physics.md §6.2): pair forces, then walls (`post_force`), then the
 projectiles' contacts, then gravity. A projectile (10-25 grain diameters) is not in the grains' cell
@@ -109,7 +114,8 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool):
     return wall_sum
 
 
-def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: bool, projectiles: bool = False):
+def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: bool, projectiles: bool = False,
+                            half: bool = False):
     """Return the grain force kernel specialised for one scene (DESIGN §4).
 
     Args:
@@ -119,8 +125,10 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         walls: compile the wall loop.
         projectiles: compile the contacts with the large projectiles (one distance test per grain and
             projectile; the reaction is summed on the projectile with atomics).
+        half: the scatter loop over a half list (each pair once, the reaction added to the partner with
+            atomics; ``f`` and ``t`` must be zero before the launch), else the gather loop over a full list.
     """
-    key = (scalar, int(rolling_model), bool(friction), bool(walls), bool(projectiles))
+    key = (scalar, int(rolling_model), bool(friction), bool(walls), bool(projectiles), bool(half))
     if key in _kernels:
         return _kernels[key]
     vec3 = wp.types.vector(3, scalar)
@@ -129,6 +137,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
     wall_sum = make_wall_sum(scalar, rolling_model, friction)
     has_walls = bool(walls)
     has_projectiles = bool(projectiles)
+    scatter = bool(half)
+    has_friction = bool(friction)
 
     @wp.func
     def sphere_pair(
@@ -233,10 +243,17 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
             s = row + k
             j = nbr_index[s]
             d = xi - x[j]
-            dist = wp.length(d)
             rj = radius[j]
-            delta = ri + rj - dist
-            if delta <= zero:
+            reach = ri + rj
+            dist_sq = wp.dot(d, d)
+            if dist_sq >= reach * reach:  # apart (the common case: no square root)
+                if update_history != 0 and keep_separated == 0:
+                    spring_t[s] = vec3(zero)
+                    spring_r[s] = vec3(zero)
+                continue
+            dist = wp.sqrt(dist_sq)
+            delta = reach - dist
+            if delta <= zero:  # (rounding at the edge)
                 if update_history != 0 and keep_separated == 0:
                     spring_t[s] = vec3(zero)
                     spring_r[s] = vec3(zero)
@@ -251,7 +268,16 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                 spring_t[s] = st
                 spring_r[s] = sr
             worst = wp.max(worst, delta / wp.min(ri, rj))
-            if i < j:
+            if wp.static(scatter):
+                # reaction on j (physics.md §3.4): −F, and torque −cr_j (n × F_t) + M where the torque on i is
+                # −cr_i (n × F_t) − M; n × F_t = n × F, so T_j = −T_i − (cr_i + cr_j)(n × F)
+                wp.atomic_add(f, j, -fc)
+                if wp.static(has_friction):
+                    wp.atomic_add(t, j, -tc - (lever_i + lever_j) * wp.cross(n, fc))
+                else:
+                    wp.atomic_add(t, j, -tc)
+                touching += 1
+            elif i < j:
                 touching += 1
         if wp.static(has_walls):
             fw, tw, worst_w, touching_w = wall_sum(
@@ -294,8 +320,12 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                 worst = wp.max(worst, delta / wp.min(ri, rp))
                 touching += 1
         fi = fi + mi * gravity
-        f[i] = fi
-        t[i] = ti
+        if wp.static(scatter):
+            wp.atomic_add(f, i, fi)
+            wp.atomic_add(t, i, ti)
+        else:
+            f[i] = fi
+            t[i] = ti
         if worst > overlap_limit:
             error[ERROR_OVERLAP] = 1
         if measure != 0:

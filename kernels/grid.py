@@ -1,7 +1,8 @@
 """Neighbour search for polydisperse grains: hash grid, Verlet skin and history remapping (physics.md §7).
 
-The list is full (a pair sits in both grains' rows) and each row is sorted by the partner's stable
-id, so a rebuild or a reordering of the grains does not change the order of any force sum, and the
+The list is full (a pair sits in both grains' rows) or half (a pair sits in one row only, as LIGGGHTS'
+list: the smaller stable id's when the ids' sum is even, the larger's when odd, which balances the rows). Each row is sorted by the partner's stable id, so a
+rebuild or a reordering of the grains does not change the order of a row's force sum, and the
 history of a pair is found again by merging two sorted rows (DEM-Engine's history mapping, done
 per grain). A pair is listed when |x_i − x_j| ≤ R_i + R_j + skin (LIGGGHTS' criterion with cdf = 1).
 """
@@ -34,32 +35,46 @@ def make_grid_kernels(scalar):
             flag[0] = 1
 
     @wp.func
-    def listed(i: int, j: int, xi: vec3, ri: scalar, xj: vec3, rj: scalar, skin: scalar) -> bool:
-        """The listing criterion of physics.md §7.1: j ≠ i and |x_i − x_j| ≤ R_i + R_j + skin."""
+    def owns(id_i: int, id_j: int) -> bool:
+        """Whether the pair of stable ids (id_i, id_j) sits in id_i's row of a half list: the smaller id's when
+        id_i + id_j is even, the larger's when odd, so that every row holds about half its neighbours whatever
+        the numbering (mirrored on the host by :func:`demwarp.contacts.owner_is_first`)."""
+        if (id_i + id_j) % 2 == 0:
+            return id_i < id_j
+        return id_i > id_j
+
+    @wp.func
+    def listed(i: int, j: int, id_i: int, id_j: int, half: int, xi: vec3, ri: scalar, xj: vec3, rj: scalar,
+               skin: scalar) -> bool:
+        """The listing criterion of physics.md §7.1: j ≠ i and |x_i − x_j| ≤ R_i + R_j + skin; a half list
+        (``half`` ≠ 0) keeps the pair only in the row of its owner (see ``owns``)."""
         cut = ri + rj + skin
         d = xi - xj
-        return j != i and wp.dot(d, d) <= cut * cut
+        return j != i and (half == 0 or owns(id_i, id_j)) and wp.dot(d, d) <= cut * cut
 
     @wp.kernel(module="unique")
     def count_neighbors(
         grid: wp.uint64,
         x: wp.array(dtype=vec3),
         radius: wp.array(dtype=scalar),
+        grain_id: wp.array(dtype=wp.int32),
         radius_max: scalar,
         skin: scalar,
+        half: int,
         # outputs
         count: wp.array(dtype=wp.int32),
         count_max: wp.array(dtype=wp.int32),
     ):
-        """count[i] = number of grains j ≠ i with |x_i − x_j| ≤ R_i + R_j + skin; count_max[0] = max count."""
+        """count[i] = length of row i (the grains j listed with i, see ``listed``); count_max[0] = max count."""
         i = wp.tid()
         xi = x[i]
         ri = radius[i]
+        id_i = grain_id[i]
         query = wp.hash_grid_query(grid, xi, ri + radius_max + skin)
         j = int(0)
         c = int(0)
         while wp.hash_grid_query_next(query, j):
-            if listed(i, j, xi, ri, x[j], radius[j], skin):
+            if listed(i, j, id_i, grain_id[j], half, xi, ri, x[j], radius[j], skin):
                 c += 1
         count[i] = c
         wp.atomic_max(count_max, 0, c)
@@ -72,6 +87,7 @@ def make_grid_kernels(scalar):
         grain_id: wp.array(dtype=wp.int32),
         radius_max: scalar,
         skin: scalar,
+        half: int,
         capacity: int,
         # outputs
         nbr_index: wp.array(dtype=wp.int32),
@@ -82,13 +98,14 @@ def make_grid_kernels(scalar):
         i = wp.tid()
         xi = x[i]
         ri = radius[i]
+        id_i = grain_id[i]
         row = i * capacity
         query = wp.hash_grid_query(grid, xi, ri + radius_max + skin)
         j = int(0)
         c = int(0)
         while wp.hash_grid_query_next(query, j):
-            if listed(i, j, xi, ri, x[j], radius[j], skin) and c < capacity:
-                pid = grain_id[j]
+            pid = grain_id[j]
+            if listed(i, j, id_i, pid, half, xi, ri, x[j], radius[j], skin) and c < capacity:
                 # insertion: shift larger ids one slot up
                 # (Warp's `and` does not short-circuit, so the bound test is a separate branch)
                 k = c

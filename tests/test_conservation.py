@@ -15,9 +15,11 @@ def _momenta(sim):
     return p, orbital + spin, (m * np.abs(h["v"])).sum()
 
 
-def test_momentum_conserved_in_many_grain_collision(device, tmp_path):
+@pytest.mark.parametrize("pair_list", ["full", "half"])
+def test_momentum_conserved_in_many_grain_collision(device, tmp_path, pair_list):
     """Two clusters of 64 grains collide (no gravity, no walls, friction and EPSD2): momentum to 1e-12,
-    angular momentum (orbital + spin) to 1e-9 of its scale."""
+    angular momentum (orbital + spin) to 1e-9 of its scale, with either pair list (the half list's reaction
+    torque is derived, not computed from the partner's view)."""
     a = random_bed(64, d_min=1.2e-3, spacing=1.0, speed=0.05, seed=1, origin=(-0.004, 0.0, 0.0))
     b = random_bed(64, d_min=1.2e-3, spacing=1.0, speed=0.05, seed=2, origin=(0.004, 0.0, 0.0005))
     from demwarp.grains import GrainSet
@@ -25,7 +27,8 @@ def test_momentum_conserved_in_many_grain_collision(device, tmp_path):
     g = GrainSet(np.vstack([a.position, b.position]), np.concatenate([a.radius, b.radius]),
                  np.zeros(128, dtype=np.int32), np.vstack([a.velocity + [1, 0, 0], b.velocity - [1, 0, 0]]),
                  np.vstack([a.angular_velocity, b.angular_velocity]))
-    sim = bed_simulation(tmp_path, g, device, gravity=0.0, container="{shape: none}")
+    sim = bed_simulation(tmp_path, g, device, gravity=0.0, container="{shape: none}",
+                         extra=[f"solver.pair_list={pair_list}"])
     p0, l0, scale = _momenta(sim)
     sim.solver.setup()
     e0 = sim.solver.observables().kinetic_energy

@@ -10,6 +10,7 @@ projectile that the grains slow down is compared on the CPU.
 """
 
 import numpy as np
+import pytest
 from conftest import bed_simulation, random_bed
 
 from demwarp.projectile import Projectiles
@@ -19,11 +20,12 @@ def _moving(device):
     return str(device).startswith("cpu")
 
 
-def _impact(tmp_path, device, graph, squeeze=0.0):
+def _impact(tmp_path, device, graph, squeeze=0.0, pair_list="auto"):
     # a loose, fast cloud collapsing under gravity (and squeezed towards its centre [1/s]): the list is rebuilt often
     g = random_bed(343, d_min=1.0e-3, d_max=1.4e-3, spacing=1.3, speed=0.4)
     g.velocity[:] -= squeeze * (g.position - g.position.mean(axis=0))
-    sim = bed_simulation(tmp_path, g, device, reorder_every=3, extra=["solver.block_steps=50"])
+    sim = bed_simulation(tmp_path, g, device, reorder_every=3,
+                         extra=["solver.block_steps=50", f"solver.pair_list={pair_list}"])
     sim.solver.use_graph = graph
     top = float((g.position[:, 2] + g.radius).max())
     moving = _moving(device)
@@ -34,8 +36,9 @@ def _impact(tmp_path, device, graph, squeeze=0.0):
     return sim
 
 
-def test_graph_replay_equals_eager_launches(device, tmp_path):
-    eager, graph = _impact(tmp_path, device, False), _impact(tmp_path, device, True)
+@pytest.mark.parametrize("pair_list", ["full", "half"])
+def test_graph_replay_equals_eager_launches(device, tmp_path, pair_list):
+    eager, graph = (_impact(tmp_path, device, g, pair_list=pair_list) for g in (False, True))
     for sim in (eager, graph):
         sim.solver.advance(1000)
         sim.solver.drain_samples()
@@ -55,10 +58,12 @@ def test_graph_replay_equals_eager_launches(device, tmp_path):
     assert np.abs(np.array([d for _, _, d in s.samples])[:, 0, 3]).max() > 0  # the projectile hit grains
 
 
-def test_rows_that_outgrow_their_slots_rerun_the_block(device, tmp_path):
+@pytest.mark.parametrize("pair_list", ["full", "half"])
+def test_rows_that_outgrow_their_slots_rerun_the_block(device, tmp_path, pair_list, monkeypatch):
     """A neighbour row longer than the list's capacity is caught on the device; the block runs again with wider
     rows and the trajectory equals that of a run whose rows were wide from the start."""
-    wide, narrow = (_impact(tmp_path, device, True, squeeze=150.0) for _ in range(2))
+    monkeypatch.setattr("demwarp.contacts.MIN_CAPACITY", 2)  # rows as tight as the first build allows
+    wide, narrow = (_impact(tmp_path, device, True, squeeze=150.0, pair_list=pair_list) for _ in range(2))
     wide.solver.setup()
     wide.contacts.grow(64)
     narrow.solver.setup()

@@ -7,6 +7,9 @@ from conftest import bed_simulation, random_bed
 
 
 def _pairs_from_list(sim):
+    """The listed pairs (stable ids); a half list's are checked to sit in their owner's row and mirrored."""
+    from demwarp.contacts import owner_is_first
+
     c, st = sim.contacts, sim.state
     ids = st.grain_id.numpy()
     counts = c.nbr_count.numpy()
@@ -15,6 +18,9 @@ def _pairs_from_list(sim):
     for i in range(st.grain_count):
         row = partner[i, : counts[i]]
         assert np.all(np.diff(row) > 0), "rows must be sorted by stable id"
+        if c.half:
+            assert np.all(owner_is_first(ids[i], row)), "a half list keeps a pair in its owner's row only"
+            pairs.update((int(b), int(a)) for a, b in ((ids[i], j) for j in row))
         pairs.update((int(ids[i]), int(j)) for j in row)
     return pairs
 
@@ -27,15 +33,22 @@ def _pairs_brute_force(grains, skin):
     return set(zip(i.tolist(), j.tolist()))
 
 
+@pytest.mark.parametrize("pair_list", ["full", "half"])
 @pytest.mark.parametrize("d_min,d_max", [(0.6e-3, 1.4e-3), (0.2e-3, 3.0e-3)])
-def test_neighbor_list_equals_brute_force(device, tmp_path, d_min, d_max):
-    """The list holds exactly the pairs with |x_i − x_j| ≤ R_i + R_j + skin, in both rows, for polydisperse sets."""
+def test_neighbor_list_equals_brute_force(device, tmp_path, d_min, d_max, pair_list):
+    """The list holds exactly the pairs with |x_i − x_j| ≤ R_i + R_j + skin, in both rows (full) or in the owner's
+    row only (half), for polydisperse sets."""
     g = random_bed(300, d_min=d_min, d_max=d_max, spacing=0.8)  # dense: many candidates, some overlaps
-    sim = bed_simulation(tmp_path, g, device, gravity=0.0)
+    sim = bed_simulation(tmp_path, g, device, gravity=0.0, extra=[f"solver.pair_list={pair_list}"])
     sim.contacts.rebuild(sim.state)
+    assert sim.contacts.half == (pair_list == "half")
     expected = _pairs_brute_force(g, sim.model.skin)
     assert len(expected) > 300
     assert _pairs_from_list(sim) == expected
+    if pair_list == "half":  # about half the neighbours in every row, whatever the numbering
+        counts = sim.contacts.nbr_count.numpy()
+        assert counts.sum() * 2 == len(expected)
+        assert counts.max() < 0.75 * np.bincount([a for a, _ in expected]).max()
     sim.solver.reorder()
     assert _pairs_from_list(sim) == expected
 
@@ -44,12 +57,16 @@ def _final_positions(sim):
     return sim.state.to_host(("x", "v", "w"))
 
 
-def test_rebuilds_and_reordering_do_not_change_the_trajectory(device, tmp_path):
-    """Forced rebuilds and reorderings every 7 steps give the same trajectory as a plain run (bit-identical)."""
+@pytest.mark.parametrize("pair_list", ["full", "half"])
+def test_rebuilds_and_reordering_do_not_change_the_trajectory(device, tmp_path, pair_list):
+    """Forced rebuilds and reorderings every 7 steps give the same trajectory as a plain run: bit-identical with a
+    full list (gather sums in partner-id order); with a half list the partners' reactions add up in memory order,
+    so a reordering changes the last bits only."""
     g = random_bed(216, d_min=1.2e-3, spacing=1.0, speed=0.5)
-    plain = bed_simulation(tmp_path, g, device)
+    extra = [f"solver.pair_list={pair_list}"]
+    plain = bed_simulation(tmp_path, g, device, extra=extra)
     plain.solver.advance(700)
-    shuffled = bed_simulation(tmp_path, g, device)
+    shuffled = bed_simulation(tmp_path, g, device, extra=extra)
     shuffled.solver.setup()
     for _ in range(100):
         shuffled.solver.advance(7)
@@ -59,13 +76,79 @@ def test_rebuilds_and_reordering_do_not_change_the_trajectory(device, tmp_path):
     assert plain.contacts.rebuilds > 3
     assert not np.array_equal(shuffled.state.grain_id.numpy(), np.arange(216))  # really reordered
     for k in ("x", "v", "w"):
-        assert np.array_equal(a[k], b[k]), k
+        if pair_list == "full":
+            assert np.array_equal(a[k], b[k]), k
+        else:
+            scale = np.abs(a[k]).max()
+            np.testing.assert_allclose(b[k], a[k], rtol=0, atol=1e-9 * scale, err_msg=k)
 
 
-def test_history_survives_rebuild_and_reorder(device, tmp_path):
+def test_half_and_full_lists_give_the_same_dynamics(device, tmp_path):
+    """The half list evaluates each pair once and adds its reaction to the partner: the same forces as the full
+    list's two views (to rounding), the same trajectory over a collapsing, frictional bed with walls."""
+    g = random_bed(216, d_min=1.2e-3, spacing=1.0, speed=0.5)
+    runs = {}
+    for mode in ("full", "half"):
+        sim = bed_simulation(tmp_path, g, device, extra=[f"solver.pair_list={mode}"])
+        sim.solver.advance(500)
+        runs[mode] = sim
+    assert runs["half"].contacts.half and not runs["full"].contacts.half
+    a, b = (runs[m].state.to_host(("x", "v", "w")) for m in ("full", "half"))
+    assert runs["full"].solver.observables().contacts == runs["half"].solver.observables().contacts > 20
+    for k in ("x", "v", "w"):
+        scale = np.abs(a[k]).max()
+        np.testing.assert_allclose(b[k], a[k], rtol=0, atol=1e-9 * scale, err_msg=k)
+    # and the history: the half list's rows, mirrored, are the full list's
+    ha, hb = runs["full"].contacts.history_rows(runs["full"].state), runs["half"].contacts.history_rows(
+        runs["half"].state)
+    assert np.array_equal(ha["count"], hb["count"])
+    k = min(ha["partner"].shape[1], hb["partner"].shape[1])
+    assert np.array_equal(ha["partner"][:, :k], hb["partner"][:, :k])
+    assert np.abs(ha["spring_t"]).max() > 0
+    np.testing.assert_allclose(hb["spring_t"][:, :k], ha["spring_t"][:, :k], rtol=0,
+                               atol=1e-9 * np.abs(ha["spring_t"]).max())
+
+
+def test_half_rows_mirror_and_cut_exactly():
+    """Host conversions of history rows: a half list mirrored into a full one holds every pair twice with exactly
+    opposite springs, and cut back to its owners it is the half list again, bit for bit."""
+    from demwarp.contacts import mirrored_rows, owned_rows, owner_is_first
+
+    rng = np.random.default_rng(3)
+    n = 40
+    pairs = {(int(a), int(b)) for a, b in rng.integers(0, n, (150, 2)) if a != b}
+    owned = sorted({(a, b) if owner_is_first(a, b) else (b, a) for a, b in pairs})
+    width = 12
+    half = {"count": np.zeros(n, np.int32), "partner": np.zeros((n, width), np.int32),
+            "spring_t": np.zeros((n, width, 3)), "spring_r": np.zeros((n, width, 3))}
+    for a, b in owned:
+        k = half["count"][a]
+        half["partner"][a, k] = b
+        half["spring_t"][a, k] = rng.normal(size=3)
+        half["spring_r"][a, k] = rng.normal(size=3)
+        half["count"][a] += 1
+    full = mirrored_rows(half)
+    assert full["count"].sum() == 2 * len(owned)
+    for i in range(n):
+        row = full["partner"][i, : full["count"][i]]
+        assert np.all(np.diff(row) > 0)
+        for k, j in enumerate(row):
+            back = list(full["partner"][j, : full["count"][j]]).index(i)
+            assert np.array_equal(full["spring_t"][j, back], -full["spring_t"][i, k])
+    again = owned_rows(full)
+    assert np.array_equal(again["count"], half["count"])
+    for i in range(n):
+        c = half["count"][i]
+        assert np.array_equal(again["partner"][i, :c], half["partner"][i, :c])
+        for name in ("spring_t", "spring_r"):
+            assert np.array_equal(again[name][i, :c], half[name][i, :c])
+
+
+@pytest.mark.parametrize("pair_list", ["full", "half"])
+def test_history_survives_rebuild_and_reorder(device, tmp_path, pair_list):
     """A pair's tangential and rolling springs are found again, by stable ids, after a rebuild and a reordering."""
     g = random_bed(125, spacing=1.0, speed=0.3)
-    sim = bed_simulation(tmp_path, g, device)
+    sim = bed_simulation(tmp_path, g, device, extra=[f"solver.pair_list={pair_list}"])
     sim.solver.advance(300)
 
     def springs():
@@ -89,9 +172,11 @@ def test_history_survives_rebuild_and_reorder(device, tmp_path):
     assert before.keys() == after.keys()
     for key, (t, r) in before.items():
         assert np.array_equal(after[key][0], t) and np.array_equal(after[key][1], r)
-        # the partner's view is the opposite spring (physics.md §7.2)
-        back = after[(key[1], key[0])]
-        np.testing.assert_allclose(back[0], -t, rtol=1e-9, atol=1e-18)
+        if pair_list == "full":  # the partner's view is the opposite spring (physics.md §7.2)
+            back = after[(key[1], key[0])]
+            np.testing.assert_allclose(back[0], -t, rtol=1e-9, atol=1e-18)
+        else:  # one view per pair
+            assert (key[1], key[0]) not in after
 
 
 def test_rebuild_is_triggered_by_half_skin_displacement(device, tmp_path):
@@ -134,10 +219,15 @@ def test_pair_history_after_separation(device, mode):
     assert np.linalg.norm(x[0] - x[1]) > 0.02  # apart
     assert sim.contacts.rebuilds == 1  # no rebuild since the start (skin 20 mm)
     c = sim.contacts
-    spring = np.abs(c.spring_t.numpy().reshape(-1, c.capacity, 3)[0, : c.nbr_count.numpy()[0]]).max()
+
+    def spring():
+        rows = c.history_rows(sim.state)  # (a full list's rows, whatever the list)
+        assert rows["count"][0] == 1
+        return np.abs(rows["spring_t"][0, 0]).max()
+
     if mode == "zero_at_separation":
-        assert spring == 0
+        assert spring() == 0
     else:
-        assert spring > 0
+        assert spring() > 0
     sim.solver.force_rebuild()
-    assert np.abs(c.spring_t.numpy().reshape(-1, c.capacity, 3)[0, : c.nbr_count.numpy()[0]]).max() == 0
+    assert spring() == 0
