@@ -9,6 +9,7 @@ state) and raises :class:`demwarp.errors.InstabilityError` naming the cause and 
 from __future__ import annotations
 
 import logging
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,6 +27,9 @@ from .projectile import Projectiles
 from .state import PER_GRAIN, State
 
 log = logging.getLogger(__name__)
+
+#: captured step blocks kept per solver (each holds its launches' arguments; a few kB to MB on a GPU)
+GRAPH_CACHE = 16
 
 
 @dataclass
@@ -66,7 +70,8 @@ class Solver:
         #: run each step block as one captured graph (default: on every device; Warp replays graphs on the CPU
         #: too, without Python per launch)
         self.use_graph = True if graph is None else bool(graph)
-        self._graphs = {}
+        self._graphs = OrderedDict()  # block key -> captured graph, least recently used first
+        self._shapes_seen = OrderedDict()  # block keys run once without a graph
         self._restore_buffers = {}
         self.block_log = []  # (steps, graph replayed?) of recent blocks, for tests and benchmarks
         self.grow_fill = 0.9  # rows grow before a block when the longest one fills more than this share
@@ -196,30 +201,29 @@ class Solver:
 
     def _run_block(self, steps: int):
         """``steps`` steps: launched one by one, or as a graph captured once per block shape and memory layout
-        (replays need no Python per launch and no host read per step)."""
+        (replays need no Python per launch and no host read per step). A shape is captured the second time it
+        comes (blocks cut short by an output or a check come in many one-off lengths, and a capture costs more
+        than launching the block once); the :data:`GRAPH_CACHE` most recently used graphs are kept."""
         first = self.step_count
         if self.projectiles.count and self.sample_every:
             self.drain_samples()  # the block's samples start at slot 0
         replayed = False
+        graph = None
         if self.use_graph:
             self.contacts.refresh_buffers()  # (allocated here, never inside the capture)
             every = self.sample_every if self.projectiles.count else 0
             key = (steps, first % every if every else 0, self._layout_key())
             graph = self._graphs.get(key)
-            if graph is None:
-                self._load_modules()
-                if len(self._graphs) >= 8:  # layouts change (reordering keeps them, restores and growth do not)
-                    self._graphs.clear()
-                try:
-                    with wp.ScopedCapture(device=self.device, force_module_load=False) as capture:
-                        self._launch_block(first, steps)
-                    graph = self._graphs[key] = capture.graph
-                except Exception as exc:  # noqa: BLE001  (e.g. a driver without conditional graph nodes)
-                    log.warning("graph capture failed on %s (%s): stepping without graphs", self.device, exc)
-                    self.use_graph = False
-            else:
+            if graph is not None:
+                self._graphs.move_to_end(key)
                 replayed = True
-        if self.use_graph:
+            elif key in self._shapes_seen:
+                graph = self._capture(key, first, steps)
+            else:
+                self._shapes_seen[key] = None
+                while len(self._shapes_seen) > 4 * GRAPH_CACHE:
+                    self._shapes_seen.popitem(last=False)
+        if graph is not None:
             wp.capture_launch(graph)
         else:
             self._launch_block(first, steps)
@@ -227,6 +231,21 @@ class Solver:
         self._sample_slot = len(self._sample_steps)
         self.step_count = first + steps
         self.block_log = (self.block_log + [(steps, replayed)])[-64:]
+
+    def _capture(self, key, first: int, steps: int):
+        """Capture the launches of a block as a graph (not run: the caller launches it); None if capture fails."""
+        self._load_modules()
+        try:
+            with wp.ScopedCapture(device=self.device, force_module_load=False) as capture:
+                self._launch_block(first, steps)
+        except Exception as exc:  # noqa: BLE001  (e.g. a driver without conditional graph nodes)
+            log.warning("graph capture failed on %s (%s): stepping without graphs", self.device, exc)
+            self.use_graph = False
+            return None
+        self._graphs[key] = capture.graph
+        while len(self._graphs) > GRAPH_CACHE:  # layouts change (reordering keeps them, restores and growth do not)
+            self._graphs.popitem(last=False)
+        return capture.graph
 
     def _load_modules(self):
         """Load every kernel a block may launch before capturing it (a graph cannot load modules)."""
