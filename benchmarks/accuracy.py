@@ -79,6 +79,8 @@ VARIANTS = [
     ("skin 0.1 mm", ["solver.skin=0.0001"]),
     ("skin 0.6 mm", ["solver.skin=0.0006"]),
     ("no reordering", ["solver.reorder_every=0"]),
+    ("full pair list", ["solver.pair_list=full"]),
+    ("half pair list", ["solver.pair_list=half"]),
     ("rolling CDT", ["contact.rolling_model=cdt"]),
     ("no rolling resistance", ["contact.rolling_model=none"]),
 ]

@@ -302,6 +302,39 @@ def main(argv=None):
             "command": " ".join(["python", "benchmarks/throughput.py", *(argv or sys.argv[1:])])}
     path.write_text(json.dumps({"meta": meta, "records": records}, indent=1))
     print(f"wrote {path}")
+    for r in records:
+        per_grain = r["memory_bytes_per_grain"]
+        print(f"N={r['grains']} {r['precision']} {r['pair_list']} list: {per_grain:.0f} B/grain -> "
+              f"{per_grain * 1e6 / 1e9:.2f} GB per 10^6 grains; an 80 GB GPU holds about "
+              f"{80e9 / per_grain / 1e6:.0f}·10^6 grains")
+    if len({r["grains"] for r in records}) > 1:
+        plot_scaling(records, meta, out / f"throughput_{name}{a.tag}_{date}.png")
+
+
+def plot_scaling(records, meta, path):
+    """ms per step against N on log-log axes, one line per (precision, friction, list), with the line through the
+    smallest case's cost per grain (linear scaling) for comparison."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.0, 4.2), constrained_layout=True)
+    groups = {}
+    for r in records:
+        groups.setdefault((r["precision"], r["friction"], r["pair_list"]), []).append(r)
+    for (prec, fr, pl), rs in sorted(groups.items()):
+        rs = sorted(rs, key=lambda r: r["grains"])
+        n = np.array([r["grains"] for r in rs], dtype=float)
+        ms = np.array([r["ms_per_step"] for r in rs])
+        line, = ax.loglog(n, ms, "o-", label=f"{prec}, friction {'on' if fr else 'off'}, {pl} list")
+        ax.loglog(n, ms[0] * n / n[0], ":", color=line.get_color(), lw=1)
+    ax.set_xlabel("grains N")
+    ax.set_ylabel("ms per step")
+    ax.set_title(f"demwarp throughput on {meta['device_name']} ({meta['date']}); dotted: linear in N", fontsize=9)
+    ax.legend(fontsize=8)
+    fig.savefig(path, dpi=120)
+    print(f"wrote {path}")
 
 
 if __name__ == "__main__":
