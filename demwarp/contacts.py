@@ -136,7 +136,7 @@ class Contacts:
         largest = int(self._count_max.numpy()[0])
         if largest > self.capacity:
             self.grow(max(MIN_CAPACITY, int(math.ceil(largest * GROWTH))))
-        self.refresh(state, self._build_error, overlapping_only=overlapping_only, counted=True)
+        self.refresh(state, self._build_error, overlapping_only=overlapping_only, grid_built=True)
 
     def begin_block(self):
         """Start a step block: :attr:`largest_row` then holds the longest row of the block's builds."""
@@ -153,7 +153,7 @@ class Contacts:
                           self.scalar(self.skin), int(self.half)],
                   outputs=[self._count, self._count_max], device=self.device)
 
-    def refresh(self, state, error, *, overlapping_only=False, counted=False):
+    def refresh(self, state, error, *, overlapping_only=False, grid_built=False):
         """Rebuild the list in place at the current capacity and carry every pair's springs over.
 
         No host read and no allocation, so a CUDA graph can hold it (the solver runs it under a
@@ -165,13 +165,12 @@ class Contacts:
             return
         k = self.kernels
         cut_args = [self.scalar(self.radius_max), self.scalar(self.skin), int(self.half)]
-        if not counted:  # (else rebuild() has built the grid and counted the rows)
+        if not grid_built:  # (rebuild() has built it; the fill measures the longest row itself)
             self.grid.build(state.x, self.cell)
-            self._count_rows(state)
         new_index, new_partner, new_count, new_t, new_r = self.refresh_buffers()
         wp.launch(k.fill_neighbors, dim=n,
                   inputs=[self.grid.id, state.x, state.radius, state.grain_id, *cut_args, capacity],
-                  outputs=[new_index, new_partner, new_count], device=self.device)
+                  outputs=[new_index, new_partner, new_count, self._count_max], device=self.device)
         wp.launch(k.remap_history, dim=n,
                   inputs=[self.nbr_partner, self.nbr_count, capacity, self.spring_t, self.spring_r,
                           new_partner, new_index, new_count, capacity, state.x, state.radius, int(overlapping_only)],

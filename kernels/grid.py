@@ -93,8 +93,12 @@ def make_grid_kernels(scalar):
         nbr_index: wp.array(dtype=wp.int32),
         nbr_partner: wp.array(dtype=wp.int32),
         nbr_count: wp.array(dtype=wp.int32),
+        count_max: wp.array(dtype=wp.int32),
     ):
-        """Row i of the list: partners' current index and stable id, sorted by stable id (insertion sort)."""
+        """Row i of the list: partners' current index and stable id, sorted by stable id (insertion sort).
+
+        A row longer than ``capacity`` is cut there; count_max[0] gets the longest row's true length either way.
+        """
         i = wp.tid()
         xi = x[i]
         ri = radius[i]
@@ -103,9 +107,13 @@ def make_grid_kernels(scalar):
         query = wp.hash_grid_query(grid, xi, ri + radius_max + skin)
         j = int(0)
         c = int(0)
+        total = int(0)
         while wp.hash_grid_query_next(query, j):
             pid = grain_id[j]
-            if listed(i, j, id_i, pid, half, xi, ri, x[j], radius[j], skin) and c < capacity:
+            is_listed = listed(i, j, id_i, pid, half, xi, ri, x[j], radius[j], skin)
+            if is_listed:
+                total += 1
+            if is_listed and c < capacity:
                 # insertion: shift larger ids one slot up
                 # (Warp's `and` does not short-circuit, so the bound test is a separate branch)
                 k = c
@@ -120,6 +128,7 @@ def make_grid_kernels(scalar):
                 nbr_index[row + k] = j
                 c += 1
         nbr_count[i] = c
+        wp.atomic_max(count_max, 0, total)
 
     @wp.kernel(module="unique")
     def remap_history(
