@@ -899,7 +899,8 @@ def load_scene_text(text: str, overrides=(), source="<scene>", base_dir=".") -> 
 def scene_to_dict(scene: Scene, **resolved) -> dict:
     """The fully resolved scene as plain data (written to scene.yaml and /parameters).
 
-    ``resolved`` fills values the model derived (e.g. ``time_step`` in s, ``skin`` in m).
+    ``resolved`` fills values the model derived (e.g. ``time_step`` in s, ``skin`` in m, the ``pair_list`` that
+    ``auto`` chose on the device).
     """
     def plain(obj):
         if dataclasses.is_dataclass(obj):
@@ -927,8 +928,8 @@ def scene_to_dict(scene: Scene, **resolved) -> dict:
     for key, value in resolved.items():
         if key == "time_step_seconds":
             out["time_step"] = value
-        elif key == "skin":
-            out["solver"]["skin"] = value
+        elif key in ("skin", "pair_list"):
+            out["solver"][key] = value
         elif key == "device":
             out["device"] = value
     return out

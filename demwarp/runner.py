@@ -63,7 +63,8 @@ class Runner:
         self.observables_every = scene.output.observables_every
         dt = sim.model.time_step
         self.snapshot_steps = max(1, int(round(scene.output.snapshot_every / dt))) if scene.output.snapshot_every else 0
-        self.resolved = scene_to_dict(scene, time_step_seconds=dt, skin=sim.model.skin, device=sim.device)
+        self.resolved = scene_to_dict(scene, time_step_seconds=dt, skin=sim.model.skin, device=sim.device,
+                                      pair_list="half" if sim.contacts.half else "full")
         self.scene_yaml = dump_yaml(self.resolved)
         self.out_dir.mkdir(parents=True, exist_ok=True)
         self.results = {}
