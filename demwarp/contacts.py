@@ -45,8 +45,8 @@ class Contacts:
     Attributes:
         half: a half list (each pair in one row only), else a full one (see :func:`half_list`).
         capacity: slots per grain row K.
-        nbr_index: (N*K,) int32, current index of each row's partners.
-        nbr_partner: (N*K,) int32, stable id of each partner (rows sorted by it).
+        nbr_index: (N*K,) int32, current index of each row's partners (rows sorted by the partners' stable ids,
+            ``state.grain_id`` at these indices; a reordering renumbers them).
         nbr_count: (N,) int32, partners in each row.
         spring_t: (N*K,) vec3, tangential spring ξ [m] of each pair, grain i's view.
         spring_r: (N*K,) vec3, EPSD2 rolling torque history [N m], grain i's view.
@@ -71,7 +71,7 @@ class Contacts:
         self._scratch = {}
         self._rebuilds = wp.zeros(1, dtype=wp.int32, device=device)
         self._build_error = wp.zeros(4, dtype=wp.int32, device=device)  # error word of the growing rebuild()
-        self.nbr_index = self.nbr_partner = self.spring_t = self.spring_r = None
+        self.nbr_index = self.spring_t = self.spring_r = None
         self._allocate_rows(MIN_CAPACITY)
         self.nbr_count = wp.zeros(n, dtype=wp.int32, device=device)
         self.wall_spring_t = wp.zeros(n * self.wall_count, dtype=self.vec3, device=device)
@@ -97,7 +97,6 @@ class Contacts:
         n = self.grain_count
         self.capacity = capacity
         self.nbr_index = wp.zeros(n * capacity, dtype=wp.int32, device=self.device)
-        self.nbr_partner = wp.zeros(n * capacity, dtype=wp.int32, device=self.device)
         self.spring_t = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
         self.spring_r = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
         self._scratch.clear()
@@ -167,15 +166,16 @@ class Contacts:
         cut_args = [self.scalar(self.radius_max), self.scalar(self.skin), int(self.half)]
         if not grid_built:  # (rebuild() has built it; the fill measures the longest row itself)
             self.grid.build(state.x, self.cell)
-        new_index, new_partner, new_count, new_t, new_r = self.refresh_buffers()
+        new_index, new_count, new_t, new_r = self.refresh_buffers()
         wp.launch(k.fill_neighbors, dim=n,
                   inputs=[self.grid.id, state.x, state.radius, state.grain_id, *cut_args, capacity],
-                  outputs=[new_index, new_partner, new_count, self._count_max], device=self.device)
+                  outputs=[new_index, new_count, self._count_max], device=self.device)
         wp.launch(k.remap_history, dim=n,
-                  inputs=[self.nbr_partner, self.nbr_count, capacity, self.spring_t, self.spring_r,
-                          new_partner, new_index, new_count, capacity, state.x, state.radius, int(overlapping_only)],
+                  inputs=[self.nbr_index, self.nbr_count, capacity, self.spring_t, self.spring_r,
+                          new_index, new_count, capacity, state.grain_id, state.x, state.radius,
+                          int(overlapping_only)],
                   outputs=[new_t, new_r], device=self.device)
-        for live, new in ((self.nbr_index, new_index), (self.nbr_partner, new_partner), (self.nbr_count, new_count),
+        for live, new in ((self.nbr_index, new_index), (self.nbr_count, new_count),
                           (self.spring_t, new_t), (self.spring_r, new_r), (self.x_at_build, state.x)):
             wp.copy(live, new)
         wp.launch(k.finish_build, dim=1, inputs=[self._count_max, capacity], outputs=[self._rebuilds, error],
@@ -185,9 +185,8 @@ class Contacts:
         """The scratch rows :meth:`refresh` fills (allocated once per capacity; call it before capturing a graph, so
         that no allocation happens inside one)."""
         n, capacity = self.grain_count, self.capacity
-        return (self.scratch(wp.int32, n * capacity, 0), self.scratch(wp.int32, n * capacity, 1),
-                self.scratch(wp.int32, n, 0), self.scratch(self.vec3, n * capacity, 0),
-                self.scratch(self.vec3, n * capacity, 1))
+        return (self.scratch(wp.int32, n * capacity, 0), self.scratch(wp.int32, n, 0),
+                self.scratch(self.vec3, n * capacity, 0), self.scratch(self.vec3, n * capacity, 1))
 
     def grow(self, capacity: int):
         """Widen every row to ``capacity`` slots, keeping its partners and springs (new arrays)."""
@@ -195,7 +194,7 @@ class Contacts:
         if capacity <= old:
             return
         log.debug("neighbour rows grow from %d to %d slots", old, capacity)
-        rows = {name: getattr(self, name) for name in ("nbr_index", "nbr_partner", "spring_t", "spring_r")}
+        rows = {name: getattr(self, name) for name in ("nbr_index", "spring_t", "spring_r")}
         self._allocate_rows(capacity)
         if n == 0 or old == 0:
             return
@@ -217,16 +216,27 @@ class Contacts:
         return values[:n]
 
     def permute(self, perm):
-        """Move the rows of the history with the grains (``perm[i]``: old index of new grain i), in place.
-
-        The partners' indices then still name the old order: a :meth:`rebuild` must follow.
-        """
+        """Move the rows of the history with the grains (``perm[i]``: old index of new grain i) and renumber the
+        partners' indices into the new order, in place (the list stays valid; no rebuild is needed)."""
         n = self.grain_count
-        for name, width in (("nbr_partner", self.capacity), ("nbr_count", 1), ("spring_t", self.capacity),
+        if n == 0:
+            return
+        for name, width in (("nbr_index", self.capacity), ("nbr_count", 1), ("spring_t", self.capacity),
                             ("spring_r", self.capacity), ("wall_spring_t", self.wall_count),
                             ("wall_spring_r", self.wall_count), ("x_at_build", 1)):
-            if width and n:
+            if width:
                 permute_in_place(getattr(self, name), perm, width, self.scratch)
+        inverse = self.scratch(wp.int32, n, 2)
+        wp.launch(self.kernels.invert_permutation, dim=n, inputs=[perm], outputs=[inverse], device=self.device)
+        wp.launch(self.kernels.renumber_rows, dim=(n, self.capacity), inputs=[inverse, self.nbr_count, self.capacity],
+                  outputs=[self.nbr_index], device=self.device)
+
+    def partner_ids(self, state) -> np.ndarray:
+        """(N, K) int32 on the host, memory order: the stable id of each slot's partner (0 past a row's count)."""
+        k = self.capacity
+        index = self.nbr_index.numpy().reshape(-1, k)
+        used = np.arange(k)[None, :] < self.nbr_count.numpy()[:, None]
+        return np.where(used, state.grain_id.numpy()[np.where(used, index, 0)], 0).astype(np.int32)
 
     def history_rows(self, state) -> dict:
         """The contact history on the host in stable-id order, as a full list whatever :attr:`half` (a half list's
@@ -238,7 +248,7 @@ class Contacts:
                  for name in ("wall_spring_t", "wall_spring_r")}
         count = self.nbr_count.numpy()[order]
         used = np.arange(k)[None, :] < count[:, None]  # slots past a row's count hold stale values: written as 0
-        partner = np.where(used, self.nbr_partner.numpy().reshape(-1, k)[order], 0)
+        partner = self.partner_ids(state)[order]
         springs = {name: np.where(used[:, :, None], getattr(self, name).numpy().reshape(-1, k, 3)[order], 0)
                    for name in ("spring_t", "spring_r")}
         rows = {"count": count, "partner": partner, **springs}
@@ -262,22 +272,21 @@ class Contacts:
         self._allocate_rows(k)
         partner = rows["partner"][ids].astype(np.int32)
         count = rows["count"][ids].astype(np.int32)
-        self.nbr_partner = wp.array(partner.reshape(-1), dtype=wp.int32, device=dev)
+        index = np.where(np.arange(k)[None, :] < count[:, None], state.order()[partner], 0).astype(np.int32)
+        self.nbr_index = wp.array(index.reshape(-1), dtype=wp.int32, device=dev)
         self.nbr_count = wp.array(count, dtype=wp.int32, device=dev)
         for name in ("spring_t", "spring_r") + (("wall_spring_t", "wall_spring_r") if self.wall_count else ()):
             setattr(self, name, wp.array(rows[name][ids].reshape(-1, 3), dtype=self.vec3, device=dev))
         if x_at_build is None:
             self.rebuild(state, overlapping_only=overlapping_only)
             return
-        index = np.where(np.arange(k)[None, :] < count[:, None], state.order()[partner], 0).astype(np.int32)
-        self.nbr_index = wp.array(index.reshape(-1), dtype=wp.int32, device=dev)
         self.x_at_build = wp.array(np.asarray(x_at_build)[ids], dtype=self.vec3, device=dev)
         self.rebuilds = int(rebuilds)
 
     def arrays(self) -> dict:
         """The history arrays (and the build counter) by attribute name, for restore points."""
         return {name: getattr(self, name) for name in
-                ("nbr_index", "nbr_partner", "nbr_count", "spring_t", "spring_r", "wall_spring_t",
+                ("nbr_index", "nbr_count", "spring_t", "spring_r", "wall_spring_t",
                  "wall_spring_r", "x_at_build", "_rebuilds")}
 
 

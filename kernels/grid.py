@@ -91,11 +91,10 @@ def make_grid_kernels(scalar):
         capacity: int,
         # outputs
         nbr_index: wp.array(dtype=wp.int32),
-        nbr_partner: wp.array(dtype=wp.int32),
         nbr_count: wp.array(dtype=wp.int32),
         count_max: wp.array(dtype=wp.int32),
     ):
-        """Row i of the list: partners' current index and stable id, sorted by stable id (insertion sort).
+        """Row i of the list: partners' current indices, sorted by their stable ids (insertion sort).
 
         A row longer than ``capacity`` is cut there; count_max[0] gets the longest row's true length either way.
         """
@@ -118,13 +117,11 @@ def make_grid_kernels(scalar):
                 # (Warp's `and` does not short-circuit, so the bound test is a separate branch)
                 k = c
                 while k > 0:
-                    if nbr_partner[row + k - 1] > pid:
-                        nbr_partner[row + k] = nbr_partner[row + k - 1]
+                    if grain_id[nbr_index[row + k - 1]] > pid:
                         nbr_index[row + k] = nbr_index[row + k - 1]
                         k -= 1
                     else:
                         break
-                nbr_partner[row + k] = pid
                 nbr_index[row + k] = j
                 c += 1
         nbr_count[i] = c
@@ -132,15 +129,15 @@ def make_grid_kernels(scalar):
 
     @wp.kernel(module="unique")
     def remap_history(
-        old_partner: wp.array(dtype=wp.int32),
+        old_index: wp.array(dtype=wp.int32),
         old_count: wp.array(dtype=wp.int32),
         old_capacity: int,
         old_spring_t: wp.array(dtype=vec3),
         old_spring_r: wp.array(dtype=vec3),
-        new_partner: wp.array(dtype=wp.int32),
         new_index: wp.array(dtype=wp.int32),
         new_count: wp.array(dtype=wp.int32),
         new_capacity: int,
+        grain_id: wp.array(dtype=wp.int32),
         x: wp.array(dtype=vec3),
         radius: wp.array(dtype=scalar),
         overlapping_only: int,
@@ -148,7 +145,8 @@ def make_grid_kernels(scalar):
         new_spring_t: wp.array(dtype=vec3),
         new_spring_r: wp.array(dtype=vec3),
     ):
-        """Carries each pair's springs from the old row to the new one (both sorted by partner id).
+        """Carries each pair's springs from the old row to the new one (both sorted by partner id; both rows hold
+        current indices, so a partner's stable id is ``grain_id`` at its index).
 
         A pair absent from the old row starts at zero. With ``overlapping_only`` (LIGGGHTS'
         keep-until-rebuild emulation) only pairs overlapping now keep their history (physics.md §7.2).
@@ -160,9 +158,9 @@ def make_grid_kernels(scalar):
         b_end = b + new_count[i]
         zero = vec3(scalar(0.0))
         while b < b_end:
-            pid = new_partner[b]
+            pid = grain_id[new_index[b]]
             while a < a_end:
-                if old_partner[a] < pid:
+                if grain_id[old_index[a]] < pid:
                     a += 1
                 else:
                     break
@@ -170,7 +168,7 @@ def make_grid_kernels(scalar):
             sr = zero
             found = int(0)
             if a < a_end:
-                if old_partner[a] == pid:
+                if grain_id[old_index[a]] == pid:
                     found = 1
             if found != 0:
                 keep = int(1)
@@ -220,6 +218,30 @@ def make_grid_kernels(scalar):
         keys[i] = (cz * dim_y + cy) * dim_x + cx
         values[i] = i
 
+    @wp.kernel(module="unique")
+    def invert_permutation(
+        perm: wp.array(dtype=wp.int32),
+        # outputs
+        inverse: wp.array(dtype=wp.int32),
+    ):
+        """inverse[perm[i]] = i: the new index of the grain that was at index perm[i]."""
+        i = wp.tid()
+        inverse[perm[i]] = i
+
+    @wp.kernel(module="unique")
+    def renumber_rows(
+        inverse: wp.array(dtype=wp.int32),
+        nbr_count: wp.array(dtype=wp.int32),
+        capacity: int,
+        # outputs
+        nbr_index: wp.array(dtype=wp.int32),
+    ):
+        """Each used slot's partner index into the new order (slots past a row's count are left alone)."""
+        i, k = wp.tid()
+        if k < nbr_count[i]:
+            s = i * capacity + k
+            nbr_index[s] = inverse[nbr_index[s]]
+
     class _GridKernels:
         pass
 
@@ -230,6 +252,8 @@ def make_grid_kernels(scalar):
     g.remap_history = remap_history
     g.finish_build = finish_build
     g.cell_keys = cell_keys
+    g.invert_permutation = invert_permutation
+    g.renumber_rows = renumber_rows
     _kernels[scalar] = g
     return g
 

@@ -13,7 +13,7 @@ def _pairs_from_list(sim):
     c, st = sim.contacts, sim.state
     ids = st.grain_id.numpy()
     counts = c.nbr_count.numpy()
-    partner = c.nbr_partner.numpy().reshape(-1, c.capacity)
+    partner = c.partner_ids(st)
     pairs = set()
     for i in range(st.grain_count):
         row = partner[i, : counts[i]]
@@ -44,6 +44,11 @@ def test_neighbor_list_equals_brute_force(device, tmp_path, d_min, d_max, pair_l
     assert sim.contacts.half == (pair_list == "half")
     expected = _pairs_brute_force(g, sim.model.skin)
     assert len(expected) > 300
+    assert _pairs_from_list(sim) == expected
+    builds = sim.contacts.rebuilds
+    sim.solver.reorder(rebuild=False)  # a reordering renumbers the rows' partner indices: the list stays valid
+    assert sim.contacts.rebuilds == builds
+    assert not np.array_equal(sim.state.grain_id.numpy(), np.arange(300))  # really reordered
     assert _pairs_from_list(sim) == expected
     if pair_list == "half":  # about half the neighbours in every row, whatever the numbering
         counts = sim.contacts.nbr_count.numpy()
@@ -155,7 +160,7 @@ def test_history_survives_rebuild_and_reorder(device, tmp_path, pair_list):
         c, st = sim.contacts, sim.state
         ids = st.grain_id.numpy()
         counts = c.nbr_count.numpy()
-        partner = c.nbr_partner.numpy().reshape(-1, c.capacity)
+        partner = c.partner_ids(st)
         st_t = c.spring_t.numpy().reshape(-1, c.capacity, 3)
         st_r = c.spring_r.numpy().reshape(-1, c.capacity, 3)
         out = {}

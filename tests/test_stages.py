@@ -121,7 +121,7 @@ def test_remove_grains_keeps_history(tmp_path):
     def springs(s):
         c, st = s.contacts, s.state
         ids, counts = st.grain_id.numpy(), c.nbr_count.numpy()
-        partner = c.nbr_partner.numpy().reshape(-1, c.capacity)
+        partner = c.partner_ids(st)
         sp = c.spring_t.numpy().reshape(-1, c.capacity, 3)
         return {(int(ids[i]), int(partner[i, k])): sp[i, k].copy() for i in range(st.grain_count)
                 for k in range(counts[i]) if np.any(sp[i, k] != 0)}
