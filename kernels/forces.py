@@ -7,7 +7,7 @@ Two variants of the pair loop (``solver.pair_list``):
   stable ids (the neighbour rows are sorted by id). The result is the same bit for bit after a
   neighbour rebuild or a reordering of the grains. Each row owns its view of the pair's springs; the
   two views stay opposite (physics.md §7.2) because every operation on them is antisymmetric in i and j.
-- scatter (half list: each pair in the row of its smaller stable id, as LIGGGHTS' list): each pair is
+- scatter (half list: each pair in one row only, as LIGGGHTS' list; see demwarp.kernels.grid): each pair is
   evaluated once and its reaction added to the partner with atomics, half the work of a full list; the
   partner's sum then runs in memory order (reordering the grains changes its last bits). The force
   arrays must be zero before the launch.
@@ -246,14 +246,12 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
             rj = radius[j]
             reach = ri + rj
             dist_sq = wp.dot(d, d)
-            if dist_sq >= reach * reach:  # apart (the common case: no square root)
-                if update_history != 0 and keep_separated == 0:
-                    spring_t[s] = vec3(zero)
-                    spring_r[s] = vec3(zero)
-                continue
-            dist = wp.sqrt(dist_sq)
-            delta = reach - dist
-            if delta <= zero:  # (rounding at the edge)
+            dist = zero
+            delta = zero
+            if dist_sq < reach * reach:  # (apart is the common case: it needs no square root)
+                dist = wp.sqrt(dist_sq)
+                delta = reach - dist
+            if delta <= zero:
                 if update_history != 0 and keep_separated == 0:
                     spring_t[s] = vec3(zero)
                     spring_r[s] = vec3(zero)
