@@ -122,7 +122,7 @@ def device_bytes(sim) -> dict:
 
     out = {
         "state": total(getattr(sim.state, k) for k in PER_GRAIN),
-        "contacts": total(c.arrays().values()) + total([c.flag, c._count, c._count_max]),
+        "contacts": total(c.arrays().values()) + total([c.flag, c._count_max]),
         "rebuild_scratch": total(c._scratch.values()),
         "projectiles": total(s.projectiles.arrays().values()),
         "restore_point": total(s._restore_buffers.values()),

@@ -3,7 +3,7 @@
 Row i of the list holds grain i's neighbours within R_i + R_j + skin, sorted by the partner's
 stable id, with the pair's tangential spring ξ and rolling history M seen from i. A full list has
 every pair in both rows (each grain sums its own force: no atomics, sums independent of memory
-order); a half list has it only in the row of the smaller stable id (each pair evaluated once, the
+order); a half list has it in one row only (see :func:`owner_is_first`; each pair evaluated once, the
 reaction added to the partner: half the work, sums in memory order). A rebuild finds every old
 spring again by partner id, so histories survive rebuilds and reordering. Walls keep one spring
 pair per (grain, wall).
@@ -37,6 +37,11 @@ def half_list(pair_list: str, device) -> bool:
     if pair_list == "auto":
         return not wp.get_device(device).is_cuda
     return pair_list == "half"
+
+
+def capacity_for(longest: int) -> int:
+    """Slots per row for a longest row of ``longest`` partners: :data:`GROWTH` times it, at least :data:`MIN_CAPACITY`."""
+    return max(MIN_CAPACITY, int(math.ceil(longest * GROWTH)))
 
 
 class Contacts:
@@ -78,7 +83,6 @@ class Contacts:
         self.wall_spring_r = wp.zeros(n * self.wall_count, dtype=self.vec3, device=device)
         self.x_at_build = wp.zeros(n, dtype=self.vec3, device=device)
         self.flag = wp.zeros(1, dtype=wp.int32, device=device)
-        self._count = wp.zeros(n, dtype=wp.int32, device=device)
         self._count_max = wp.zeros(1, dtype=wp.int32, device=device)
         # grid box: origin and extent of the domain, for the hash dimensions and the reordering keys
         if origin is None or (extent is None and dims is None):
@@ -126,16 +130,18 @@ class Contacts:
                   outputs=[self.flag], device=self.device)
 
     def rebuild(self, state, *, overlapping_only=False):
-        """Rebuild the list from the current positions, first growing the rows to fit (one host read)."""
+        """Rebuild the list from the current positions, growing the rows first if one would not fit (one host
+        read; the rows are filled twice only when they grow)."""
         if self.grain_count == 0:
             return
         self.begin_block()
         self.grid.build(state.x, self.cell)
-        self._count_rows(state)
-        largest = int(self._count_max.numpy()[0])
-        if largest > self.capacity:
-            self.grow(max(MIN_CAPACITY, int(math.ceil(largest * GROWTH))))
-        self.refresh(state, self._build_error, overlapping_only=overlapping_only, grid_built=True)
+        self._fill(state)
+        longest = self.largest_row
+        if longest > self.capacity:
+            self.grow_to_fit(longest)
+            self._fill(state)
+        self._commit(state, self._build_error, overlapping_only)
 
     def begin_block(self):
         """Start a step block: :attr:`largest_row` then holds the longest row of the block's builds."""
@@ -146,31 +152,36 @@ class Contacts:
         """The longest row any build found since :meth:`begin_block` (one host read)."""
         return int(self._count_max.numpy()[0])
 
-    def _count_rows(self, state):
-        wp.launch(self.kernels.count_neighbors, dim=self.grain_count,
-                  inputs=[self.grid.id, state.x, state.radius, state.grain_id, self.scalar(self.radius_max),
-                          self.scalar(self.skin), int(self.half)],
-                  outputs=[self._count, self._count_max], device=self.device)
+    def grow_to_fit(self, longest: int):
+        """Widen the rows to hold a row of ``longest`` partners with room to spare (:func:`capacity_for`)."""
+        self.grow(capacity_for(longest))
 
-    def refresh(self, state, error, *, overlapping_only=False, grid_built=False):
+    def refresh(self, state, error, *, overlapping_only=False):
         """Rebuild the list in place at the current capacity and carry every pair's springs over.
 
         No host read and no allocation, so a CUDA graph can hold it (the solver runs it under a
         conditional node). A row longer than :attr:`capacity` is cut and error[ERROR_CAPACITY] is raised:
         the caller then goes back to the state of the block's start, calls :meth:`grow` and steps again.
         """
-        n, capacity = self.grain_count, self.capacity
-        if n == 0:
+        if self.grain_count == 0:
             return
-        k = self.kernels
-        cut_args = [self.scalar(self.radius_max), self.scalar(self.skin), int(self.half)]
-        if not grid_built:  # (rebuild() has built it; the fill measures the longest row itself)
-            self.grid.build(state.x, self.cell)
-        new_index, new_count, new_t, new_r = self.refresh_buffers()
-        wp.launch(k.fill_neighbors, dim=n,
-                  inputs=[self.grid.id, state.x, state.radius, state.grain_id, *cut_args, capacity],
+        self.grid.build(state.x, self.cell)
+        self._fill(state)
+        self._commit(state, error, overlapping_only)
+
+    def _fill(self, state):
+        """The new rows into the scratch buffers (grid built); the longest row's true length into count_max."""
+        new_index, new_count, _, _ = self.refresh_buffers()
+        wp.launch(self.kernels.fill_neighbors, dim=self.grain_count,
+                  inputs=[self.grid.id, state.x, state.radius, state.grain_id, self.scalar(self.radius_max),
+                          self.scalar(self.skin), int(self.half), self.capacity],
                   outputs=[new_index, new_count, self._count_max], device=self.device)
-        wp.launch(k.remap_history, dim=n,
+
+    def _commit(self, state, error, overlapping_only):
+        """Carry the springs from the live rows to the filled ones, make those live and count the build."""
+        k, capacity = self.kernels, self.capacity
+        new_index, new_count, new_t, new_r = self.refresh_buffers()
+        wp.launch(k.remap_history, dim=self.grain_count,
                   inputs=[self.nbr_index, self.nbr_count, capacity, self.spring_t, self.spring_r,
                           new_index, new_count, capacity, state.grain_id, state.x, state.radius,
                           int(overlapping_only)],
@@ -345,10 +356,9 @@ def mirrored_rows(rows):
 
 def owned_rows(rows):
     """Full-list history rows cut to a half list's: each pair kept in its owner's row only (``owner_is_first``),
-    the rows as wide as :data:`GROWTH` times the longest."""
+    the rows as wide as :func:`capacity_for` the longest."""
     n = rows["count"].shape[0]
     owner, partner, springs = _pair_entries(rows)
     mine = owner_is_first(owner, partner)
-    longest = int(np.bincount(owner[mine], minlength=n).max()) if n else 0
-    width = max(MIN_CAPACITY, int(math.ceil(longest * GROWTH)))
+    width = capacity_for(int(np.bincount(owner[mine], minlength=n).max()) if n else 0)
     return _rows_from_pairs(n, owner[mine], partner[mine], {name: v[mine] for name, v in springs.items()}, width)

@@ -21,7 +21,7 @@ from demwarp.kernels.projectile import make_projectile_kernels
 from demwarp.kernels.reduce import make_reductions
 from demwarp.kernels.types import ERROR_CAPACITY, ERROR_NONFINITE, ERROR_OVERLAP, ERROR_SPEED, make_types
 
-from .contacts import GROWTH, Contacts, permute_in_place
+from .contacts import Contacts, permute_in_place
 from .errors import InstabilityError
 from .projectile import Projectiles
 from .state import PER_GRAIN, State
@@ -259,7 +259,7 @@ class Solver:
         """What a captured block depends on: the address and length of every array it touches, and the capacity."""
         st, c, pj, t, w = self.state, self.contacts, self.projectiles, self.tables, self.walls
         arrays = [getattr(st, name) for name in PER_GRAIN] + list(c.arrays().values()) + list(pj.arrays().values())
-        arrays += [c.flag, c._count, c._count_max, t.e, t.g, t.beta, t.mu, t.mu_r, w.kind, w.point, w.axis, w.radius,
+        arrays += [c.flag, c._count_max, t.e, t.g, t.beta, t.mu, t.mu_r, w.kind, w.point, w.axis, w.radius,
                    w.material, pj.radius, pj.mass, pj.inv_mass, pj.inv_inertia, pj.material, self.error,
                    self.max_overlap, self.contact_count, self._samples]
         arrays += list(c._scratch.values())
@@ -307,7 +307,7 @@ class Solver:
         largest = c.largest_row
         self._restore(restore)
         self.error.zero_()
-        c.grow(int(np.ceil(largest * GROWTH)))
+        c.grow_to_fit(largest)
         log.info("neighbour rows grew to %d slots (a row of %d partners); the block runs again", c.capacity, largest)
 
     def _grow_if_nearly_full(self):
@@ -316,7 +316,7 @@ class Solver:
         c = self.contacts
         largest = c.largest_row
         if largest > self.grow_fill * c.capacity:
-            c.grow(int(np.ceil(largest * GROWTH)))
+            c.grow_to_fit(largest)
 
     def _reorder_if_due(self):
         if self.reorder_every and self.contacts.rebuilds - self.rebuilds_at_reorder >= self.reorder_every:

@@ -1,8 +1,9 @@
 """Neighbour search for polydisperse grains: hash grid, Verlet skin and history remapping (physics.md §7).
 
 The list is full (a pair sits in both grains' rows) or half (a pair sits in one row only, as LIGGGHTS'
-list: the smaller stable id's when the ids' sum is even, the larger's when odd, which balances the rows). Each row is sorted by the partner's stable id, so a
-rebuild or a reordering of the grains does not change the order of a row's force sum, and the
+list: the smaller stable id's when the ids' sum is even, the larger's when odd, which balances the
+rows). Each row is sorted by the partner's stable id, so a rebuild or a reordering of the grains does
+not change the order of a row's force sum, and the
 history of a pair is found again by merging two sorted rows (DEM-Engine's history mapping, done
 per grain). A pair is listed when |x_i − x_j| ≤ R_i + R_j + skin (LIGGGHTS' criterion with cdf = 1).
 """
@@ -51,33 +52,6 @@ def make_grid_kernels(scalar):
         cut = ri + rj + skin
         d = xi - xj
         return j != i and (half == 0 or owns(id_i, id_j)) and wp.dot(d, d) <= cut * cut
-
-    @wp.kernel(module="unique")
-    def count_neighbors(
-        grid: wp.uint64,
-        x: wp.array(dtype=vec3),
-        radius: wp.array(dtype=scalar),
-        grain_id: wp.array(dtype=wp.int32),
-        radius_max: scalar,
-        skin: scalar,
-        half: int,
-        # outputs
-        count: wp.array(dtype=wp.int32),
-        count_max: wp.array(dtype=wp.int32),
-    ):
-        """count[i] = length of row i (the grains j listed with i, see ``listed``); count_max[0] = max count."""
-        i = wp.tid()
-        xi = x[i]
-        ri = radius[i]
-        id_i = grain_id[i]
-        query = wp.hash_grid_query(grid, xi, ri + radius_max + skin)
-        j = int(0)
-        c = int(0)
-        while wp.hash_grid_query_next(query, j):
-            if listed(i, j, id_i, grain_id[j], half, xi, ri, x[j], radius[j], skin):
-                c += 1
-        count[i] = c
-        wp.atomic_max(count_max, 0, c)
 
     @wp.kernel(module="unique")
     def fill_neighbors(
@@ -247,7 +221,6 @@ def make_grid_kernels(scalar):
 
     g = _GridKernels()
     g.displacement_exceeds = displacement_exceeds
-    g.count_neighbors = count_neighbors
     g.fill_neighbors = fill_neighbors
     g.remap_history = remap_history
     g.finish_build = finish_build
