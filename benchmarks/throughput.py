@@ -55,7 +55,7 @@ interactions:
 contact: {{rolling_model: epsd2}}
 container: {{shape: box, size: [{width}, {width}], material: wall}}
 grains: {{count: 1, diameters: [0.001], material: sand}}
-solver: {{skin: {skin}, block_steps: {block}, pair_list: {pair_list}}}
+solver: {{skin: {skin}, block_steps: {block}, pair_list: {pair_list}, slot_layout: {slot_layout}}}
 stages:
   - run: {{steps: 1}}
 """
@@ -85,7 +85,8 @@ def stacked_bed(n_target: int, tile_path: pathlib.Path):
     return grains, nx * side, nz * height
 
 
-def build(n_target, device, precision, friction, skin, block, graph, tile_path, pair_list="auto"):
+def build(n_target, device, precision, friction, skin, block, graph, tile_path, pair_list="auto",
+          slot_layout="auto"):
     """A Simulation of the stacked bed with the projectile placed on its surface, moving down."""
     from demwarp.config import load_scene_text
     from demwarp.projectile import Projectiles
@@ -94,7 +95,8 @@ def build(n_target, device, precision, friction, skin, block, graph, tile_path, 
     grains, width, _ = stacked_bed(n_target, tile_path)
     mu, mur, mu_ss, mur_ss = (0.5, 0.05, 0.52, 0.3) if friction else (0.0, 0.0, 0.0, 0.0)
     text = SCENE.format(precision=precision, mu=mu, mur=mur, mu_ss=mu_ss, mur_ss=mur_ss, width=width + 1e-5,
-                        skin=skin, block=block, pair_list=pair_list)
+                        skin=skin, block=block, pair_list=pair_list,
+                        slot_layout=slot_layout)
     scene = load_scene_text(text, source="<throughput>")
     sim = Simulation.from_scene(scene, device=device, grains=grains)
     sim.solver.use_graph = graph if graph is not None else sim.solver.use_graph
@@ -135,19 +137,27 @@ def device_bytes(sim) -> dict:
 def step_bytes(sim, contacts_listed: float, touching: float) -> float:
     """The least a step must move through device memory [bytes per grain], counted kernel by kernel.
 
-    Integration (two kicks, a drift): x, v, w, f, t, mass and inertia read and written; the skin check reads x
-    and x_at_build; the force kernel reads the grain's own data, every listed partner's index, position,
-    velocity, spin, radius and material (gathers, counted in full, no cache reuse), reads and writes both springs
-    of every listed slot and writes f, t; a rebuild amortised over its interval is left out (reported apart).
+    ``contacts_listed`` is the mean row length of the list in use, ``touching`` the touching pairs (and wall
+    contacts) per grain, each counted once. Integration (two kicks, a drift): x, v, w, f, t, mass and inertia
+    read and written; the skin check reads x and x_at_build; the force kernel reads the grain's own data, every
+    listed partner's index, position, velocity, spin, radius and material (gathers, counted in full, no cache
+    reuse), reads and writes both springs of every touching slot (a touching pair has two slots in the full
+    list, one in the half list), writes zeros to the springs of the listed slots that do not touch, and writes
+    f, t; the half list also zeroes f, t before the forces and adds each touching pair's reaction to the
+    partner's f, t (a read and a write of both). A rebuild amortised over its interval is left out (reported
+    apart).
     """
     s = 8 if sim.state.scalar.__name__ == "float64" else 4
     vec = 3 * s
+    half = sim.contacts.half
     integrate = 2 * (3 * vec * 2 + 2 * s) + vec  # two kernels: read x/v/w/f/t + scalars, write v/w (x once)
     skin_check = 2 * vec
     own = 3 * vec + 2 * s + 4 + 4  # x, v, w, radius, mass, material, count
     partner = 4 + 3 * vec + s + 4  # index, x, v, w, radius, material
-    springs = 2 * 2 * vec * touching + 2 * vec * (contacts_listed - touching) * 0.5  # touching: r+w; else write 0
-    forces = own + contacts_listed * partner + springs + 2 * vec
+    touching_slots = min(contacts_listed, touching if half else 2 * touching)
+    springs = 2 * 2 * vec * touching_slots + 2 * vec * (contacts_listed - touching_slots)
+    scatter = (2 * vec + 2 * 2 * vec * touching) if half else 0.0  # zero f, t; partner's f, t read and written
+    forces = own + contacts_listed * partner + springs + 2 * vec + scatter
     return integrate + skin_check + forces
 
 
@@ -209,11 +219,12 @@ def phases(sim, repeat):
     return out
 
 
-def run_case(n, device, precision, friction, steps, skin, block, graph, tile_path, pair_list="auto"):
+def run_case(n, device, precision, friction, steps, skin, block, graph, tile_path, pair_list="auto",
+             slot_layout="auto"):
     import warp as wp
 
     t0 = time.perf_counter()
-    sim = build(n, device, precision, friction, skin, block, graph, tile_path, pair_list)
+    sim = build(n, device, precision, friction, skin, block, graph, tile_path, pair_list, slot_layout)
     s = sim.solver
     s.advance(2 * block)  # setup, module loads, the graph of a block captured and replayed once
     s.samples.clear()
@@ -245,7 +256,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     ms = wall / steps * 1e3
     record = {
         "grains": n_act, "device": str(s.device), "precision": precision, "friction": friction, "graph": s.use_graph,
-        "pair_list": "half" if sim.contacts.half else "full",
+        "pair_list": "half" if sim.contacts.half else "full", "slot_layout": sim.contacts.layout,
         "steps": steps, "wall_s": wall, "ms_per_step": ms, "grain_steps_per_s": n_act * steps / wall,
         "rebuilds_per_1000_steps": 1000 * rebuilds / steps, "listed_per_grain": listed,
         "contacts_per_grain": touching, "capacity": sim.contacts.capacity,
@@ -271,6 +282,8 @@ def main(argv=None):
     p.add_argument("--graph", choices=["auto", "on", "off"], default="auto")
     p.add_argument("--pair-list", nargs="+", default=["auto"], choices=["auto", "full", "half"],
                    help="solver.pair_list (auto: half on the CPU, full on CUDA)")
+    p.add_argument("--slot-layout", nargs="+", default=["auto"], choices=["auto", "row", "column"],
+                   help="solver.slot_layout (auto: row on the CPU, column on CUDA)")
     p.add_argument("--steps", type=int, default=2000)
     p.add_argument("--block", type=int, default=500, help="solver.block_steps")
     p.add_argument("--skin", type=float, default=0.0003, help="solver.skin [m]")
@@ -284,10 +297,10 @@ def main(argv=None):
     graph = {"auto": None, "on": True, "off": False}[a.graph]
     dev = wp.get_device(a.device)
     records = []
-    for prec, fr, n, pl in itertools.product(a.precision, a.friction, a.sizes, a.pair_list):
-        r = run_case(int(n), a.device, prec, fr == "on", a.steps, a.skin, a.block, graph, a.tile, pl)
+    for prec, fr, n, pl, lay in itertools.product(a.precision, a.friction, a.sizes, a.pair_list, a.slot_layout):
+        r = run_case(int(n), a.device, prec, fr == "on", a.steps, a.skin, a.block, graph, a.tile, pl, lay)
         records.append(r)
-        print(f"N={r['grains']:>8} {prec} friction={fr:3} graph={r['graph']!s:5} list={r['pair_list']} "
+        print(f"N={r['grains']:>8} {prec} friction={fr:3} graph={r['graph']!s:5} list={r['pair_list']} slots={r['slot_layout']} "
               f"{r['ms_per_step']:8.3f} ms/step {r['grain_steps_per_s']:.3g} grain-steps/s "
               f"rebuilds/1000={r['rebuilds_per_1000_steps']:.1f} listed={r['listed_per_grain']:.1f} "
               f"touching={r['contacts_per_grain']:.2f} mem={r['memory_bytes_per_grain']:.0f} B/grain "
@@ -322,12 +335,12 @@ def plot_scaling(records, meta, path):
     fig, ax = plt.subplots(figsize=(6.0, 4.2), constrained_layout=True)
     groups = {}
     for r in records:
-        groups.setdefault((r["precision"], r["friction"], r["pair_list"]), []).append(r)
-    for (prec, fr, pl), rs in sorted(groups.items()):
+        groups.setdefault((r["precision"], r["friction"], r["pair_list"], r.get("slot_layout", "row")), []).append(r)
+    for (prec, fr, pl, lay), rs in sorted(groups.items()):
         rs = sorted(rs, key=lambda r: r["grains"])
         n = np.array([r["grains"] for r in rs], dtype=float)
         ms = np.array([r["ms_per_step"] for r in rs])
-        line, = ax.loglog(n, ms, "o-", label=f"{prec}, friction {'on' if fr else 'off'}, {pl} list")
+        line, = ax.loglog(n, ms, "o-", label=f"{prec}, friction {'on' if fr else 'off'}, {pl} list, {lay} slots")
         ax.loglog(n, ms[0] * n / n[0], ":", color=line.get_color(), lw=1)
     ax.set_xlabel("grains N")
     ax.set_ylabel("ms per step")

@@ -206,7 +206,9 @@ class SolverOptions:
     δ/min(R_i, R_j) above which the run is stopped as unstable, and ``max_speed`` [m/s]: a grain or projectile
     faster than this is an explosion (stops the run; the study's impacts stay below 5 m/s), and ``pair_list``:
     ``full`` (every pair in both grains' rows), ``half`` (once, the reaction added to the partner) or ``auto``
-    (half on the CPU, full on CUDA)."""
+    (half on the CPU, full on CUDA), and ``slot_layout``: ``row`` (a grain's slots side by side), ``column``
+    (slot k of every grain side by side: a GPU warp reads them in one sweep) or ``auto`` (row on the CPU,
+    column on CUDA)."""
 
     skin: float | None = None
     reorder_every: int = 20
@@ -214,6 +216,7 @@ class SolverOptions:
     max_overlap_ratio: float = 0.5
     max_speed: float = 100.0
     pair_list: str = "auto"
+    slot_layout: str = "auto"
 
 
 @dataclass(frozen=True)
@@ -720,6 +723,7 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
         max_overlap_ratio=c.number(sd, "max_overlap_ratio", "solver", 0.5, lo=0.0, hi=1.0, lo_open=True),
         max_speed=c.number(sd, "max_speed", "solver", 100.0, lo=0.0, lo_open=True),
         pair_list=c.choice(sd, "pair_list", "solver", "auto", ("auto", "full", "half")),
+        slot_layout=c.choice(sd, "slot_layout", "solver", "auto", ("auto", "row", "column")),
     )
 
     # stages
@@ -899,8 +903,8 @@ def load_scene_text(text: str, overrides=(), source="<scene>", base_dir=".") -> 
 def scene_to_dict(scene: Scene, **resolved) -> dict:
     """The fully resolved scene as plain data (written to scene.yaml and /parameters).
 
-    ``resolved`` fills values the model derived (e.g. ``time_step`` in s, ``skin`` in m, the ``pair_list`` that
-    ``auto`` chose on the device).
+    ``resolved`` fills values the model derived (e.g. ``time_step`` in s, ``skin`` in m, the ``pair_list`` and
+    ``slot_layout`` that ``auto`` chose on the device).
     """
     def plain(obj):
         if dataclasses.is_dataclass(obj):
@@ -928,7 +932,7 @@ def scene_to_dict(scene: Scene, **resolved) -> dict:
     for key, value in resolved.items():
         if key == "time_step_seconds":
             out["time_step"] = value
-        elif key in ("skin", "pair_list"):
+        elif key in ("skin", "pair_list", "slot_layout"):
             out["solver"][key] = value
         elif key == "device":
             out["device"] = value

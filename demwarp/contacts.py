@@ -39,6 +39,20 @@ def half_list(pair_list: str, device) -> bool:
     return pair_list == "half"
 
 
+def column_slots(slot_layout: str, device) -> bool:
+    """Whether ``solver.slot_layout`` (``row``, ``column`` or ``auto``) means column slots on ``device``.
+
+    Row slots (slot k of grain i at ``i*K + k``) keep a grain's row in one stretch of memory: what one CPU
+    thread walking its row wants. Column slots (at ``k*N + i``) put slot k of consecutive grains side by side,
+    so the 32 threads of a GPU warp read one contiguous stretch at each step of their rows (coalesced; the
+    layout LAMMPS-KOKKOS gives its neighbour lists on GPUs). ``auto``: row on the CPU, column on CUDA. The
+    layout changes addresses only: the sums and the results are the same bit for bit.
+    """
+    if slot_layout == "auto":
+        return wp.get_device(device).is_cuda
+    return slot_layout == "column"
+
+
 def capacity_for(longest: int) -> int:
     """Slots per row for a longest row of ``longest`` partners: :data:`GROWTH` times it, at least :data:`MIN_CAPACITY`."""
     return max(MIN_CAPACITY, int(math.ceil(longest * GROWTH)))
@@ -49,9 +63,11 @@ class Contacts:
 
     Attributes:
         half: a half list (each pair in one row only), else a full one (see :func:`half_list`).
+        column: column slots, else row slots (see :func:`column_slots`, :attr:`strides`, :meth:`host_rows`).
         capacity: slots per grain row K.
         nbr_index: (N*K,) int32, current index of each row's partners (rows sorted by the partners' stable ids,
-            ``state.grain_id`` at these indices; a reordering renumbers them).
+            ``state.grain_id`` at these indices; a reordering renumbers them). The row arrays (``nbr_index``,
+            ``spring_t``, ``spring_r``) hold slot k of row i at ``i * strides[0] + k * strides[1]``.
         nbr_count: (N,) int32, partners in each row.
         spring_t: (N*K,) vec3, tangential spring ξ [m] of each pair, grain i's view.
         spring_r: (N*K,) vec3, EPSD2 rolling torque history [N m], grain i's view.
@@ -72,6 +88,7 @@ class Contacts:
         self.cell = max(2.0 * model.radius_max + model.skin, 1e-12)
         self.wall_count = len(model.walls)
         self.half = half_list(model.pair_list, device)
+        self.column = column_slots(getattr(model, "slot_layout", "auto"), device)
         self.capacity = 0
         self._scratch = {}
         self._rebuilds = wp.zeros(1, dtype=wp.int32, device=device)
@@ -104,6 +121,32 @@ class Contacts:
         self.spring_t = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
         self.spring_r = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
         self._scratch.clear()
+
+    @property
+    def layout(self) -> str:
+        """``column`` or ``row`` (the resolved ``solver.slot_layout``)."""
+        return "column" if self.column else "row"
+
+    @property
+    def strides(self) -> tuple:
+        """(row_stride, slot_stride): slot k of row i sits at ``i * row_stride + k * slot_stride`` of the row
+        arrays ((1, N) for column slots, (K, 1) for row slots)."""
+        return (1, self.grain_count) if self.column else (self.capacity, 1)
+
+    def host_rows(self, array) -> np.ndarray:
+        """A row array (device or host copy, (N*K,) or (N*K, 3)) on the host as (N, K) or (N, K, 3), memory
+        order, whatever the layout."""
+        a = array.numpy() if isinstance(array, wp.array) else np.asarray(array)
+        n, k = self.grain_count, self.capacity
+        if self.column:
+            return np.swapaxes(a.reshape((k, n) + a.shape[1:]), 0, 1)
+        return a.reshape((n, k) + a.shape[1:])
+
+    def _device_rows(self, rows: np.ndarray, dtype):
+        """(N, K) or (N, K, 3) host rows (memory order) as a device row array of the list's layout."""
+        flat = np.swapaxes(rows, 0, 1) if self.column else rows
+        flat = np.ascontiguousarray(flat).reshape((-1,) + rows.shape[2:])
+        return wp.array(flat, dtype=dtype, device=self.device)
 
     @property
     def rebuilds(self) -> int:
@@ -174,7 +217,7 @@ class Contacts:
         new_index, new_count, _, _ = self.refresh_buffers()
         wp.launch(self.kernels.fill_neighbors, dim=self.grain_count,
                   inputs=[self.grid.id, state.x, state.radius, state.grain_id, self.scalar(self.radius_max),
-                          self.scalar(self.skin), int(self.half), self.capacity],
+                          self.scalar(self.skin), int(self.half), self.capacity, *self.strides],
                   outputs=[new_index, new_count, self._count_max], device=self.device)
 
     def _commit(self, state, error, overlapping_only):
@@ -182,8 +225,8 @@ class Contacts:
         k, capacity = self.kernels, self.capacity
         new_index, new_count, new_t, new_r = self.refresh_buffers()
         wp.launch(k.remap_history, dim=self.grain_count,
-                  inputs=[self.nbr_index, self.nbr_count, capacity, self.spring_t, self.spring_r,
-                          new_index, new_count, capacity, state.grain_id, state.x, state.radius,
+                  inputs=[self.nbr_index, self.nbr_count, self.spring_t, self.spring_r,
+                          new_index, new_count, *self.strides, state.grain_id, state.x, state.radius,
                           int(overlapping_only)],
                   outputs=[new_t, new_r], device=self.device)
         for live, new in ((self.nbr_index, new_index), (self.nbr_count, new_count),
@@ -206,12 +249,13 @@ class Contacts:
             return
         log.debug("neighbour rows grow from %d to %d slots", old, capacity)
         rows = {name: getattr(self, name) for name in ("nbr_index", "spring_t", "spring_r")}
+        old_strides = self.strides
         self._allocate_rows(capacity)
         if n == 0 or old == 0:
             return
         for name, src in rows.items():
             widen = make_gather(src.dtype)[2]
-            wp.launch(widen, dim=(n, old), inputs=[src, old, capacity], outputs=[getattr(self, name)],
+            wp.launch(widen, dim=(n, old), inputs=[src, *old_strides, *self.strides], outputs=[getattr(self, name)],
                       device=self.device)
 
     def reorder_permutation(self, state):
@@ -232,20 +276,21 @@ class Contacts:
         n = self.grain_count
         if n == 0:
             return
-        for name, width in (("nbr_index", self.capacity), ("nbr_count", 1), ("spring_t", self.capacity),
-                            ("spring_r", self.capacity), ("wall_spring_t", self.wall_count),
-                            ("wall_spring_r", self.wall_count), ("x_at_build", 1)):
+        rows, walls = (self.capacity, self.strides), (self.wall_count, (self.wall_count, 1))
+        for name, (width, strides) in (("nbr_index", rows), ("nbr_count", (1, None)), ("spring_t", rows),
+                                       ("spring_r", rows), ("wall_spring_t", walls), ("wall_spring_r", walls),
+                                       ("x_at_build", (1, None))):
             if width:
-                permute_in_place(getattr(self, name), perm, width, self.scratch)
+                permute_in_place(getattr(self, name), perm, width, self.scratch, strides)
         inverse = self.scratch(wp.int32, n, 2)
         wp.launch(self.kernels.invert_permutation, dim=n, inputs=[perm], outputs=[inverse], device=self.device)
-        wp.launch(self.kernels.renumber_rows, dim=(n, self.capacity), inputs=[inverse, self.nbr_count, self.capacity],
+        wp.launch(self.kernels.renumber_rows, dim=(n, self.capacity), inputs=[inverse, self.nbr_count, *self.strides],
                   outputs=[self.nbr_index], device=self.device)
 
     def partner_ids(self, state) -> np.ndarray:
         """(N, K) int32 on the host, memory order: the stable id of each slot's partner (0 past a row's count)."""
         k = self.capacity
-        index = self.nbr_index.numpy().reshape(-1, k)
+        index = self.host_rows(self.nbr_index)
         used = np.arange(k)[None, :] < self.nbr_count.numpy()[:, None]
         return np.where(used, state.grain_id.numpy()[np.where(used, index, 0)], 0).astype(np.int32)
 
@@ -260,7 +305,7 @@ class Contacts:
         count = self.nbr_count.numpy()[order]
         used = np.arange(k)[None, :] < count[:, None]  # slots past a row's count hold stale values: written as 0
         partner = self.partner_ids(state)[order]
-        springs = {name: np.where(used[:, :, None], getattr(self, name).numpy().reshape(-1, k, 3)[order], 0)
+        springs = {name: np.where(used[:, :, None], self.host_rows(getattr(self, name))[order], 0)
                    for name in ("spring_t", "spring_r")}
         rows = {"count": count, "partner": partner, **springs}
         if self.half:
@@ -284,9 +329,11 @@ class Contacts:
         partner = rows["partner"][ids].astype(np.int32)
         count = rows["count"][ids].astype(np.int32)
         index = np.where(np.arange(k)[None, :] < count[:, None], state.order()[partner], 0).astype(np.int32)
-        self.nbr_index = wp.array(index.reshape(-1), dtype=wp.int32, device=dev)
+        self.nbr_index = self._device_rows(index, wp.int32)
         self.nbr_count = wp.array(count, dtype=wp.int32, device=dev)
-        for name in ("spring_t", "spring_r") + (("wall_spring_t", "wall_spring_r") if self.wall_count else ()):
+        for name in ("spring_t", "spring_r"):
+            setattr(self, name, self._device_rows(rows[name][ids], self.vec3))
+        for name in ("wall_spring_t", "wall_spring_r") if self.wall_count else ():
             setattr(self, name, wp.array(rows[name][ids].reshape(-1, 3), dtype=self.vec3, device=dev))
         if x_at_build is None:
             self.rebuild(state, overlapping_only=overlapping_only)
@@ -301,16 +348,18 @@ class Contacts:
                  "wall_spring_r", "x_at_build", "_rebuilds")}
 
 
-def permute_in_place(array, perm, width, scratch):
+def permute_in_place(array, perm, width, scratch, strides=None):
     """Row i (``width`` slots) of ``array`` becomes its row perm[i], through a buffer of ``scratch(dtype, length)``
-    (the array keeps its memory, so captured graphs stay valid)."""
+    (the array keeps its memory, so captured graphs stay valid). Slot k of row i is at ``i * strides[0] + k *
+    strides[1]`` (default: rows side by side, ``(width, 1)``)."""
     n = perm.shape[0]
     gather, gather_rows, _ = make_gather(array.dtype)
     buffer = scratch(array.dtype, array.shape[0])
     if width == 1:
         wp.launch(gather, dim=n, inputs=[array, perm], outputs=[buffer], device=array.device)
     else:
-        wp.launch(gather_rows, dim=(n, width), inputs=[array, perm, width], outputs=[buffer], device=array.device)
+        wp.launch(gather_rows, dim=(n, width), inputs=[array, perm, *(strides or (width, 1))], outputs=[buffer],
+                  device=array.device)
     wp.copy(array, buffer)
 
 

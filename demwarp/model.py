@@ -103,6 +103,8 @@ class Model:
         skin: Verlet skin [m]; radius_max: largest grain radius [m].
         max_overlap_ratio: δ/min(R) that stops the run as unstable; max_speed [m/s]: a faster body is an explosion.
         pair_list: ``solver.pair_list``: ``full``, ``half`` or ``auto`` (see :func:`demwarp.contacts.half_list`).
+        slot_layout: ``solver.slot_layout``: ``row``, ``column`` or ``auto`` (see
+            :func:`demwarp.contacts.column_slots`).
     """
 
     precision: str
@@ -128,6 +130,7 @@ class Model:
     max_overlap_ratio: float
     max_speed: float
     pair_list: str = "auto"
+    slot_layout: str = "auto"
 
     @property
     def material_count(self) -> int:
@@ -270,6 +273,7 @@ def build_model(scene, grains, *, radius_max=None) -> Model:
         max_overlap_ratio=scene.solver.max_overlap_ratio,
         max_speed=scene.solver.max_speed,
         pair_list=scene.solver.pair_list,
+        slot_layout=scene.solver.slot_layout,
     )
 
 

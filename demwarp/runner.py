@@ -64,7 +64,8 @@ class Runner:
         dt = sim.model.time_step
         self.snapshot_steps = max(1, int(round(scene.output.snapshot_every / dt))) if scene.output.snapshot_every else 0
         self.resolved = scene_to_dict(scene, time_step_seconds=dt, skin=sim.model.skin, device=sim.device,
-                                      pair_list="half" if sim.contacts.half else "full")
+                                      pair_list="half" if sim.contacts.half else "full",
+                                      slot_layout=sim.contacts.layout)
         self.scene_yaml = dump_yaml(self.resolved)
         self.out_dir.mkdir(parents=True, exist_ok=True)
         self.results = {}

@@ -338,7 +338,7 @@ class Solver:
             dim=st.grain_count,
             inputs=[
                 st.x, st.v, st.w, st.radius, st.mass, st.material,
-                c.nbr_index, c.nbr_count, c.capacity,
+                c.nbr_index, c.nbr_count, *c.strides,
                 self.walls, self._bodies(), self.tables,
                 self.gravity, self.dt, int(update_history), int(m.limit_force), int(m.tangential_damping),
                 int(m.cap_total), int(m.keep_separated), self.scalar(m.max_overlap_ratio), int(measure),

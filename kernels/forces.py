@@ -189,7 +189,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         material: wp.array(dtype=wp.int32),
         nbr_index: wp.array(dtype=wp.int32),
         nbr_count: wp.array(dtype=wp.int32),
-        nbr_capacity: int,
+        row_stride: int,
+        slot_stride: int,
         walls: types.Walls,
         bodies: types.Bodies,
         tables: types.PairTables,
@@ -238,9 +239,9 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         ti = vec3(zero)
         worst = zero
         touching = int(0)
-        row = i * nbr_capacity
+        row = i * row_stride  # slot k of row i: row + k * slot_stride (see demwarp.contacts.Contacts.strides)
         for k in range(nbr_count[i]):
-            s = row + k
+            s = row + k * slot_stride
             j = nbr_index[s]
             d = xi - x[j]
             rj = radius[j]

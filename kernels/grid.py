@@ -63,12 +63,15 @@ def make_grid_kernels(scalar):
         skin: scalar,
         half: int,
         capacity: int,
+        row_stride: int,
+        slot_stride: int,
         # outputs
         nbr_index: wp.array(dtype=wp.int32),
         nbr_count: wp.array(dtype=wp.int32),
         count_max: wp.array(dtype=wp.int32),
     ):
-        """Row i of the list: partners' current indices, sorted by their stable ids (insertion sort).
+        """Row i of the list: partners' current indices, sorted by their stable ids (insertion sort); slot k of
+        row i is ``i * row_stride + k * slot_stride``.
 
         A row longer than ``capacity`` is cut there; count_max[0] gets the longest row's true length either way.
         """
@@ -76,7 +79,7 @@ def make_grid_kernels(scalar):
         xi = x[i]
         ri = radius[i]
         id_i = grain_id[i]
-        row = i * capacity
+        row = i * row_stride
         query = wp.hash_grid_query(grid, xi, ri + radius_max + skin)
         j = int(0)
         c = int(0)
@@ -89,14 +92,15 @@ def make_grid_kernels(scalar):
             if is_listed and c < capacity:
                 # insertion: shift larger ids one slot up
                 # (Warp's `and` does not short-circuit, so the bound test is a separate branch)
-                k = c
-                while k > 0:
-                    if grain_id[nbr_index[row + k - 1]] > pid:
-                        nbr_index[row + k] = nbr_index[row + k - 1]
-                        k -= 1
+                s = row + c * slot_stride
+                while s > row:
+                    below = s - slot_stride
+                    if grain_id[nbr_index[below]] > pid:
+                        nbr_index[s] = nbr_index[below]
+                        s = below
                     else:
                         break
-                nbr_index[row + k] = j
+                nbr_index[s] = j
                 c += 1
         nbr_count[i] = c
         wp.atomic_max(count_max, 0, total)
@@ -105,12 +109,12 @@ def make_grid_kernels(scalar):
     def remap_history(
         old_index: wp.array(dtype=wp.int32),
         old_count: wp.array(dtype=wp.int32),
-        old_capacity: int,
         old_spring_t: wp.array(dtype=vec3),
         old_spring_r: wp.array(dtype=vec3),
         new_index: wp.array(dtype=wp.int32),
         new_count: wp.array(dtype=wp.int32),
-        new_capacity: int,
+        row_stride: int,
+        slot_stride: int,
         grain_id: wp.array(dtype=wp.int32),
         x: wp.array(dtype=vec3),
         radius: wp.array(dtype=scalar),
@@ -120,22 +124,23 @@ def make_grid_kernels(scalar):
         new_spring_r: wp.array(dtype=vec3),
     ):
         """Carries each pair's springs from the old row to the new one (both sorted by partner id; both rows hold
-        current indices, so a partner's stable id is ``grain_id`` at its index).
+        current indices, so a partner's stable id is ``grain_id`` at its index; both lists have one layout:
+        slot k of row i is ``i * row_stride + k * slot_stride``).
 
         A pair absent from the old row starts at zero. With ``overlapping_only`` (LIGGGHTS'
         keep-until-rebuild emulation) only pairs overlapping now keep their history (physics.md §7.2).
         """
         i = wp.tid()
-        a = i * old_capacity
-        a_end = a + old_count[i]
-        b = i * new_capacity
-        b_end = b + new_count[i]
+        a = i * row_stride
+        a_end = a + old_count[i] * slot_stride
+        b = a
+        b_end = b + new_count[i] * slot_stride
         zero = vec3(scalar(0.0))
         while b < b_end:
             pid = grain_id[new_index[b]]
             while a < a_end:
                 if grain_id[old_index[a]] < pid:
-                    a += 1
+                    a += slot_stride
                 else:
                     break
             st = zero
@@ -156,7 +161,7 @@ def make_grid_kernels(scalar):
                     sr = old_spring_r[a]
             new_spring_t[b] = st
             new_spring_r[b] = sr
-            b += 1
+            b += slot_stride
 
     @wp.kernel(module="unique")
     def finish_build(
@@ -206,14 +211,15 @@ def make_grid_kernels(scalar):
     def renumber_rows(
         inverse: wp.array(dtype=wp.int32),
         nbr_count: wp.array(dtype=wp.int32),
-        capacity: int,
+        row_stride: int,
+        slot_stride: int,
         # outputs
         nbr_index: wp.array(dtype=wp.int32),
     ):
         """Each used slot's partner index into the new order (slots past a row's count are left alone)."""
         i, k = wp.tid()
         if k < nbr_count[i]:
-            s = i * capacity + k
+            s = i * row_stride + k * slot_stride
             nbr_index[s] = inverse[nbr_index[s]]
 
     class _GridKernels:
@@ -235,8 +241,8 @@ _gathers = {}
 
 
 def make_gather(dtype):
-    """Return the kernels that permute a per-grain array and a per-grain row of ``width`` slots by ``perm``,
-    and the one that widens rows (``gather, gather_rows, widen_rows``)."""
+    """Return the kernels that permute a per-grain array and per-grain rows by ``perm``, and the one that widens
+    rows (``gather, gather_rows, widen_rows``); slot k of row i is ``i * row_stride + k * slot_stride``."""
     if dtype in _gathers:
         return _gathers[dtype]
 
@@ -255,25 +261,29 @@ def make_gather(dtype):
     def gather_rows(
         src: wp.array(dtype=dtype),
         perm: wp.array(dtype=wp.int32),
-        width: int,
+        row_stride: int,
+        slot_stride: int,
         # outputs
         dst: wp.array(dtype=dtype),
     ):
-        """Row i (``width`` slots) of dst = row perm[i] of src."""
+        """Row i of dst = row perm[i] of src (launched over (rows, slots))."""
         i, k = wp.tid()
-        dst[i * width + k] = src[perm[i] * width + k]
+        dst[i * row_stride + k * slot_stride] = src[perm[i] * row_stride + k * slot_stride]
 
     @wp.kernel(module="unique")
     def widen_rows(
         src: wp.array(dtype=dtype),
-        width: int,
-        new_width: int,
+        row_stride: int,
+        slot_stride: int,
+        new_row_stride: int,
+        new_slot_stride: int,
         # outputs
         dst: wp.array(dtype=dtype),
     ):
-        """Row i of src (``width`` slots) into the first slots of row i of dst (``new_width`` ≥ width)."""
+        """Row i of src into the first slots of row i of dst, a list with more slots per row (launched over
+        (rows, the old slots))."""
         i, k = wp.tid()
-        dst[i * new_width + k] = src[i * width + k]
+        dst[i * new_row_stride + k * new_slot_stride] = src[i * row_stride + k * slot_stride]
 
     _gathers[dtype] = (gather, gather_rows, widen_rows)
     return _gathers[dtype]

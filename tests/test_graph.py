@@ -20,12 +20,13 @@ def _moving(device):
     return str(device).startswith("cpu")
 
 
-def _impact(tmp_path, device, graph, squeeze=0.0, pair_list="auto"):
+def _impact(tmp_path, device, graph, squeeze=0.0, pair_list="auto", slot_layout="auto"):
     # a loose, fast cloud collapsing under gravity (and squeezed towards its centre [1/s]): the list is rebuilt often
     g = random_bed(343, d_min=1.0e-3, d_max=1.4e-3, spacing=1.3, speed=0.4)
     g.velocity[:] -= squeeze * (g.position - g.position.mean(axis=0))
     sim = bed_simulation(tmp_path, g, device, reorder_every=3,
-                         extra=["solver.block_steps=50", f"solver.pair_list={pair_list}"])
+                         extra=["solver.block_steps=50", f"solver.pair_list={pair_list}",
+                                f"solver.slot_layout={slot_layout}"])
     sim.solver.use_graph = graph
     top = float((g.position[:, 2] + g.radius).max())
     moving = _moving(device)
@@ -77,3 +78,40 @@ def test_rows_that_outgrow_their_slots_rerun_the_block(device, tmp_path, pair_li
     a, b = wide.state.to_host(("x", "v", "w")), narrow.state.to_host(("x", "v", "w"))
     for k in a:
         assert np.array_equal(a[k], b[k]), k
+
+
+@pytest.mark.parametrize("pair_list", ["full", "half"])
+def test_slot_layouts_give_the_same_run(device, tmp_path, pair_list, monkeypatch):
+    """Row slots (a grain's row side by side) and column slots (slot k of every grain side by side) change the
+    addresses only: with rebuilds, reorderings, rows outgrowing their slots and a history taken out and put back
+    (a checkpoint's path), the runs are the same bit for bit (half list on CUDA: to the last bits, its partner
+    sums use atomics)."""
+    monkeypatch.setattr("demwarp.contacts.MIN_CAPACITY", 2)  # the rows grow on the way
+    runs = {layout: _impact(tmp_path, device, True, squeeze=150.0, pair_list=pair_list, slot_layout=layout)
+            for layout in ("row", "column")}
+    assert runs["column"].contacts.column and not runs["row"].contacts.column
+    assert runs["column"].contacts.strides == (1, runs["column"].state.grain_count)
+    for sim in runs.values():
+        sim.solver.setup()
+        sim.solver.grow_fill = float("inf")  # rows grow through the overflow path (the block runs again)
+        sim.solver.advance(500)
+        c, st = sim.contacts, sim.state
+        rows = c.history_rows(st)  # out and back in, as a checkpoint and a resume do
+        c.load_history(st, rows, x_at_build=c.x_at_build.numpy()[st.order()], rebuilds=c.rebuilds)
+        sim.solver.advance(500)
+    row, column = runs["row"], runs["column"]
+    assert column.solver.reruns >= 1 and column.contacts.capacity == row.contacts.capacity > 2
+    assert column.contacts.rebuilds == row.contacts.rebuilds > 5
+    assert column.solver.rebuilds_at_reorder > 0
+    exact = pair_list == "full" or _moving(device)
+    assert np.array_equal(row.state.grain_id.numpy(), column.state.grain_id.numpy())  # the same memory order
+    a, b = row.state.to_host(("x", "v", "w")), column.state.to_host(("x", "v", "w"))
+    ha, hb = (sim.contacts.history_rows(sim.state) for sim in (row, column))
+    assert np.abs(ha["spring_t"]).max() > 0
+    for k in ("count", "partner"):
+        assert np.array_equal(ha[k], hb[k]), k
+    for k, x, y in [*((k, a[k], b[k]) for k in a), *((k, ha[k], hb[k]) for k in ("spring_t", "spring_r"))]:
+        if exact:
+            assert np.array_equal(x, y), k
+        else:
+            np.testing.assert_allclose(y, x, rtol=0, atol=1e-9 * max(np.abs(x).max(), 1e-30), err_msg=k)

@@ -112,6 +112,7 @@ BROKEN = [
     ("skin-negative", _set("solver", {"skin": -0.001}), "solver.skin"),
     ("block-steps-zero", _set("solver", {"block_steps": 0}), "solver.block_steps"),
     ("pair-list-unknown", _set("solver", {"pair_list": "halve"}), "solver.pair_list"),
+    ("slot-layout-unknown", _set("solver", {"slot_layout": "columns"}), "solver.slot_layout"),
     # missing keys
     ("no-materials", _delete("materials"), "materials"),
     ("no-density", _delete("materials.sand.density"), "materials.sand.density"),

@@ -161,8 +161,8 @@ def test_history_survives_rebuild_and_reorder(device, tmp_path, pair_list):
         ids = st.grain_id.numpy()
         counts = c.nbr_count.numpy()
         partner = c.partner_ids(st)
-        st_t = c.spring_t.numpy().reshape(-1, c.capacity, 3)
-        st_r = c.spring_r.numpy().reshape(-1, c.capacity, 3)
+        st_t = c.host_rows(c.spring_t)
+        st_r = c.host_rows(c.spring_r)
         out = {}
         for i in range(st.grain_count):
             for k in range(counts[i]):

@@ -122,7 +122,7 @@ def test_remove_grains_keeps_history(tmp_path):
         c, st = s.contacts, s.state
         ids, counts = st.grain_id.numpy(), c.nbr_count.numpy()
         partner = c.partner_ids(st)
-        sp = c.spring_t.numpy().reshape(-1, c.capacity, 3)
+        sp = c.host_rows(c.spring_t)
         return {(int(ids[i]), int(partner[i, k])): sp[i, k].copy() for i in range(st.grain_count)
                 for k in range(counts[i]) if np.any(sp[i, k] != 0)}
 
