@@ -214,23 +214,26 @@ class Contacts:
 
     def _fill(self, state):
         """The new rows into the scratch buffers (grid built); the longest row's true length into count_max."""
-        new_index, new_count, _, _ = self.refresh_buffers()
+        new_index, new_count, _ = self.refresh_buffers()
         wp.launch(self.kernels.fill_neighbors, dim=self.grain_count,
                   inputs=[self.grid.id, state.x, state.radius, state.grain_id, self.scalar(self.radius_max),
                           self.scalar(self.skin), int(self.half), self.capacity, *self.strides],
                   outputs=[new_index, new_count, self._count_max], device=self.device)
 
     def _commit(self, state, error, overlapping_only):
-        """Carry the springs from the live rows to the filled ones, make those live and count the build."""
+        """Carry the springs from the live rows to the filled ones, make those live and count the build.
+
+        The springs go one array at a time through one scratch array (the second pass walks the rows again,
+        once per rebuild, and saves a spring array of scratch: 12 K bytes per grain in float32)."""
         k, capacity = self.kernels, self.capacity
-        new_index, new_count, new_t, new_r = self.refresh_buffers()
-        wp.launch(k.remap_history, dim=self.grain_count,
-                  inputs=[self.nbr_index, self.nbr_count, self.spring_t, self.spring_r,
-                          new_index, new_count, *self.strides, state.grain_id, state.x, state.radius,
-                          int(overlapping_only)],
-                  outputs=[new_t, new_r], device=self.device)
-        for live, new in ((self.nbr_index, new_index), (self.nbr_count, new_count),
-                          (self.spring_t, new_t), (self.spring_r, new_r), (self.x_at_build, state.x)):
+        new_index, new_count, new_spring = self.refresh_buffers()
+        for live in (self.spring_t, self.spring_r):
+            wp.launch(k.remap_history, dim=self.grain_count,
+                      inputs=[self.nbr_index, self.nbr_count, live, new_index, new_count, *self.strides,
+                              state.grain_id, state.x, state.radius, int(overlapping_only)],
+                      outputs=[new_spring], device=self.device)
+            wp.copy(live, new_spring)
+        for live, new in ((self.nbr_index, new_index), (self.nbr_count, new_count), (self.x_at_build, state.x)):
             wp.copy(live, new)
         wp.launch(k.finish_build, dim=1, inputs=[self._count_max, capacity], outputs=[self._rebuilds, error],
                   device=self.device)
@@ -240,7 +243,7 @@ class Contacts:
         that no allocation happens inside one)."""
         n, capacity = self.grain_count, self.capacity
         return (self.scratch(wp.int32, n * capacity, 0), self.scratch(wp.int32, n, 0),
-                self.scratch(self.vec3, n * capacity, 0), self.scratch(self.vec3, n * capacity, 1))
+                self.scratch(self.vec3, n * capacity, 0))
 
     def grow(self, capacity: int):
         """Widen every row to ``capacity`` slots, keeping its partners and springs (new arrays)."""

@@ -24,7 +24,7 @@ from demwarp.kernels.types import ERROR_CAPACITY, ERROR_NONFINITE, ERROR_OVERLAP
 from .contacts import Contacts, permute_in_place
 from .errors import InstabilityError
 from .projectile import Projectiles
-from .state import PER_GRAIN, State
+from .state import MOVING, PER_GRAIN, State
 
 log = logging.getLogger(__name__)
 
@@ -422,8 +422,10 @@ class Solver:
                            max_displacement=float(self._displacement.numpy()[0]), rebuilds=self.contacts.rebuilds)
 
     def _live_arrays(self) -> dict:
+        """What a block changes: the moving state, the contact history, the projectiles (the grains' radius,
+        mass, material and ids change only by a reordering, which happens between blocks)."""
         st, c, pj = self.state, self.contacts, self.projectiles
-        arrays = {("state", name): getattr(st, name) for name in PER_GRAIN}
+        arrays = {("state", name): getattr(st, name) for name in MOVING}
         arrays.update({("contacts", name): a for name, a in c.arrays().items()})
         arrays.update({("projectiles", name): a for name, a in pj.arrays().items()})
         return arrays

@@ -13,6 +13,8 @@ import warp as wp
 
 # per-grain arrays permuted together when grains are reordered
 PER_GRAIN = ("x", "v", "w", "f", "t", "radius", "mass", "inv_mass", "inv_inertia", "material", "grain_id")
+# the per-grain arrays a step changes (the rest change only when grains are reordered, between step blocks)
+MOVING = ("x", "v", "w", "f", "t")
 
 
 def scalar_type(precision: str):

@@ -109,8 +109,7 @@ def make_grid_kernels(scalar):
     def remap_history(
         old_index: wp.array(dtype=wp.int32),
         old_count: wp.array(dtype=wp.int32),
-        old_spring_t: wp.array(dtype=vec3),
-        old_spring_r: wp.array(dtype=vec3),
+        old_spring: wp.array(dtype=vec3),
         new_index: wp.array(dtype=wp.int32),
         new_count: wp.array(dtype=wp.int32),
         row_stride: int,
@@ -120,10 +119,9 @@ def make_grid_kernels(scalar):
         radius: wp.array(dtype=scalar),
         overlapping_only: int,
         # outputs
-        new_spring_t: wp.array(dtype=vec3),
-        new_spring_r: wp.array(dtype=vec3),
+        new_spring: wp.array(dtype=vec3),
     ):
-        """Carries each pair's springs from the old row to the new one (both sorted by partner id; both rows hold
+        """Carries each pair's spring (one spring array per launch) from the old row to the new one (both sorted by partner id; both rows hold
         current indices, so a partner's stable id is ``grain_id`` at its index; both lists have one layout:
         slot k of row i is ``i * row_stride + k * slot_stride``).
 
@@ -143,8 +141,7 @@ def make_grid_kernels(scalar):
                     a += slot_stride
                 else:
                     break
-            st = zero
-            sr = zero
+            spring = zero
             found = int(0)
             if a < a_end:
                 if grain_id[old_index[a]] == pid:
@@ -157,10 +154,8 @@ def make_grid_kernels(scalar):
                     if wp.length(d) >= radius[i] + radius[j]:
                         keep = 0
                 if keep != 0:
-                    st = old_spring_t[a]
-                    sr = old_spring_r[a]
-            new_spring_t[b] = st
-            new_spring_r[b] = sr
+                    spring = old_spring[a]
+            new_spring[b] = spring
             b += slot_stride
 
     @wp.kernel(module="unique")
