@@ -138,8 +138,8 @@ def step_bytes(sim, contacts_listed: float, touching: float) -> float:
     """The least a step must move through device memory [bytes per grain], counted kernel by kernel.
 
     ``contacts_listed`` is the mean row length of the list in use, ``touching`` the touching pairs (and wall
-    contacts) per grain, each counted once. Integration (two kicks, a drift): x, v, w, f, t, mass and inertia
-    read and written; the skin check reads x and x_at_build; the force kernel reads the grain's own data, every
+    contacts) per grain, each counted once. Integration (two kicks, a drift and the skin check in one
+    pass): x, v, w, f, t, 1/m, 1/I and x_at_build read, x, v, w written; the force kernel reads the grain's own data, every
     listed partner's index, position, velocity, spin, radius and material (gathers, counted in full, no cache
     reuse), reads and writes both springs of every touching slot (a touching pair has two slots in the full
     list, one in the half list), writes zeros to the springs of the listed slots that do not touch, and writes
@@ -150,15 +150,14 @@ def step_bytes(sim, contacts_listed: float, touching: float) -> float:
     s = 8 if sim.state.scalar.__name__ == "float64" else 4
     vec = 3 * s
     half = sim.contacts.half
-    integrate = 2 * (3 * vec * 2 + 2 * s) + vec  # two kernels: read x/v/w/f/t + scalars, write v/w (x once)
-    skin_check = 2 * vec
+    integrate = 6 * vec + 2 * s + 3 * vec  # read x, v, w, f, t, x_at_build, 1/m, 1/I; write x, v, w
     own = 3 * vec + 2 * s + 4 + 4  # x, v, w, radius, mass, material, count
     partner = 4 + 3 * vec + s + 4  # index, x, v, w, radius, material
     touching_slots = min(contacts_listed, touching if half else 2 * touching)
     springs = 2 * 2 * vec * touching_slots + 2 * vec * (contacts_listed - touching_slots)
     scatter = (2 * vec + 2 * 2 * vec * touching) if half else 0.0  # zero f, t; partner's f, t read and written
     forces = own + contacts_listed * partner + springs + 2 * vec + scatter
-    return integrate + skin_check + forces
+    return integrate + forces
 
 
 def timed(fn, device, repeat):
@@ -183,12 +182,12 @@ def phases(sim, repeat):
     dev = s.device
     pj = s.projectiles
 
-    def integrate():
-        wp.launch(s.integrate_initial, dim=st.grain_count, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, s.dt],
-                  outputs=[st.x, st.v, st.w], device=dev)
-        wp.launch(s.integrate_final, dim=st.grain_count, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, st.x, s.dt,
-                                                                      s.max_speed_sq],
-                  outputs=[st.v, st.w, s.error], device=dev)
+    def integrate():  # what a step within a block launches: the kicks, the drift and the skin check in one pass
+        c.flag.zero_()
+        wp.launch(s.integrate_between, dim=st.grain_count,
+                  inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, s.dt, s.max_speed_sq, c.x_at_build,
+                          s.scalar((0.5 * c.skin) ** 2)],
+                  outputs=[st.x, st.v, st.w, s.error, c.flag], device=dev)
 
     no_projectile = type(pj).empty(s.scalar, dev)
 
@@ -208,7 +207,6 @@ def phases(sim, repeat):
         k.module.load(dev)
     out = {
         "integration": timed(integrate, dev, repeat),
-        "skin_check": timed(lambda: c.check_displacement(st), dev, repeat),
         "grain_grain": timed(with_kernel(bare, False), dev, repeat),
         "grain_grain+walls": timed(with_kernel(walls, False), dev, repeat),
         "all_forces": timed(with_kernel(s.force_kernel, True), dev, repeat),
@@ -243,8 +241,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     listed = float(counts.mean())
     ph = phases(sim, repeat=20 if n_act <= 2e5 else 10)
     per_step = {
-        "integration": ph["integration"],
-        "skin_check": ph["skin_check"],
+        "integration": ph["integration"],  # with the skin check (one kernel)
         "grain_grain": ph["grain_grain"],
         "walls": max(0.0, ph["grain_grain+walls"] - ph["grain_grain"]),
         "projectile": max(0.0, ph["all_forces"] - ph["grain_grain+walls"]),

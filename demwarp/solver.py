@@ -55,7 +55,10 @@ class Solver:
     """Advances a :class:`State` and its :class:`Contacts` under a :class:`Model`.
 
     A step (``_launch_step``) is one velocity-Verlet step in LIGGGHTS order: first kick and drift, neighbour
-    check (rebuild when a grain moved more than skin/2), forces (pairs, walls, gravity), second kick.
+    check (rebuild when a grain moved more than skin/2), forces (pairs, walls, gravity), second kick. Within a
+    block of steps the second kick of a step, the first kick and drift of the next and its neighbour check run as
+    one kernel (the same arithmetic, so the same result bit for bit as separate launches: one pass over the
+    grains instead of three).
     """
 
     def __init__(self, model, state: State, contacts: Contacts, device, *, reorder_every=20, block_steps=200,
@@ -92,7 +95,7 @@ class Solver:
         self._sample_steps = []
         self.samples = []  # host copies: (step, time, (P, 5, 3) array), drained by the runner
         self.samples_written = []  # the last sample the runner wrote
-        self.integrate_initial, self.integrate_final = make_integrators(s)
+        self.integrate_initial, self.integrate_final, self.integrate_between = make_integrators(s)
         self.reductions = make_reductions(s)
         np_s = np.float64 if s == wp.float64 else np.float32
 
@@ -155,25 +158,38 @@ class Solver:
             self._samples = wp.zeros((slots, projectiles.count, 5), dtype=self.vec3, device=self.device)
         self.forces_valid = False  # the projectile's forces are not known yet: a setup evaluation follows
 
-    def _launch_step(self, *, measure: bool):
-        """The launches of one velocity-Verlet step (physics.md §6.2); no host read, so a graph can hold it."""
+    def _launch_step(self, *, measure: bool, first: bool = True, last: bool = True):
+        """The launches of one velocity-Verlet step (physics.md §6.2); no host read, so a graph can hold it.
+
+        The grains' second kick of a step that is not the ``last`` of its block runs with their first kick,
+        drift and neighbour check of the next step (``integrate_between``), so a step that is not the ``first``
+        starts with those done. The projectiles are kicked apart (they are sampled between steps)."""
         st, c, pj = self.state, self.contacts, self.projectiles
         n = st.grain_count
         # 1. initial_integrate: kick and drift (grains, then projectiles)
-        wp.launch(self.integrate_initial, dim=n, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, self.dt],
-                  outputs=[st.x, st.v, st.w], device=self.device)
+        if first:
+            wp.launch(self.integrate_initial, dim=n, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, self.dt],
+                      outputs=[st.x, st.v, st.w], device=self.device)
         if pj.count:
             wp.launch(self.integrate_initial, dim=pj.count, inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, self.dt],
                       outputs=[pj.x, pj.v, pj.w], device=self.device)
         # 2. neighbour decision on the device: rebuild when some grain moved more than skin/2
-        c.check_displacement(st)
+        if first:
+            c.check_displacement(st)
         wp.capture_if(c.flag, on_true=self._rebuild)
         # 3-5. pair forces, walls, projectile contacts, gravity (with the half-step velocities)
         self._forces(update_history=True, measure=measure)
-        # 6. final_integrate: second kick
-        wp.launch(self.integrate_final, dim=n,
-                  inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, st.x, self.dt, self.max_speed_sq],
-                  outputs=[st.v, st.w, self.error], device=self.device)
+        # 6. final_integrate: second kick (and for the grains, unless last, the next step's 1-2)
+        if last:
+            wp.launch(self.integrate_final, dim=n,
+                      inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, st.x, self.dt, self.max_speed_sq],
+                      outputs=[st.v, st.w, self.error], device=self.device)
+        else:
+            c.flag.zero_()
+            wp.launch(self.integrate_between, dim=n,
+                      inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, self.dt, self.max_speed_sq, c.x_at_build,
+                              self.scalar((0.5 * c.skin) ** 2)],
+                      outputs=[st.x, st.v, st.w, self.error, c.flag], device=self.device)
         if pj.count:
             wp.launch(self.integrate_final, dim=pj.count,
                       inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, pj.x, self.dt, self.max_speed_sq],
@@ -191,7 +207,7 @@ class Solver:
         sampled = set(self._sampled_steps(first, steps))
         slot = self._sample_slot
         for k in range(steps):
-            self._launch_step(measure=(k == steps - 1))
+            self._launch_step(measure=(k == steps - 1), first=(k == 0), last=(k == steps - 1))
             if first + k + 1 in sampled:
                 pj = self.projectiles
                 wp.launch(self.projectile_kernels[1], dim=pj.count,
@@ -249,7 +265,8 @@ class Solver:
 
     def _load_modules(self):
         """Load every kernel a block may launch before capturing it (a graph cannot load modules)."""
-        kernels = [self.integrate_initial, self.integrate_final, self.force_kernel, *vars(self.contacts.kernels).values()]
+        kernels = [self.integrate_initial, self.integrate_final, self.integrate_between, self.force_kernel,
+                   *vars(self.contacts.kernels).values()]
         if self.projectile_kernels:
             kernels += list(self.projectile_kernels)
         for kernel in kernels:

@@ -12,7 +12,7 @@ _kernels = {}
 
 
 def make_integrators(scalar):
-    """Return ``(integrate_initial, integrate_final)`` kernels for one scalar type."""
+    """Return ``(integrate_initial, integrate_final, integrate_between)`` kernels for one scalar type."""
     if scalar in _kernels:
         return _kernels[scalar]
     vec3 = wp.types.vector(3, scalar)
@@ -68,5 +68,49 @@ def make_integrators(scalar):
         if wp.dot(vi, vi) > max_speed_sq:
             error[ERROR_SPEED] = 1
 
-    _kernels[scalar] = (integrate_initial, integrate_final)
+    @wp.kernel(module="unique")
+    def integrate_between(
+        f: wp.array(dtype=vec3),
+        t: wp.array(dtype=vec3),
+        inv_mass: wp.array(dtype=scalar),
+        inv_inertia: wp.array(dtype=scalar),
+        dt: scalar,
+        max_speed_sq: scalar,
+        x_at_build: wp.array(dtype=vec3),
+        limit_sq: scalar,
+        # outputs
+        x: wp.array(dtype=vec3),
+        v: wp.array(dtype=vec3),
+        w: wp.array(dtype=vec3),
+        error: wp.array(dtype=wp.int32),
+        flag: wp.array(dtype=wp.int32),
+    ):
+        """The second kick of a step and the first kick and drift of the next one in one pass (the same
+        arithmetic as ``integrate_final`` then ``integrate_initial``, so the same result bit for bit), with the
+        checks of ``integrate_final`` on the full-step state, and the next step's skin test: flag[0] = 1 when
+        |x − x_at_build|² > limit_sq [m²] (``displacement_exceeds`` of the grid kernels; flag zeroed before)."""
+        i = wp.tid()
+        half = scalar(0.5) * dt
+        fi = f[i]
+        ti = t[i]
+        kick_v = half * inv_mass[i]
+        kick_w = half * inv_inertia[i]
+        xi = x[i]
+        vi = v[i] + kick_v * fi
+        wi = w[i] + kick_w * ti
+        s = wp.dot(vi, vi) + wp.dot(wi, wi) + wp.dot(xi, xi)
+        if not wp.isfinite(s):
+            error[ERROR_NONFINITE] = 1
+        if wp.dot(vi, vi) > max_speed_sq:
+            error[ERROR_SPEED] = 1
+        vi = vi + kick_v * fi
+        xi = xi + dt * vi
+        v[i] = vi
+        x[i] = xi
+        w[i] = wi + kick_w * ti
+        d = xi - x_at_build[i]
+        if wp.dot(d, d) > limit_sq:
+            flag[0] = 1
+
+    _kernels[scalar] = (integrate_initial, integrate_final, integrate_between)
     return _kernels[scalar]

@@ -20,12 +20,13 @@ def _moving(device):
     return str(device).startswith("cpu")
 
 
-def _impact(tmp_path, device, graph, squeeze=0.0, pair_list="auto", slot_layout="auto"):
+def _impact(tmp_path, device, graph, squeeze=0.0, pair_list="auto", slot_layout="auto", block_steps=50,
+            reorder_every=3):
     # a loose, fast cloud collapsing under gravity (and squeezed towards its centre [1/s]): the list is rebuilt often
     g = random_bed(343, d_min=1.0e-3, d_max=1.4e-3, spacing=1.3, speed=0.4)
     g.velocity[:] -= squeeze * (g.position - g.position.mean(axis=0))
-    sim = bed_simulation(tmp_path, g, device, reorder_every=3,
-                         extra=["solver.block_steps=50", f"solver.pair_list={pair_list}",
+    sim = bed_simulation(tmp_path, g, device, reorder_every=reorder_every,
+                         extra=[f"solver.block_steps={block_steps}", f"solver.pair_list={pair_list}",
                                 f"solver.slot_layout={slot_layout}"])
     sim.solver.use_graph = graph
     top = float((g.position[:, 2] + g.radius).max())
@@ -115,3 +116,24 @@ def test_slot_layouts_give_the_same_run(device, tmp_path, pair_list, monkeypatch
             assert np.array_equal(x, y), k
         else:
             np.testing.assert_allclose(y, x, rtol=0, atol=1e-9 * max(np.abs(x).max(), 1e-30), err_msg=k)
+
+
+def test_block_length_does_not_change_the_run(device, tmp_path):
+    """Within a block, a step's second kick, the next step's first kick and drift and its neighbour check run as
+    one kernel; a block of one step runs them as separate launches. Same arithmetic: the same run bit for bit
+    (without reordering, which happens between blocks and so at other steps)."""
+    runs = {steps: _impact(tmp_path, device, True, pair_list="full", block_steps=steps, reorder_every=0)
+            for steps in (1, 50)}
+    for sim in runs.values():
+        sim.solver.advance(400)
+        sim.solver.drain_samples()
+    one, fifty = runs[1], runs[50]
+    assert one.solver.block_log[-1][0] == 1 and fifty.solver.block_log[-1][0] == 50
+    assert one.contacts.rebuilds == fifty.contacts.rebuilds > 3
+    a, b = one.state.to_host(("x", "v", "w")), fifty.state.to_host(("x", "v", "w"))
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k
+    if _moving(device):
+        assert np.array_equal(np.array([d for _, _, d in one.solver.samples]),
+                              np.array([d for _, _, d in fifty.solver.samples]))
+        assert np.array_equal(one.solver.projectiles.v.numpy(), fifty.solver.projectiles.v.numpy())
