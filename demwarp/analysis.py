@@ -233,7 +233,10 @@ def crater_profile(position, radius, container, *, cell, margin, bin_width, cent
 
 def crater_diameter(profile_r, profile_h) -> float:
     """Rim-to-rim crater diameter D_c [m]: twice the radius of the highest point of the azimuthally
-    averaged profile outside the crater's lowest point (NaN when the profile has no depression)."""
+    averaged profile outside the crater's lowest point (NaN when the profile has no depression).
+
+    The rim's radius is the vertex of the parabola through the highest ring and its two neighbours (kept
+    within them), so D_c does not move in steps of the rings' width."""
     h = np.asarray(profile_h, dtype=float)
     r = np.asarray(profile_r, dtype=float)
     ok = np.isfinite(h)
@@ -244,7 +247,21 @@ def crater_diameter(profile_r, profile_h) -> float:
     k_rim = k_min + int(np.argmax(h[k_min:]))
     if k_rim == k_min or h[k_rim] <= h[k_min]:
         return float("nan")
-    return float(2 * r[k_rim])
+    return float(2 * _peak_position(r, h, k_rim))
+
+
+def _peak_position(x, y, k) -> float:
+    """The abscissa of the vertex of the parabola through (x, y) at k − 1, k, k + 1, clipped to [x_{k−1}, x_{k+1}];
+    x[k] where k is at an end or the three points do not bend downwards."""
+    if k == 0 or k == len(x) - 1:
+        return float(x[k])
+    (x1, x2, x3), (y1, y2, y3) = x[k - 1: k + 2], y[k - 1: k + 2]
+    den = (x2 - x1) * (y2 - y3) - (x2 - x3) * (y2 - y1)
+    curvature = (y3 - y2) / (x3 - x2) - (y2 - y1) / (x2 - x1)
+    if den == 0 or curvature >= 0:
+        return float(x2)
+    vertex = x2 - 0.5 * ((x2 - x1) ** 2 * (y2 - y3) - (x2 - x3) ** 2 * (y2 - y1)) / den
+    return float(min(max(vertex, x1), x3))
 
 
 # ------------------------------------------------------------------------------------------------

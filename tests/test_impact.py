@@ -85,20 +85,24 @@ def test_projectile_metrics_on_a_synthetic_trajectory():
     assert out["peak_deceleration"] == pytest.approx(a, rel=1e-6)
 
 
-def test_crater_diameter_of_a_synthetic_surface():
-    """A surface of grains with a bowl of radius 20 mm and a rim at 22 mm gives D_c = 44 mm ± one bin."""
+@pytest.mark.parametrize("rim", [0.0220, 0.0223, 0.0226, 0.0229])
+def test_crater_diameter_of_a_synthetic_surface(rim):
+    """A surface of grains with a bowl and a rim at radius ``rim`` (between ring centres, rings 1 mm wide) gives
+    D_c = 2 rim within a fifth of a ring: the rim is located between rings, not on the highest ring's centre."""
     from demwarp.config import Container
 
     rng = np.random.default_rng(1)
     n = 40000
     rho = 0.05 * np.sqrt(rng.uniform(0, 1, n))
     phi = rng.uniform(0, 2 * math.pi, n)
-    h = np.where(rho < 0.02, 0.05 - 0.01 * (1 - (rho / 0.02) ** 2), 0.05 + 0.004 * np.exp(-((rho - 0.022) / 0.003) ** 2))
+    bowl = rim - 0.002
+    h = np.where(rho < bowl, 0.05 - 0.01 * (1 - (rho / bowl) ** 2),
+                 0.05 + 0.004 * np.exp(-((rho - rim) / 0.003) ** 2))
     r = np.full(n, 0.0005)
     x = np.column_stack([rho * np.cos(phi), rho * np.sin(phi), h - r])
     prof_r, prof_h = analysis.crater_profile(x, r, Container("cylinder", diameter=0.1, material="w"), cell=0.001,
                                              margin=0.001, bin_width=0.001)
-    assert analysis.crater_diameter(prof_r, prof_h) == pytest.approx(0.044, abs=0.002)
+    assert analysis.crater_diameter(prof_r, prof_h) == pytest.approx(2 * rim, abs=0.0004)
 
 
 def test_flat_surface_has_no_crater():
