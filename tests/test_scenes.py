@@ -79,6 +79,8 @@ def test_paper_scenes_validate(path):
 def test_resolved_scene_runs_again(tmp_path, capsys):
     """The written scene.yaml is complete: it validates and runs to the same result."""
     assert main([str(VALIDATION / "chung_test1_glass.yaml"), "--quiet", "--out", str(tmp_path / "a")]) == 0
+    resolved = load_scene(tmp_path / "a" / "scene.yaml").solver  # the choices `auto` made on the device
+    assert resolved.pair_list in ("full", "half") and resolved.slot_layout in ("row", "column")
     assert main([str(tmp_path / "a" / "scene.yaml"), "--quiet", "--out", str(tmp_path / "b")]) == 0
     with h5py.File(tmp_path / "a" / "result.h5") as fa, h5py.File(tmp_path / "b" / "result.h5") as fb:
         assert np.array_equal(fa["particles/grains/position/value"][...], fb["particles/grains/position/value"][...])
