@@ -3,8 +3,8 @@
 #   bash benchmarks/gpu_checks.sh throughput OUT   # 10^6: pair list x slot layout; 10^4, 10^5: both lists; the
 #                                                  # default scene on CUDA
 #   bash benchmarks/gpu_checks.sh tests OUT        # the CUDA half of the test suite; 10^6 frictionless, float64
-#   bash benchmarks/gpu_checks.sh paper OUT        # the study's scene at full scale, stages shortened: wall time
-#                                                  # per stage (settle 0.05 s, relax 5 ms, impact 20 ms)
+#   bash benchmarks/gpu_checks.sh paper OUT        # the study's trim, relax (0.02 s) and the first 0.05 s of its
+#                                                  # impact at full scale on a pre-packed bed: wall time per stage
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e .).
 set -u
@@ -33,10 +33,8 @@ tests)
   ;;
 paper)
   date -u
-  timeout 560 python3 -m demwarp.scenario scenarios/paper/impact_phi0554.yaml --device cuda --out /tmp/demwarp_paper_short \
-    --set stages.settle.max_time=0.05 --set stages.relax.time=0.005 --set stages.impact.duration=0.02 \
-    --set output.vtk=false --set output.snapshot_every=0 --set output.checkpoint_every=0 2>&1 | quiet \
-    | tee "$out/paper_short.log"
+  timeout 560 python3 benchmarks/paper_timing.py --device cuda --impact-duration 0.05 --out /tmp/demwarp_paper_timing \
+    2>&1 | quiet | tee "$out/paper_timing.log"
   ;;
 *)
   echo "unknown part: $part (throughput, tests or paper)" >&2
