@@ -39,7 +39,7 @@ def packed_cylinder(count: int, diameter: float, tile_path, margin: float = 1e-4
     big_r = 0.5 * diameter
     nx = math.ceil(diameter / side) + 1
     layer_count = len(r) * math.pi * big_r**2 / side**2  # grains per tile layer inside the cylinder, about
-    nz = max(1, math.ceil(count / layer_count))
+    nz = math.ceil(count / layer_count) + 1  # a layer to spare (grains at the wall are cut), then the lowest kept
     offsets = np.array([((i - (nx - 1) / 2) * side, (j - (nx - 1) / 2) * side, k * height)
                         for k in range(nz) for j in range(nx) for i in range(nx)])
     pos = (x[None, :, :] + offsets[:, None, :]).reshape(-1, 3)
