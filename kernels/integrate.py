@@ -17,6 +17,16 @@ def make_integrators(scalar):
         return _kernels[scalar]
     vec3 = wp.types.vector(3, scalar)
 
+    @wp.func
+    def check_state(xi: vec3, vi: vec3, wi: vec3, max_speed_sq: scalar, error: wp.array(dtype=wp.int32)):
+        """error[ERROR_NONFINITE] = 1 when a position, velocity or angular velocity is not finite, error[ERROR_SPEED]
+        = 1 when |v|² > max_speed_sq [m²/s²] (an explosion)."""
+        s = wp.dot(vi, vi) + wp.dot(wi, wi) + wp.dot(xi, xi)
+        if not wp.isfinite(s):
+            error[ERROR_NONFINITE] = 1
+        if wp.dot(vi, vi) > max_speed_sq:
+            error[ERROR_SPEED] = 1
+
     @wp.kernel(module="unique")
     def integrate_initial(
         f: wp.array(dtype=vec3),
@@ -62,11 +72,7 @@ def make_integrators(scalar):
         wi = w[i] + (half * inv_inertia[i]) * t[i]
         v[i] = vi
         w[i] = wi
-        s = wp.dot(vi, vi) + wp.dot(wi, wi) + wp.dot(x[i], x[i])
-        if not wp.isfinite(s):
-            error[ERROR_NONFINITE] = 1
-        if wp.dot(vi, vi) > max_speed_sq:
-            error[ERROR_SPEED] = 1
+        check_state(x[i], vi, wi, max_speed_sq, error)
 
     @wp.kernel(module="unique")
     def integrate_between(
@@ -98,11 +104,7 @@ def make_integrators(scalar):
         xi = x[i]
         vi = v[i] + kick_v * fi
         wi = w[i] + kick_w * ti
-        s = wp.dot(vi, vi) + wp.dot(wi, wi) + wp.dot(xi, xi)
-        if not wp.isfinite(s):
-            error[ERROR_NONFINITE] = 1
-        if wp.dot(vi, vi) > max_speed_sq:
-            error[ERROR_SPEED] = 1
+        check_state(xi, vi, wi, max_speed_sq, error)
         vi = vi + kick_v * fi
         xi = xi + dt * vi
         v[i] = vi
