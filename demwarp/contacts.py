@@ -88,7 +88,7 @@ class Contacts:
         self.cell = max(2.0 * model.radius_max + model.skin, 1e-12)
         self.wall_count = len(model.walls)
         self.half = half_list(model.pair_list, device)
-        self.column = column_slots(getattr(model, "slot_layout", "auto"), device)
+        self.column = column_slots(model.slot_layout, device)
         self.capacity = 0
         self._scratch = {}
         self._rebuilds = wp.zeros(1, dtype=wp.int32, device=device)
