@@ -186,7 +186,7 @@ def phases(sim, repeat):
         c.flag.zero_()
         wp.launch(s.integrate_between, dim=st.grain_count,
                   inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, s.dt, s.max_speed_sq, c.x_at_build,
-                          s.scalar((0.5 * c.skin) ** 2)],
+                          c.displacement_limit_sq],
                   outputs=[st.x, st.v, st.w, s.error, c.flag], device=dev)
 
     no_projectile = type(pj).empty(s.scalar, dev)

@@ -165,11 +165,17 @@ class Contacts:
             buffer = self._scratch[key] = wp.empty(int(length), dtype=dtype, device=self.device)
         return buffer
 
+    @property
+    def displacement_limit_sq(self):
+        """(skin/2)² [m²] in the list's scalar: a grain that moved farther than skin/2 since the last build calls
+        for a rebuild (physics.md §7.1)."""
+        return self.scalar((0.5 * self.skin) ** 2)
+
     def check_displacement(self, state):
         """Set ``flag`` (on the device) when some grain moved more than skin/2 since the last build."""
         self.flag.zero_()
         wp.launch(self.kernels.displacement_exceeds, dim=self.grain_count,
-                  inputs=[state.x, self.x_at_build, self.scalar((0.5 * self.skin) ** 2)],
+                  inputs=[state.x, self.x_at_build, self.displacement_limit_sq],
                   outputs=[self.flag], device=self.device)
 
     def rebuild(self, state, *, overlapping_only=False):

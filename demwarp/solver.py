@@ -188,7 +188,7 @@ class Solver:
             c.flag.zero_()
             wp.launch(self.integrate_between, dim=n,
                       inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, self.dt, self.max_speed_sq, c.x_at_build,
-                              self.scalar((0.5 * c.skin) ** 2)],
+                              c.displacement_limit_sq],
                       outputs=[st.x, st.v, st.w, self.error, c.flag], device=self.device)
         if pj.count:
             wp.launch(self.integrate_final, dim=pj.count,

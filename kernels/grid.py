@@ -121,9 +121,9 @@ def make_grid_kernels(scalar):
         # outputs
         new_spring: wp.array(dtype=vec3),
     ):
-        """Carries each pair's spring (one spring array per launch) from the old row to the new one (both sorted by partner id; both rows hold
-        current indices, so a partner's stable id is ``grain_id`` at its index; both lists have one layout:
-        slot k of row i is ``i * row_stride + k * slot_stride``).
+        """Carries each pair's spring (one spring array per launch) from the old row to the new one: both rows are
+        sorted by partner id and hold current indices (a partner's stable id is ``grain_id`` at its index), and
+        both lists have one layout (slot k of row i at ``i * row_stride + k * slot_stride``).
 
         A pair absent from the old row starts at zero. With ``overlapping_only`` (LIGGGHTS'
         keep-until-rebuild emulation) only pairs overlapping now keep their history (physics.md §7.2).
