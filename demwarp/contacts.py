@@ -220,36 +220,31 @@ class Contacts:
 
     def _fill(self, state):
         """The new rows into the scratch buffers (grid built); the longest row's true length into count_max."""
-        new_index, new_count, _ = self.refresh_buffers()
+        new_index, new_count = self.refresh_buffers()
         wp.launch(self.kernels.fill_neighbors, dim=self.grain_count,
                   inputs=[self.grid.id, state.x, state.radius, state.grain_id, self.scalar(self.radius_max),
                           self.scalar(self.skin), int(self.half), self.capacity, *self.strides],
                   outputs=[new_index, new_count, self._count_max], device=self.device)
 
     def _commit(self, state, error, overlapping_only):
-        """Carry the springs from the live rows to the filled ones, make those live and count the build.
-
-        The springs go one array at a time through one scratch array (the second pass walks the rows again,
-        once per rebuild, and saves a spring array of scratch: 12 K bytes per grain in float32)."""
+        """Carry the springs from the live rows to the filled ones (in place, see ``remap_history``), make the
+        filled rows live and count the build."""
         k, capacity = self.kernels, self.capacity
-        new_index, new_count, new_spring = self.refresh_buffers()
-        for live in (self.spring_t, self.spring_r):
-            wp.launch(k.remap_history, dim=self.grain_count,
-                      inputs=[self.nbr_index, self.nbr_count, live, new_index, new_count, *self.strides,
-                              state.grain_id, state.x, state.radius, int(overlapping_only)],
-                      outputs=[new_spring], device=self.device)
-            wp.copy(live, new_spring)
+        new_index, new_count = self.refresh_buffers()
+        wp.launch(k.remap_history, dim=self.grain_count,
+                  inputs=[self.nbr_index, self.nbr_count, new_index, new_count, *self.strides, state.grain_id,
+                          state.x, state.radius, int(overlapping_only)],
+                  outputs=[self.spring_t, self.spring_r], device=self.device)
         for live, new in ((self.nbr_index, new_index), (self.nbr_count, new_count), (self.x_at_build, state.x)):
             wp.copy(live, new)
         wp.launch(k.finish_build, dim=1, inputs=[self._count_max, capacity], outputs=[self._rebuilds, error],
                   device=self.device)
 
     def refresh_buffers(self):
-        """The scratch rows :meth:`refresh` fills (allocated once per capacity; call it before capturing a graph, so
-        that no allocation happens inside one)."""
+        """The scratch rows :meth:`refresh` fills, partner indices and counts (allocated once per capacity; call it
+        before capturing a graph, so that no allocation happens inside one)."""
         n, capacity = self.grain_count, self.capacity
-        return (self.scratch(wp.int32, n * capacity, 0), self.scratch(wp.int32, n, 0),
-                self.scratch(self.vec3, n * capacity, 0))
+        return self.scratch(wp.int32, n * capacity, 0), self.scratch(wp.int32, n, 0)
 
     def grow(self, capacity: int):
         """Widen every row to ``capacity`` slots, keeping its partners and springs (new arrays)."""
@@ -279,18 +274,28 @@ class Contacts:
         wp.utils.radix_sort_pairs(keys, values, n)
         return values[:n]
 
-    def permute(self, perm):
+    def permute(self, perm, spare=None):
         """Move the rows of the history with the grains (``perm[i]``: old index of new grain i) and renumber the
-        partners' indices into the new order, in place (the list stays valid; no rebuild is needed)."""
+        partners' indices into the new order, in place (the list stays valid; no rebuild is needed).
+
+        The springs' rows go through ``spare(dtype, length)`` where it lends a buffer (the solver lends its restore
+        point's, idle between blocks) and else through one allocated for the call and let go after it, so that
+        no spring-sized scratch stays allocated (12 K bytes per grain in float32)."""
         n = self.grain_count
         if n == 0:
             return
+
+        def rows_scratch(dtype, length):
+            lent = spare(dtype, length) if spare is not None else None
+            return lent if lent is not None else wp.empty(int(length), dtype=dtype, device=self.device)
+
         rows, walls = (self.capacity, self.strides), (self.wall_count, (self.wall_count, 1))
         for name, (width, strides) in (("nbr_index", rows), ("nbr_count", (1, None)), ("spring_t", rows),
                                        ("spring_r", rows), ("wall_spring_t", walls), ("wall_spring_r", walls),
                                        ("x_at_build", (1, None))):
             if width:
-                permute_in_place(getattr(self, name), perm, width, self.scratch, strides)
+                through = rows_scratch if name in ("spring_t", "spring_r") else self.scratch
+                permute_in_place(getattr(self, name), perm, width, through, strides)
         inverse = self.scratch(wp.int32, n, 2)
         wp.launch(self.kernels.invert_permutation, dim=n, inputs=[perm], outputs=[inverse], device=self.device)
         wp.launch(self.kernels.renumber_rows, dim=(n, self.capacity), inputs=[inverse, self.nbr_count, *self.strides],

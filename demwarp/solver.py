@@ -386,7 +386,7 @@ class Solver:
         perm = c.reorder_permutation(st)
         for name in PER_GRAIN:
             permute_in_place(getattr(st, name), perm, 1, c.scratch)
-        c.permute(perm)
+        c.permute(perm, spare=self._idle_restore_buffer)
         pj = self.projectiles
         if pj.count:
             permute_in_place(pj.spring_t, perm, pj.count, c.scratch)
@@ -394,6 +394,14 @@ class Solver:
         if rebuild:
             c.rebuild(st, overlapping_only=self.model.keep_separated)
         self.rebuilds_at_reorder = c.rebuilds
+
+    def _idle_restore_buffer(self, dtype, length):
+        """A restore-point buffer of ``dtype`` and ``length`` to use as scratch between blocks (its copy is void
+        then: the next block takes a new restore point), or None."""
+        for buffer in self._restore_buffers.values():
+            if buffer.dtype == dtype and buffer.shape == (int(length),):
+                return buffer
+        return None
 
     def override_friction(self, friction=None, rolling_friction=None):
         """Replace μ and/or μ_r of every material pair (None keeps the scene's); ``restore_friction`` undoes it."""

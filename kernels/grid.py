@@ -105,11 +105,38 @@ def make_grid_kernels(scalar):
         nbr_count[i] = c
         wp.atomic_max(count_max, 0, total)
 
+    @wp.func
+    def partner_id(index: wp.array(dtype=wp.int32), grain_id: wp.array(dtype=wp.int32), row: int, slot: int,
+                   slot_stride: int) -> int:
+        """The stable id of the partner in ``slot`` of the row starting at ``row``."""
+        return grain_id[index[row + slot * slot_stride]]
+
+    @wp.func
+    def carry_springs(spring_t: wp.array(dtype=vec3), spring_r: wp.array(dtype=vec3), source: int, target: int,
+                      keep: int):
+        """Both springs of a pair from slot ``source`` to slot ``target`` (zeros unless ``keep``)."""
+        if keep != 0:
+            spring_t[target] = spring_t[source]
+            spring_r[target] = spring_r[source]
+        else:
+            spring_t[target] = vec3(scalar(0.0))
+            spring_r[target] = vec3(scalar(0.0))
+
+    @wp.func
+    def keeps_history(i: int, j: int, x: wp.array(dtype=vec3), radius: wp.array(dtype=scalar),
+                      overlapping_only: int) -> int:
+        """Whether a listed pair keeps its springs over a rebuild: always, or with ``overlapping_only`` (LIGGGHTS'
+        keep-until-rebuild emulation, physics.md §7.2) only while it overlaps."""
+        if overlapping_only != 0:
+            d = x[i] - x[j]
+            if wp.length(d) >= radius[i] + radius[j]:
+                return 0
+        return 1
+
     @wp.kernel(module="unique")
     def remap_history(
         old_index: wp.array(dtype=wp.int32),
         old_count: wp.array(dtype=wp.int32),
-        old_spring: wp.array(dtype=vec3),
         new_index: wp.array(dtype=wp.int32),
         new_count: wp.array(dtype=wp.int32),
         row_stride: int,
@@ -118,45 +145,66 @@ def make_grid_kernels(scalar):
         x: wp.array(dtype=vec3),
         radius: wp.array(dtype=scalar),
         overlapping_only: int,
-        # outputs
-        new_spring: wp.array(dtype=vec3),
+        # outputs (in place)
+        spring_t: wp.array(dtype=vec3),
+        spring_r: wp.array(dtype=vec3),
     ):
-        """Carries each pair's spring (one spring array per launch) from the old row to the new one: both rows are
-        sorted by partner id and hold current indices (a partner's stable id is ``grain_id`` at its index), and
-        both lists have one layout (slot k of row i at ``i * row_stride + k * slot_stride``).
+        """Carries each pair's springs from its slot in the old row to its slot in the new one, in place (no
+        scratch springs). Both rows are sorted by partner id and hold current indices (a partner's stable id is
+        ``grain_id`` at its index); slot k of row i sits at ``i * row_stride + k * slot_stride`` in both.
 
-        A pair absent from the old row starts at zero. With ``overlapping_only`` (LIGGGHTS'
-        keep-until-rebuild emulation) only pairs overlapping now keep their history (physics.md §7.2).
+        A pair kept over the rebuild moves from old slot a to new slot b, and b grows with a (both rows are
+        sorted), so the pairs that move to an earlier slot (b ≤ a) can go first, in ascending order, and those
+        that move to a later one (b > a) second, in descending order: neither pass writes a slot whose old pair
+        is still to be moved. A pair absent from the old row then starts at zero. Thread i reads and writes row i
+        only.
         """
         i = wp.tid()
-        a = i * row_stride
-        a_end = a + old_count[i] * slot_stride
-        b = a
-        b_end = b + new_count[i] * slot_stride
-        zero = vec3(scalar(0.0))
-        while b < b_end:
-            pid = grain_id[new_index[b]]
-            while a < a_end:
-                if grain_id[old_index[a]] < pid:
-                    a += slot_stride
+        row = i * row_stride
+        n_old = old_count[i]
+        n_new = new_count[i]
+        # pairs moving to an earlier slot or staying, ascending
+        a = int(0)
+        for b in range(n_new):
+            pid = partner_id(new_index, grain_id, row, b, slot_stride)
+            while a < n_old:
+                if partner_id(old_index, grain_id, row, a, slot_stride) < pid:
+                    a += 1
                 else:
                     break
-            spring = zero
+            if a < n_old and b <= a:
+                if partner_id(old_index, grain_id, row, a, slot_stride) == pid:
+                    keep = keeps_history(i, new_index[row + b * slot_stride], x, radius, overlapping_only)
+                    carry_springs(spring_t, spring_r, row + a * slot_stride, row + b * slot_stride, keep)
+        # pairs moving to a later slot, descending
+        a = int(n_old - 1)
+        for k in range(n_new):
+            b = int(n_new - 1 - k)
+            pid = partner_id(new_index, grain_id, row, b, slot_stride)
+            while a >= 0:
+                if partner_id(old_index, grain_id, row, a, slot_stride) > pid:
+                    a -= 1
+                else:
+                    break
+            if a >= 0 and b > a:
+                if partner_id(old_index, grain_id, row, a, slot_stride) == pid:
+                    keep = keeps_history(i, new_index[row + b * slot_stride], x, radius, overlapping_only)
+                    carry_springs(spring_t, spring_r, row + a * slot_stride, row + b * slot_stride, keep)
+        # pairs new to the row start at zero
+        a = int(0)
+        for b in range(n_new):
+            pid = partner_id(new_index, grain_id, row, b, slot_stride)
+            while a < n_old:
+                if partner_id(old_index, grain_id, row, a, slot_stride) < pid:
+                    a += 1
+                else:
+                    break
             found = int(0)
-            if a < a_end:
-                if grain_id[old_index[a]] == pid:
+            if a < n_old:
+                if partner_id(old_index, grain_id, row, a, slot_stride) == pid:
                     found = 1
-            if found != 0:
-                keep = int(1)
-                if overlapping_only != 0:
-                    j = new_index[b]
-                    d = x[i] - x[j]
-                    if wp.length(d) >= radius[i] + radius[j]:
-                        keep = 0
-                if keep != 0:
-                    spring = old_spring[a]
-            new_spring[b] = spring
-            b += slot_stride
+            if found == 0:
+                carry_springs(spring_t, spring_r, row + b * slot_stride, row + b * slot_stride, 0)
 
     @wp.kernel(module="unique")
     def finish_build(

@@ -149,6 +149,63 @@ def test_half_rows_mirror_and_cut_exactly():
             assert np.array_equal(again[name][i, :c], half[name][i, :c])
 
 
+@pytest.mark.parametrize("column", [False, True])
+def test_remap_carries_springs_in_place(device, column):
+    """The rebuild's in-place history remap against a dictionary: rows whose pairs move to earlier and to later
+    slots at once (partners dropped and added on both sides of kept ones), both layouts; kept pairs keep both
+    springs exactly, new pairs start at zero, with keep-until-rebuild only overlapping pairs keep them."""
+    import warp as wp
+
+    from demwarp.kernels.grid import make_grid_kernels
+
+    rng = np.random.default_rng(7)
+    n, width = 40, 12
+    gid = rng.permutation(n).astype(np.int32)  # stable id of the grain at each index
+    index_of = np.argsort(gid).astype(np.int32)
+    old_rows, new_rows = [], []
+    for i in range(n):
+        ids = rng.choice(np.setdiff1d(np.arange(n), gid[i]), size=2 * width, replace=False)
+        old = np.sort(rng.choice(ids, size=rng.integers(0, width + 1), replace=False))
+        new = np.sort(rng.choice(ids, size=rng.integers(0, width + 1), replace=False))
+        old_rows.append(old), new_rows.append(new)
+    assert any(len(set(o) & set(nw)) > 1 and len(o) != len(nw) for o, nw in zip(old_rows, new_rows))
+
+    def at(i, k):
+        return k * n + i if column else i * width + k
+
+    strides = (1, n) if column else (width, 1)
+    old_index = np.zeros(n * width, np.int32)
+    new_index = np.zeros(n * width, np.int32)
+    springs = rng.normal(size=(2, n * width, 3)).astype(np.float32)
+    for i in range(n):
+        for k, p in enumerate(old_rows[i]):
+            old_index[at(i, k)] = index_of[p]
+        for k, p in enumerate(new_rows[i]):
+            new_index[at(i, k)] = index_of[p]
+    x = rng.uniform(0, 1, size=(n, 3)).astype(np.float32)
+    radius = np.full(n, 0.25, np.float32)
+    kernels = make_grid_kernels(wp.float32)
+    for overlapping_only in (0, 1):
+        arrays = [wp.array(a, dtype=wp.vec3, device=device) for a in springs]
+        wp.launch(kernels.remap_history, dim=n,
+                  inputs=[wp.array(old_index, device=device), wp.array([len(r) for r in old_rows], dtype=wp.int32,
+                                                                      device=device),
+                          wp.array(new_index, device=device), wp.array([len(r) for r in new_rows], dtype=wp.int32,
+                                                                      device=device),
+                          *strides, wp.array(gid, device=device), wp.array(x, dtype=wp.vec3, device=device),
+                          wp.array(radius, device=device), overlapping_only],
+                  outputs=arrays, device=device)
+        got = [a.numpy() for a in arrays]
+        for i in range(n):
+            before = {p: k for k, p in enumerate(old_rows[i])}
+            for k, p in enumerate(new_rows[i]):
+                touching = np.linalg.norm(x[i] - x[index_of[p]]) < 0.5
+                keep = p in before and (not overlapping_only or touching)
+                for s_got, s_old in zip(got, springs):
+                    expected = s_old[at(i, before[p])] if keep else np.zeros(3, np.float32)
+                    assert np.array_equal(s_got[at(i, k)], expected), (i, k, overlapping_only)
+
+
 @pytest.mark.parametrize("pair_list", ["full", "half"])
 def test_history_survives_rebuild_and_reorder(device, tmp_path, pair_list):
     """A pair's tangential and rolling springs are found again, by stable ids, after a rebuild and a reordering."""
