@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 from conftest import bed_simulation, random_bed
 
 
@@ -155,7 +154,6 @@ def test_remap_carries_springs_in_place(device, column):
     slots at once (partners dropped and added on both sides of kept ones), both layouts; kept pairs keep both
     springs exactly, new pairs start at zero, with keep-until-rebuild only overlapping pairs keep them."""
     import warp as wp
-
     from demwarp.kernels.grid import make_grid_kernels
 
     rng = np.random.default_rng(7)
