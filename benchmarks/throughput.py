@@ -248,7 +248,12 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
         "rebuild": ph["rebuild"] * rebuilds / steps,
     }
     total = sum(per_step.values())
+    s.reorder()  # (a run reorders every few thousand steps: its buffers count in the census)
     memory = device_bytes(sim)
+    # on CUDA, what the device's memory pool holds while the run is alive (the census counts demwarp's arrays;
+    # this adds Warp's: the hash grid's sort buffers, graph memory, allocation granularity)
+    dev = wp.get_device(s.device)
+    pool = wp.get_mempool_used_mem_current(dev) if dev.is_cuda and wp.is_mempool_enabled(dev) else None
     bytes_step = step_bytes(sim, listed, touching)
     ms = wall / steps * 1e3
     record = {
@@ -263,6 +268,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
         "min_bytes_per_grain_step": bytes_step,
         "achieved_GB_per_s": bytes_step * n_act / (wall / steps) / 1e9,
         "memory_bytes": memory, "memory_bytes_per_grain": memory["total"] / n_act,
+        "device_pool_bytes_per_grain": pool / n_act if pool is not None else None,
         "build_and_warmup_s": built,
         "projectile_depth_m": float(s.projectiles.x.numpy()[0, 2]),
     }
@@ -314,9 +320,11 @@ def main(argv=None):
     print(f"wrote {path}")
     for r in records:
         per_grain = r["memory_bytes_per_grain"]
+        pool = r.get("device_pool_bytes_per_grain")
         print(f"N={r['grains']} {r['precision']} {r['pair_list']} list: {per_grain:.0f} B/grain -> "
               f"{per_grain * 1e6 / 1e9:.2f} GB per 10^6 grains; an 80 GB GPU holds about "
-              f"{80e9 / per_grain / 1e6:.0f}·10^6 grains")
+              f"{80e9 / per_grain / 1e6:.0f}·10^6 grains"
+              + (f"; the device pool held {pool:.0f} B/grain" if pool is not None else ""))
     if len({r["grains"] for r in records}) > 1:
         plot_scaling(records, meta, out / f"throughput_{name}{a.tag}_{date}.png")
 

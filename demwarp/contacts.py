@@ -278,23 +278,28 @@ class Contacts:
         """Move the rows of the history with the grains (``perm[i]``: old index of new grain i) and renumber the
         partners' indices into the new order, in place (the list stays valid; no rebuild is needed).
 
-        The springs' rows go through ``spare(dtype, length)`` where it lends a buffer (the solver lends its restore
-        point's, idle between blocks) and else through one allocated for the call and let go after it, so that
-        no spring-sized scratch stays allocated (12 K bytes per grain in float32)."""
+        Each array goes through ``spare(dtype, length)`` where that lends a buffer (the solver lends its restore
+        point's, idle between blocks); else the springs' rows go through one allocated for the call and let go
+        after it (no spring-sized scratch stays allocated: 12 K bytes per grain in float32), the rest through
+        :meth:`scratch`."""
         n = self.grain_count
         if n == 0:
             return
+        springs = (self.vec3, n * self.capacity)
 
-        def rows_scratch(dtype, length):
+        def through(dtype, length):
             lent = spare(dtype, length) if spare is not None else None
-            return lent if lent is not None else wp.empty(int(length), dtype=dtype, device=self.device)
+            if lent is not None:
+                return lent
+            if (dtype, length) == springs:
+                return wp.empty(int(length), dtype=dtype, device=self.device)
+            return self.scratch(dtype, length)
 
         rows, walls = (self.capacity, self.strides), (self.wall_count, (self.wall_count, 1))
         for name, (width, strides) in (("nbr_index", rows), ("nbr_count", (1, None)), ("spring_t", rows),
                                        ("spring_r", rows), ("wall_spring_t", walls), ("wall_spring_r", walls),
                                        ("x_at_build", (1, None))):
             if width:
-                through = rows_scratch if name in ("spring_t", "spring_r") else self.scratch
                 permute_in_place(getattr(self, name), perm, width, through, strides)
         inverse = self.scratch(wp.int32, n, 2)
         wp.launch(self.kernels.invert_permutation, dim=n, inputs=[perm], outputs=[inverse], device=self.device)

@@ -384,13 +384,18 @@ class Solver:
         if st.grain_count == 0:
             return
         perm = c.reorder_permutation(st)
+
+        def through(dtype, length):  # an idle restore buffer where one fits, else the list's scratch
+            lent = self._idle_restore_buffer(dtype, length)
+            return lent if lent is not None else c.scratch(dtype, length)
+
         for name in PER_GRAIN:
-            permute_in_place(getattr(st, name), perm, 1, c.scratch)
+            permute_in_place(getattr(st, name), perm, 1, through)
         c.permute(perm, spare=self._idle_restore_buffer)
         pj = self.projectiles
         if pj.count:
-            permute_in_place(pj.spring_t, perm, pj.count, c.scratch)
-            permute_in_place(pj.spring_r, perm, pj.count, c.scratch)
+            permute_in_place(pj.spring_t, perm, pj.count, through)
+            permute_in_place(pj.spring_r, perm, pj.count, through)
         if rebuild:
             c.rebuild(st, overlapping_only=self.model.keep_separated)
         self.rebuilds_at_reorder = c.rebuilds
