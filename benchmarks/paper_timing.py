@@ -11,6 +11,7 @@ kind of bed; the number of steps a settle needs depends on the bed and is not es
 
     python benchmarks/paper_timing.py --device cuda                        # full-length relax and impact
     python benchmarks/paper_timing.py --device cuda --relax-time 0.005 --impact-duration 0.02   # shortened
+    python benchmarks/paper_timing.py --device cuda --set solver.pair_list=half                 # a scene override
 """
 
 from __future__ import annotations
@@ -69,6 +70,8 @@ def main(argv=None):
     p.add_argument("--relax-time", type=float, default=None, help="relax stage [s] (default: the scene's)")
     p.add_argument("--impact-duration", type=float, default=None, help="impact stage [s] (default: the scene's)")
     p.add_argument("--tile", default=str(HERE / "data" / "tile.npz"))
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="a scene override passed on to the scene command (e.g. solver.pair_list=half)")
     a = p.parse_args(argv)
     from demwarp.scenario import main as scenario_main
 
@@ -98,7 +101,8 @@ def main(argv=None):
     scene["name"] = f"{scene['name']}-timing"
     path = out / "scene.yaml"
     path.write_text(yaml.safe_dump(scene, sort_keys=False))
-    return scenario_main([str(path), "--device", a.device, "--out", str(out / "run"), "--quiet"])
+    overrides = [arg for kv in a.set for arg in ("--set", kv)]
+    return scenario_main([str(path), "--device", a.device, "--out", str(out / "run"), "--quiet", *overrides])
 
 
 if __name__ == "__main__":

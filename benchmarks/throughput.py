@@ -113,27 +113,6 @@ def build(n_target, device, precision, friction, skin, block, graph, tile_path, 
     return sim
 
 
-def device_bytes(sim) -> dict:
-    """Bytes of every device array the run holds, by owner (state, contacts, scratch, projectiles, restore)."""
-    s, c = sim.solver, sim.contacts
-
-    def total(arrays):
-        return int(sum(a.capacity for a in arrays if a is not None and a.capacity))
-
-    from demwarp.state import PER_GRAIN
-
-    out = {
-        "state": total(getattr(sim.state, k) for k in PER_GRAIN),
-        "contacts": total(c.arrays().values()) + total([c.flag, c._count_max]),
-        "rebuild_scratch": total(c._scratch.values()),
-        "projectiles": total(s.projectiles.arrays().values()),
-        "restore_point": total(s._restore_buffers.values()),
-        "hash_grid": int(np.prod(c.dims)) * 8 + sim.state.grain_count * 3 * 2 * 4,
-    }
-    out["total"] = sum(out.values())
-    return out
-
-
 def step_bytes(sim, contacts_listed: float, touching: float) -> float:
     """The least a step must move through device memory [bytes per grain], counted kernel by kernel.
 
@@ -249,11 +228,8 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     }
     total = sum(per_step.values())
     s.reorder()  # (a run reorders every few thousand steps: its buffers count in the census)
-    memory = device_bytes(sim)
-    # on CUDA, what the device's memory pool holds while the run is alive (the census counts demwarp's arrays;
-    # this adds Warp's: the hash grid's sort buffers, graph memory, allocation granularity)
-    dev = wp.get_device(s.device)
-    pool = wp.get_mempool_used_mem_current(dev) if dev.is_cuda and wp.is_mempool_enabled(dev) else None
+    memory = sim.device_memory()
+    pool = memory.pop("device_pool", None)  # (CUDA: Warp's own buffers too; the census is demwarp's arrays)
     bytes_step = step_bytes(sim, listed, touching)
     ms = wall / steps * 1e3
     record = {

@@ -103,8 +103,11 @@ def summary_lines(runner):
         if r.info:
             lines.append("               " + ", ".join(
                 f"{k} = {v:.5g}" if isinstance(v, float) else f"{k} = {v}" for k, v in r.info.items()))
+    memory = sim.device_memory()
+    pool = f", the device pool {memory['device_pool'] / 1e6:.1f} MB" if "device_pool" in memory else ""
     lines.append(f"  final: kinetic energy {o.kinetic_energy:.6g} J, contacts {o.contacts}, "
-                 f"neighbour rebuilds {o.rebuilds}")
+                 f"neighbour rebuilds {o.rebuilds}; device arrays {memory['total'] / 1e6:.1f} MB "
+                 f"({memory['total'] / max(sim.state.grain_count, 1):.0f} B per grain){pool}")
     if runner.results:
         lines.append("  results (SI): " + ", ".join(f"{k} = {v:.5g}" for k, v in sorted(runner.results.items())))
     lines.append(f"  output: {runner.out_dir / 'result.h5'}")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass
 
 from .errors import ConfigError
@@ -72,6 +73,36 @@ class Simulation:
         log.info("%d grains on %s; %s; time step %.3g s (%.3f of the Rayleigh time)", grains.count, dev,
                  model.variant, model.time_step, model.time_step / model.rayleigh_time)
         return cls(scene, dev, grains, model, state, contacts, solver)
+
+
+    def device_memory(self) -> dict:
+        """Bytes of the device arrays the run holds [B], by owner: ``state``, ``contacts`` (rows, springs, walls'
+        springs, flags), ``scratch`` (the rebuild's filled rows and the reordering's buffers), ``projectiles``,
+        ``restore_point`` (the last-good-state copy), ``hash_grid`` (estimated: its cell table and the sort
+        buffers of its build) and ``total``; on CUDA also ``device_pool``, what the device's memory pool holds
+        (Warp's own buffers and allocation granularity included; other simulations of the process too)."""
+        import warp as wp
+
+        from .state import PER_GRAIN
+
+        s, c = self.solver, self.contacts
+
+        def total(arrays):
+            return int(sum(a.capacity for a in arrays if a is not None and a.capacity))
+
+        out = {
+            "state": total(getattr(self.state, k) for k in PER_GRAIN),
+            "contacts": total(c.arrays().values()) + total([c.flag, c._count_max]),
+            "scratch": total(c._scratch.values()),
+            "projectiles": total(s.projectiles.arrays().values()),
+            "restore_point": total(s._restore_buffers.values()),
+            "hash_grid": math.prod(c.dims) * 8 + self.state.grain_count * 3 * 2 * 4,
+        }
+        out["total"] = sum(out.values())
+        dev = wp.get_device(self.device)
+        if dev.is_cuda and wp.is_mempool_enabled(dev):
+            out["device_pool"] = int(wp.get_mempool_used_mem_current(dev))
+        return out
 
 
 def _domain_box(scene, grains, model):

@@ -87,6 +87,33 @@ def test_rebuilds_and_reordering_do_not_change_the_trajectory(device, tmp_path, 
             np.testing.assert_allclose(b[k], a[k], rtol=0, atol=1e-9 * scale, err_msg=k)
 
 
+@pytest.mark.parametrize("keep_last_good", [True, False])
+def test_no_spring_sized_scratch_stays_allocated(device, tmp_path, keep_last_good):
+    """After rebuilds and reorderings the list holds no scratch the size of a spring array (the rebuild carries the
+    springs in place, a reordering borrows the idle restore point's buffers or lets its own go), and the memory
+    census adds up: the rows and springs take 28 B per slot (index and two vec3 springs, float32)."""
+    import warp as wp
+
+    g = random_bed(216, d_min=1.2e-3, spacing=1.0, speed=0.5)
+    sim = bed_simulation(tmp_path, g, device, precision="float32", extra=["solver.pair_list=full"])
+    sim.solver.keep_last_good = keep_last_good
+    sim.solver.setup()
+    for _ in range(6):
+        sim.solver.advance(7)
+        sim.solver.reorder()
+    sim.solver.advance(7)
+    c, n = sim.contacts, sim.state.grain_count
+    assert c.rebuilds > 6
+    spring_rows = n * c.capacity
+    assert not [b for b in c._scratch.values() if b.dtype == c.vec3 and b.shape[0] >= spring_rows]
+    census = sim.device_memory()
+    assert census["total"] == sum(v for k, v in census.items() if k not in ("total", "device_pool"))
+    assert census["contacts"] >= 28 * spring_rows
+    assert census["scratch"] == sum(b.capacity for b in c._scratch.values())
+    assert (census["restore_point"] >= 28 * spring_rows) == keep_last_good
+    assert wp.get_device(device).is_cuda == ("device_pool" in census)
+
+
 def test_half_and_full_lists_give_the_same_dynamics(device, tmp_path):
     """The half list evaluates each pair once and adds its reaction to the partner: the same forces as the full
     list's two views (to rounding), the same trajectory over a collapsing, frictional bed with walls."""
