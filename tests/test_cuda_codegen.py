@@ -1,0 +1,53 @@
+"""The CUDA code of the kernels a study run uses compiles for an H100/H200 (sm_90), on any machine.
+
+Warp's NVRTC compiles CUDA modules without a GPU, so a machine without one (CI) still checks that every
+kernel of the GPU path builds: the force kernel in the variants a study run takes (full list, the CUDA
+default, with and without projectiles; the half list with them), the projectile kernels, the integrators,
+the reductions, the neighbour search and the row gathers. The numbers the kernels give on a GPU are tested
+by the rest of the suite where a GPU is present.
+"""
+
+import pytest
+
+from demwarp.simulation import init_warp
+
+
+def _kernels(namespace):
+    import warp as wp
+
+    items = namespace if isinstance(namespace, (tuple, list)) else vars(namespace).values()
+    return [k for k in items if isinstance(k, wp.Kernel)]
+
+
+def _study_modules(scalar):
+    import warp as wp
+    from demwarp.kernels.forces import make_grain_force_kernel
+    from demwarp.kernels.grid import make_gather, make_grid_kernels
+    from demwarp.kernels.integrate import make_integrators
+    from demwarp.kernels.projectile import make_projectile_kernels
+    from demwarp.kernels.reduce import make_reductions
+
+    from demwarp.model import RollingModel
+
+    epsd2 = int(RollingModel.EPSD2)
+    kernels = [make_grain_force_kernel(scalar, epsd2, True, True, projectiles, half)
+               for projectiles, half in ((False, False), (True, False), (True, True))]
+    kernels += _kernels(make_projectile_kernels(scalar, epsd2, True))
+    kernels += _kernels(make_integrators(scalar)) + _kernels(make_reductions(scalar)) + _kernels(
+        make_grid_kernels(scalar))
+    for dtype in (wp.int32, scalar, wp.types.vector(3, scalar)):
+        kernels += _kernels(make_gather(dtype))
+    return list({id(k.module): k.module for k in kernels}.values())
+
+
+def test_study_kernels_compile_for_sm90(tmp_path):
+    wp = init_warp()
+    from warp._src import context
+
+    if 90 not in getattr(context.runtime, "nvrtc_supported_archs", ()):
+        pytest.skip("this Warp build has no NVRTC for sm_90 (CUDA code cannot be compiled here)")
+    modules = _study_modules(wp.float32)
+    assert len(modules) >= 10
+    for module in modules:
+        paths = wp.compile_aot_module(module, arch=90, use_ptx=False, module_dir=tmp_path)
+        assert paths and all(p.exists() and p.stat().st_size > 0 for p in paths), module.name
