@@ -24,7 +24,7 @@ log = logging.getLogger(__name__)
 #: initial slots per grain; rows grow by this factor over the largest count when they overflow
 MIN_CAPACITY = 8
 GROWTH = 1.25
-#: hash-grid cells per axis at most (the grid wraps, so this bounds memory, not the domain)
+#: grid cells per axis at most (the grid wraps, so this bounds memory, not the domain)
 MAX_GRID_DIM = 128
 
 
@@ -110,9 +110,9 @@ class Contacts:
         if dims is None:
             dims = [int(min(MAX_GRID_DIM, max(1, math.ceil(e / self.cell)))) for e in extent]
         self.dims = [int(d) for d in dims]
-        self.grid = wp.HashGrid(*self.dims, device=device, dtype=self.scalar)
-        if n:
-            self.grid.reserve(n)
+        # linked-cell grid (cells of 2 R_max + skin, wrapping): the first grain of each cell, the next of each grain
+        self.cell_head = wp.zeros(math.prod(self.dims), dtype=wp.int32, device=device)
+        self.cell_next = wp.zeros(max(n, 1), dtype=wp.int32, device=device)
 
     def _allocate_rows(self, capacity):
         n = self.grain_count
@@ -184,7 +184,7 @@ class Contacts:
         if self.grain_count == 0:
             return
         self.begin_block()
-        self.grid.build(state.x, self.cell)
+        self._link_cells(state)
         self._fill(state)
         longest = self.largest_row
         if longest > self.capacity:
@@ -214,15 +214,25 @@ class Contacts:
         """
         if self.grain_count == 0:
             return
-        self.grid.build(state.x, self.cell)
+        self._link_cells(state)
         self._fill(state)
         self._commit(state, error, overlapping_only)
 
+    def _grid_box(self):
+        return [self.vec3(*self.origin), self.scalar(1.0 / self.cell), *self.dims]
+
+    def _link_cells(self, state):
+        """Sort the grains into the linked-cell grid (two kernels; see ``link_cells``)."""
+        k = self.kernels
+        wp.launch(k.clear_cells, dim=self.cell_head.shape[0], inputs=[], outputs=[self.cell_head], device=self.device)
+        wp.launch(k.link_cells, dim=self.grain_count, inputs=[state.x, *self._grid_box()],
+                  outputs=[self.cell_head, self.cell_next], device=self.device)
+
     def _fill(self, state):
-        """The new rows into the scratch buffers (grid built); the longest row's true length into count_max."""
+        """The new rows into the scratch buffers (cells linked); the longest row's true length into count_max."""
         new_index, new_count = self.refresh_buffers()
         wp.launch(self.kernels.fill_neighbors, dim=self.grain_count,
-                  inputs=[self.grid.id, state.x, state.radius, state.grain_id, self.scalar(self.radius_max),
+                  inputs=[self.cell_head, self.cell_next, *self._grid_box(), state.x, state.radius, state.grain_id,
                           self.scalar(self.skin), int(self.half), self.capacity, *self.strides],
                   outputs=[new_index, new_count, self._count_max], device=self.device)
 
@@ -263,7 +273,7 @@ class Contacts:
                       device=self.device)
 
     def reorder_permutation(self, state):
-        """A permutation (device int32) that sorts the grains by hash-grid cell (z-major)."""
+        """A permutation (device int32) that sorts the grains by grid cell (z-major, clamped to the domain box)."""
         n = self.grain_count
         keys = wp.empty(2 * n, dtype=wp.int32, device=self.device)
         values = wp.empty(2 * n, dtype=wp.int32, device=self.device)

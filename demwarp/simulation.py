@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import logging
-import math
 from dataclasses import dataclass
 
 from .errors import ConfigError
@@ -78,8 +77,8 @@ class Simulation:
     def device_memory(self) -> dict:
         """Bytes of the device arrays the run holds [B], by owner: ``state``, ``contacts`` (rows, springs, walls'
         springs, flags), ``scratch`` (the rebuild's filled rows and the reordering's buffers), ``projectiles``,
-        ``restore_point`` (the last-good-state copy), ``hash_grid`` (estimated: its cell table and the sort
-        buffers of its build) and ``total``; on CUDA also ``device_pool``, what the device's memory pool holds
+        ``restore_point`` (the last-good-state copy), ``cell_grid`` (the linked cells: a head per cell, a link per
+        grain) and ``total``; on CUDA also ``device_pool``, what the device's memory pool holds
         (Warp's own buffers and allocation granularity included; other simulations of the process too)."""
         import warp as wp
 
@@ -96,7 +95,7 @@ class Simulation:
             "scratch": total(c._scratch.values()),
             "projectiles": total(s.projectiles.arrays().values()),
             "restore_point": total(s._restore_buffers.values()),
-            "hash_grid": math.prod(c.dims) * 8 + self.state.grain_count * 3 * 2 * 4,
+            "cell_grid": total([c.cell_head, c.cell_next]),
         }
         out["total"] = sum(out.values())
         dev = wp.get_device(self.device)

@@ -240,7 +240,13 @@ class Solver:
                 while len(self._shapes_seen) > 4 * GRAPH_CACHE:
                     self._shapes_seen.popitem(last=False)
         if graph is not None:
-            wp.capture_launch(graph)
+            try:
+                wp.capture_launch(graph)
+            except RuntimeError as exc:  # the driver would not instantiate it (nothing of it ran)
+                log.warning("a captured block failed to launch on %s (%s): stepping without graphs", self.device, exc)
+                self.use_graph = False
+                self._graphs.clear()
+                self._launch_block(first, steps)
         else:
             self._launch_block(first, steps)
         self._sample_steps += self._sampled_steps(first, steps)

@@ -1,4 +1,4 @@
-"""Neighbour search for polydisperse grains: hash grid, Verlet skin and history remapping (physics.md §7).
+"""Neighbour search for polydisperse grains: linked cells, Verlet skin and history remapping (physics.md §7).
 
 The list is full (a pair sits in both grains' rows) or half (a pair sits in one row only, as LIGGGHTS'
 list: the smaller stable id's when the ids' sum is even, the larger's when odd, which balances the
@@ -53,13 +53,68 @@ def make_grid_kernels(scalar):
         d = xi - xj
         return j != i and (half == 0 or owns(id_i, id_j)) and wp.dot(d, d) <= cut * cut
 
+    @wp.func
+    def wrapped_cell(c: scalar, dim: int) -> int:
+        """The cell coordinate of a scaled coordinate ``c`` on an axis of ``dim`` cells (wraps: any position has a
+        cell, far ones share cells with near ones)."""
+        k = int(wp.floor(c)) % dim
+        if k < 0:
+            k += dim
+        return k
+
+    @wp.func
+    def cell_span(dim: int):
+        """The neighbour offsets (lowest, highest) to visit on an axis of ``dim`` cells: -1..1, or each distinct cell
+        once where the axis wraps onto itself (0..1 for 2 cells, 0..0 for 1)."""
+        lo = int(-1)
+        hi = int(1)
+        if dim < 3:
+            lo = 0
+        if dim < 2:
+            hi = 0
+        return lo, hi
+
+    @wp.kernel(module="unique")
+    def clear_cells(
+        # outputs
+        cell_head: wp.array(dtype=wp.int32),
+    ):
+        """Empties every cell of the linked-cell grid."""
+        cell_head[wp.tid()] = -1
+
+    @wp.kernel(module="unique")
+    def link_cells(
+        x: wp.array(dtype=vec3),
+        origin: vec3,
+        inv_cell: scalar,
+        dim_x: int,
+        dim_y: int,
+        dim_z: int,
+        # outputs
+        cell_head: wp.array(dtype=wp.int32),
+        cell_next: wp.array(dtype=wp.int32),
+    ):
+        """Pushes grain i onto its cell's list: cell_head[c] is a cell's first grain, cell_next[i] the grain after i
+        (-1 ends a list). Kernels only, no sort and no allocation, so a rebuild can run inside a CUDA graph's
+        conditional node; the order within a cell varies from run to run, which the rows' sort by stable id
+        removes."""
+        i = wp.tid()
+        c = (x[i] - origin) * inv_cell
+        cell = (wrapped_cell(c[2], dim_z) * dim_y + wrapped_cell(c[1], dim_y)) * dim_x + wrapped_cell(c[0], dim_x)
+        cell_next[i] = wp.atomic_exch(cell_head, cell, i)
+
     @wp.kernel(module="unique")
     def fill_neighbors(
-        grid: wp.uint64,
+        cell_head: wp.array(dtype=wp.int32),
+        cell_next: wp.array(dtype=wp.int32),
+        origin: vec3,
+        inv_cell: scalar,
+        dim_x: int,
+        dim_y: int,
+        dim_z: int,
         x: wp.array(dtype=vec3),
         radius: wp.array(dtype=scalar),
         grain_id: wp.array(dtype=wp.int32),
-        radius_max: scalar,
         skin: scalar,
         half: int,
         capacity: int,
@@ -80,28 +135,42 @@ def make_grid_kernels(scalar):
         ri = radius[i]
         id_i = grain_id[i]
         row = i * row_stride
-        query = wp.hash_grid_query(grid, xi, ri + radius_max + skin)
-        j = int(0)
+        # the 27 cells around grain i's (the cell is 2 R_max + skin wide), each once on axes of fewer than 3 cells
+        q = (xi - origin) * inv_cell
+        gx = wrapped_cell(q[0], dim_x)
+        gy = wrapped_cell(q[1], dim_y)
+        gz = wrapped_cell(q[2], dim_z)
+        lo_x, hi_x = cell_span(dim_x)
+        lo_y, hi_y = cell_span(dim_y)
+        lo_z, hi_z = cell_span(dim_z)
         c = int(0)
         total = int(0)
-        while wp.hash_grid_query_next(query, j):
-            pid = grain_id[j]
-            is_listed = listed(i, j, id_i, pid, half, xi, ri, x[j], radius[j], skin)
-            if is_listed:
-                total += 1
-            if is_listed and c < capacity:
-                # insertion: shift larger ids one slot up
-                # (Warp's `and` does not short-circuit, so the bound test is a separate branch)
-                s = row + c * slot_stride
-                while s > row:
-                    below = s - slot_stride
-                    if grain_id[nbr_index[below]] > pid:
-                        nbr_index[s] = nbr_index[below]
-                        s = below
-                    else:
-                        break
-                nbr_index[s] = j
-                c += 1
+        for oz in range(lo_z, hi_z + 1):
+            cz = (gz + oz + dim_z) % dim_z
+            for oy in range(lo_y, hi_y + 1):
+                cy = (gy + oy + dim_y) % dim_y
+                for ox in range(lo_x, hi_x + 1):
+                    cx = (gx + ox + dim_x) % dim_x
+                    j = cell_head[(cz * dim_y + cy) * dim_x + cx]
+                    while j >= 0:
+                        pid = grain_id[j]
+                        is_listed = listed(i, j, id_i, pid, half, xi, ri, x[j], radius[j], skin)
+                        if is_listed:
+                            total += 1
+                        if is_listed and c < capacity:
+                            # insertion: shift larger ids one slot up
+                            # (Warp's `and` does not short-circuit, so the bound test is a separate branch)
+                            s = row + c * slot_stride
+                            while s > row:
+                                below = s - slot_stride
+                                if grain_id[nbr_index[below]] > pid:
+                                    nbr_index[s] = nbr_index[below]
+                                    s = below
+                                else:
+                                    break
+                            nbr_index[s] = j
+                            c += 1
+                        j = cell_next[j]
         nbr_count[i] = c
         wp.atomic_max(count_max, 0, total)
 
@@ -274,6 +343,8 @@ def make_grid_kernels(scalar):
     g.remap_history = remap_history
     g.finish_build = finish_build
     g.cell_keys = cell_keys
+    g.clear_cells = clear_cells
+    g.link_cells = link_cells
     g.invert_permutation = invert_permutation
     g.renumber_rows = renumber_rows
     _kernels[scalar] = g
