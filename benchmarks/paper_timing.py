@@ -2,7 +2,7 @@
 
 The settle of ~9.4·10^5 grains from a generated cloud takes 0.3-1.5 s of simulated time (10^5-10^6 steps), so
 this benchmark starts instead from a dense bed: copies of the benchmarks' settled tile of study grains
-(``benchmarks/data/tile.npz``, Table I sizes) stacked side by side and on top of each other and cut to the
+(``benchmarks/data/tile.npz``, Table I sizes) mirrored side by side, stacked on top of each other and cut to the
 study's 125 mm steel cylinder, as many grains as the scene asks for. The scene's own stages then run from
 ``trim`` on — relax 0.02 s and the 0.15 s impact of the study at full length unless shortened — through the
 scene command's own code path (the grains go in as a CSV file), and the summary gives each stage's steps and
@@ -26,6 +26,8 @@ import numpy as np
 import yaml
 
 HERE = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+from throughput import tile_copies  # noqa: E402
 try:
     import demwarp.kernels  # noqa: F401  (installed, or on PYTHONPATH with its kernels)
 except ImportError:  # a plain checkout: the package from the repository
@@ -41,10 +43,7 @@ def packed_cylinder(count: int, diameter: float, tile_path, margin: float = 1e-4
     nx = math.ceil(diameter / side) + 1
     layer_count = len(r) * math.pi * big_r**2 / side**2  # grains per tile layer inside the cylinder, about
     nz = math.ceil(count / layer_count) + 1  # a layer to spare (grains at the wall are cut), then the lowest kept
-    offsets = np.array([((i - (nx - 1) / 2) * side, (j - (nx - 1) / 2) * side, k * height)
-                        for k in range(nz) for j in range(nx) for i in range(nx)])
-    pos = (x[None, :, :] + offsets[:, None, :]).reshape(-1, 3)
-    rad = np.tile(r, len(offsets))
+    pos, rad = tile_copies(x, r, side, height, nx, nz)  # mirrored side by side, stacked in height
     inside = np.hypot(pos[:, 0], pos[:, 1]) + rad <= big_r - margin
     pos, rad = pos[inside], rad[inside]
     keep = np.argsort(pos[:, 2], kind="stable")[: min(count, len(rad))]  # the lowest ``count`` grains

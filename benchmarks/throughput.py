@@ -1,7 +1,9 @@
 """Throughput of demwarp on the study's bed with the projectile ploughing through it (issue 5).
 
 A settled, trimmed tile of ~1000 study grains (Table I sizes, Tables II-III materials, made by
-``benchmarks/make_tile.py``) is stacked into beds of 10^4-10^6 grains in a square steel box; a 15 mm
+``benchmarks/make_tile.py``) is copied side by side, mirrored, into beds of 10^4-10^6 grains one tile
+(13 mm) deep in a square steel box (copies stacked in height would not rest on each other: the flat bottom
+of the upper one falls freely onto the rough top of the lower one and its grains lose their contacts); a 15 mm
 steel sphere starts at the surface with the speed of a 0.5 m drop (V_p = 3.13 m/s), so the contact
 counts are those of a settled bed under impact. Full physics: Hertz-Mindlin with tangential history,
 EPSD2 rolling friction, walls, dt = 8e-7 s, projectile sampled every step.
@@ -63,21 +65,35 @@ DROP_HEIGHT = 0.5  # m
 PROJECTILE_DIAMETER = 0.015  # m
 
 
+def tile_copies(x, r, side, height, nx, nz):
+    """nx × nx × nz copies of a tile (grains at ``x`` [m], radii ``r`` [m], settled in a square box of ``side``
+    [m] centred on the z axis, ``height`` [m] high), side by side and on top of each other, centred on the z
+    axis. Every other copy is mirrored across x and across y, so that two neighbouring copies meet at their
+    common mirror plane: a grain that leant on the tile's wall leans on its mirror image, and the bed keeps the
+    tile's confinement (plain copies meet with gaps, and the bed slumps at the seams, losing half its contacts
+    within a millisecond). Returns (positions (M, 3), radii (M,))."""
+    parts = []
+    for k in range(nz):
+        for j in range(nx):
+            for i in range(nx):
+                flip = np.array([-1.0 if i % 2 else 1.0, -1.0 if j % 2 else 1.0, 1.0])
+                shift = np.array([(i - (nx - 1) / 2) * side, (j - (nx - 1) / 2) * side, k * height])
+                parts.append(x * flip + shift)
+    return np.concatenate(parts), np.tile(r, nx * nx * nz)
+
+
 def stacked_bed(n_target: int, tile_path: pathlib.Path):
-    """Copies of the tile side by side and on top of each other: about ``n_target`` grains, about 1.6 times
-    as wide as deep (the study's 125 mm x 75 mm). Returns (GrainSet, box width [m], surface height [m])."""
+    """Mirrored copies of the tile side by side in one layer (see :func:`tile_copies`): about ``n_target`` grains
+    in a settled bed one tile deep. Returns (GrainSet, box width [m], surface height [m])."""
     from demwarp.grains import GrainSet
 
     tile = np.load(tile_path)
     x, r, side, height = tile["x"], tile["radius"], float(tile["side"]), float(tile["height"])
     per_tile = len(r)
     tiles = max(1, math.ceil(n_target / per_tile))
-    nz = max(1, round((tiles / 2.56) ** (1 / 3)))
-    nx = max(1, math.ceil(math.sqrt(tiles / nz)))
-    offsets = np.array([((i - (nx - 1) / 2) * side, (j - (nx - 1) / 2) * side, k * height)
-                        for k in range(nz) for j in range(nx) for i in range(nx)])
-    pos = (x[None, :, :] + offsets[:, None, :]).reshape(-1, 3)
-    rad = np.tile(r, len(offsets))
+    nz = 1
+    nx = max(1, math.ceil(math.sqrt(tiles)))
+    pos, rad = tile_copies(x, r, side, height, nx, nz)
     n = len(rad)
     rng = np.random.default_rng(0)
     grains = GrainSet(position=pos, radius=rad, material=np.zeros(n, dtype=np.int32),
