@@ -276,7 +276,7 @@ def main(argv=None):
     p.add_argument("--friction", nargs="+", default=["on"], choices=["on", "off"])
     p.add_argument("--graph", choices=["auto", "on", "off"], default="auto")
     p.add_argument("--pair-list", nargs="+", default=["auto"], choices=["auto", "full", "half"],
-                   help="solver.pair_list (auto: half on the CPU, full on CUDA)")
+                   help="solver.pair_list (auto: half)")
     p.add_argument("--slot-layout", nargs="+", default=["auto"], choices=["auto", "row", "column"],
                    help="solver.slot_layout (auto: row on the CPU, column on CUDA)")
     p.add_argument("--steps", type=int, default=2000)

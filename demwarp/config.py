@@ -206,7 +206,7 @@ class SolverOptions:
     δ/min(R_i, R_j) above which the run is stopped as unstable, and ``max_speed`` [m/s]: a grain or projectile
     faster than this is an explosion (stops the run; the study's impacts stay below 5 m/s), and ``pair_list``:
     ``full`` (every pair in both grains' rows), ``half`` (once, the reaction added to the partner) or ``auto``
-    (half on the CPU, full on CUDA), and ``slot_layout``: ``row`` (a grain's slots side by side), ``column``
+    (half: the fastest on the CPU and on an H100), and ``slot_layout``: ``row`` (a grain's slots side by side), ``column``
     (slot k of every grain side by side: a GPU warp reads them in one sweep) or ``auto`` (row on the CPU,
     column on CUDA)."""
 

@@ -31,12 +31,12 @@ MAX_GRID_DIM = 128
 def half_list(pair_list: str, device) -> bool:
     """Whether ``solver.pair_list`` (``full``, ``half`` or ``auto``) means a half list on ``device``.
 
-    ``auto``: half on the CPU (each pair once: half the work of a full list on one core), full on CUDA
-    (gather sums, no atomics, results independent of the memory order).
+    ``auto``: half on every device, measured fastest on both: each pair once, half the work of a full list on one
+    CPU core, and on an H100 2.4 times the speed of the best full-list case at 10^6 grains (benchmarks/NOTES.md
+    §11). A full list (gather sums, no atomics) keeps a GPU run's sums independent of the order in which
+    threads run, so the same run repeats bit for bit; a half list's atomic reactions do not.
     """
-    if pair_list == "auto":
-        return not wp.get_device(device).is_cuda
-    return pair_list == "half"
+    return pair_list in ("auto", "half")
 
 
 def column_slots(slot_layout: str, device) -> bool:
