@@ -101,7 +101,7 @@ class Contacts:
         self.x_at_build = wp.zeros(n, dtype=self.vec3, device=device)
         self.flag = wp.zeros(1, dtype=wp.int32, device=device)
         self._count_max = wp.zeros(1, dtype=wp.int32, device=device)
-        # grid box: origin and extent of the domain, for the hash dimensions and the reordering keys
+        # grid box: origin and extent of the domain, for the cell grid dimensions and the reordering keys
         if origin is None or (extent is None and dims is None):
             x = state.x.numpy().astype(np.float64) if n else np.zeros((1, 3))
             lo, hi = x.min(axis=0), x.max(axis=0)
