@@ -137,3 +137,29 @@ def test_block_length_does_not_change_the_run(device, tmp_path):
         assert np.array_equal(np.array([d for _, _, d in one.solver.samples]),
                               np.array([d for _, _, d in fifty.solver.samples]))
         assert np.array_equal(one.solver.projectiles.v.numpy(), fifty.solver.projectiles.v.numpy())
+
+
+def test_a_graph_that_will_not_launch_falls_back_to_eager_steps(tmp_path, monkeypatch, caplog):
+    """A driver that refuses to instantiate a captured block (as an H100 refused Warp's hash-grid build inside a
+    conditional node) costs the graphs, not the run: the block runs eagerly, with a warning, and the run is the
+    eager run bit for bit."""
+    import logging
+
+    import warp as wp
+
+    eager, graph = (_impact(tmp_path, "cpu", g, pair_list="full") for g in (False, True))
+    eager.solver.advance(1000)
+    refused = []
+
+    def refuse(*args, **kwargs):
+        refused.append(1)
+        raise RuntimeError("Graph creation error: invalid argument")
+
+    monkeypatch.setattr(wp, "capture_launch", refuse)
+    with caplog.at_level(logging.WARNING, logger="demwarp.solver"):
+        graph.solver.advance(1000)
+    assert len(refused) == 1 and not graph.solver.use_graph
+    assert "stepping without graphs" in caplog.text
+    a, b = eager.state.to_host(("x", "v", "w")), graph.state.to_host(("x", "v", "w"))
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k
