@@ -225,8 +225,8 @@ def make_grid_kernels(scalar):
         A pair kept over the rebuild moves from old slot a to new slot b, and b grows with a (both rows are
         sorted), so the pairs that move to an earlier slot (b ≤ a) can go first, in ascending order, and those
         that move to a later one (b > a) second, in descending order: neither pass writes a slot whose old pair
-        is still to be moved. A pair absent from the old row then starts at zero. Thread i reads and writes row i
-        only.
+        is still to be moved. A pair absent from the old row is zeroed in the second pass. Thread i reads and
+        writes row i only.
         """
         i = wp.tid()
         row = i * row_stride
@@ -245,7 +245,8 @@ def make_grid_kernels(scalar):
                 if partner_id(old_index, grain_id, row, a, slot_stride) == pid:
                     keep = keeps_history(i, new_index[row + b * slot_stride], x, radius, overlapping_only)
                     carry_springs(spring_t, spring_r, row + a * slot_stride, row + b * slot_stride, keep)
-        # pairs moving to a later slot, descending
+        # pairs moving to a later slot, descending; a pair new to the row starts at zero (every old pair that sat in
+        # its slot has moved by then: to an earlier slot in the first pass, to a later one already in this one)
         a = int(n_old - 1)
         for k in range(n_new):
             b = int(n_new - 1 - k)
@@ -255,25 +256,15 @@ def make_grid_kernels(scalar):
                     a -= 1
                 else:
                     break
-            if a >= 0 and b > a:
-                if partner_id(old_index, grain_id, row, a, slot_stride) == pid:
-                    keep = keeps_history(i, new_index[row + b * slot_stride], x, radius, overlapping_only)
-                    carry_springs(spring_t, spring_r, row + a * slot_stride, row + b * slot_stride, keep)
-        # pairs new to the row start at zero
-        a = int(0)
-        for b in range(n_new):
-            pid = partner_id(new_index, grain_id, row, b, slot_stride)
-            while a < n_old:
-                if partner_id(old_index, grain_id, row, a, slot_stride) < pid:
-                    a += 1
-                else:
-                    break
             found = int(0)
-            if a < n_old:
+            if a >= 0:
                 if partner_id(old_index, grain_id, row, a, slot_stride) == pid:
                     found = 1
             if found == 0:
                 carry_springs(spring_t, spring_r, row + b * slot_stride, row + b * slot_stride, 0)
+            elif b > a:
+                keep = keeps_history(i, new_index[row + b * slot_stride], x, radius, overlapping_only)
+                carry_springs(spring_t, spring_r, row + a * slot_stride, row + b * slot_stride, keep)
 
     @wp.kernel(module="unique")
     def finish_build(
