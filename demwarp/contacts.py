@@ -28,8 +28,8 @@ GROWTH = 1.25
 MAX_GRID_DIM = 128
 
 
-def half_list(pair_list: str, device) -> bool:
-    """Whether ``solver.pair_list`` (``full``, ``half`` or ``auto``) means a half list on ``device``.
+def half_list(pair_list: str) -> bool:
+    """Whether ``solver.pair_list`` (``full``, ``half`` or ``auto``) means a half list.
 
     ``auto``: half on every device, measured fastest on both: each pair once, half the work of a full list on one
     CPU core, and on an H100 2.4 times the speed of the best full-list case at 10^6 grains (benchmarks/NOTES.md
@@ -87,7 +87,7 @@ class Contacts:
         self.radius_max = model.radius_max
         self.cell = max(2.0 * model.radius_max + model.skin, 1e-12)
         self.wall_count = len(model.walls)
-        self.half = half_list(model.pair_list, device)
+        self.half = half_list(model.pair_list)
         self.column = column_slots(model.slot_layout, device)
         self.capacity = 0
         self._scratch = {}
@@ -284,18 +284,12 @@ class Contacts:
         wp.utils.radix_sort_pairs(keys, values, n)
         return values[:n]
 
-    def permute(self, perm, spare=None):
-        """Move the rows of the history with the grains (``perm[i]``: old index of new grain i) and renumber the
-        partners' indices into the new order, in place (the list stays valid; no rebuild is needed).
-
-        Each array goes through ``spare(dtype, length)`` where that lends a buffer (the solver lends its restore
-        point's, idle between blocks); else the springs' rows go through one allocated for the call and let go
-        after it (no spring-sized scratch stays allocated: 12 K bytes per grain in float32), the rest through
-        :meth:`scratch`."""
-        n = self.grain_count
-        if n == 0:
-            return
-        springs = (self.vec3, n * self.capacity)
+    def reorder_buffers(self, spare=None):
+        """The buffers a reordering permutes through, as ``through(dtype, length)``: one that ``spare(dtype, length)``
+        lends (the solver lends its restore point's, idle between blocks), else for the springs' rows one allocated
+        for the call and let go after it (no spring-sized scratch stays allocated: 12 K bytes per grain in
+        float32), else :meth:`scratch`."""
+        springs = (self.vec3, self.grain_count * self.capacity)
 
         def through(dtype, length):
             lent = spare(dtype, length) if spare is not None else None
@@ -305,6 +299,16 @@ class Contacts:
                 return wp.empty(int(length), dtype=dtype, device=self.device)
             return self.scratch(dtype, length)
 
+        return through
+
+    def permute(self, perm, spare=None):
+        """Move the rows of the history with the grains (``perm[i]``: old index of new grain i) and renumber the
+        partners' indices into the new order, in place (the list stays valid; no rebuild is needed), through
+        :meth:`reorder_buffers` of ``spare``."""
+        n = self.grain_count
+        if n == 0:
+            return
+        through = self.reorder_buffers(spare)
         rows, walls = (self.capacity, self.strides), (self.wall_count, (self.wall_count, 1))
         for name, (width, strides) in (("nbr_index", rows), ("nbr_count", (1, None)), ("spring_t", rows),
                                        ("spring_r", rows), ("wall_spring_t", walls), ("wall_spring_r", walls),

@@ -73,7 +73,6 @@ class Simulation:
                  model.variant, model.time_step, model.time_step / model.rayleigh_time)
         return cls(scene, dev, grains, model, state, contacts, solver)
 
-
     def device_memory(self) -> dict:
         """Bytes of the device arrays the run holds [B], by owner: ``state``, ``contacts`` (rows, springs, walls'
         springs, flags), ``scratch`` (the rebuild's filled rows and the reordering's buffers), ``projectiles``,

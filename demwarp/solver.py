@@ -390,11 +390,7 @@ class Solver:
         if st.grain_count == 0:
             return
         perm = c.reorder_permutation(st)
-
-        def through(dtype, length):  # an idle restore buffer where one fits, else the list's scratch
-            lent = self._idle_restore_buffer(dtype, length)
-            return lent if lent is not None else c.scratch(dtype, length)
-
+        through = c.reorder_buffers(self._idle_restore_buffer)
         for name in PER_GRAIN:
             permute_in_place(getattr(st, name), perm, 1, through)
         c.permute(perm, spare=self._idle_restore_buffer)
