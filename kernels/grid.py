@@ -21,7 +21,7 @@ def make_grid_kernels(scalar):
         return _kernels[scalar]
     vec3 = wp.types.vector(3, scalar)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def displacement_exceeds(
         x: wp.array(dtype=vec3),
         x_at_build: wp.array(dtype=vec3),
@@ -74,7 +74,7 @@ def make_grid_kernels(scalar):
             hi = 0
         return lo, hi
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def clear_cells(
         # outputs
         cell_head: wp.array(dtype=wp.int32),
@@ -82,7 +82,7 @@ def make_grid_kernels(scalar):
         """Empties every cell of the linked-cell grid."""
         cell_head[wp.tid()] = -1
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def link_cells(
         x: wp.array(dtype=vec3),
         origin: vec3,
@@ -103,7 +103,7 @@ def make_grid_kernels(scalar):
         cell = (wrapped_cell(c[2], dim_z) * dim_y + wrapped_cell(c[1], dim_y)) * dim_x + wrapped_cell(c[0], dim_x)
         cell_next[i] = wp.atomic_exch(cell_head, cell, i)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def fill_neighbors(
         cell_head: wp.array(dtype=wp.int32),
         cell_next: wp.array(dtype=wp.int32),
@@ -202,7 +202,7 @@ def make_grid_kernels(scalar):
                 return 0
         return 1
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def remap_history(
         old_index: wp.array(dtype=wp.int32),
         old_count: wp.array(dtype=wp.int32),
@@ -266,7 +266,7 @@ def make_grid_kernels(scalar):
                 keep = keeps_history(i, new_index[row + b * slot_stride], x, radius, overlapping_only)
                 carry_springs(spring_t, spring_r, row + a * slot_stride, row + b * slot_stride, keep)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def finish_build(
         count_max: wp.array(dtype=wp.int32),
         capacity: int,
@@ -279,7 +279,7 @@ def make_grid_kernels(scalar):
         if count_max[0] > capacity:
             error[ERROR_CAPACITY] = 1
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def cell_keys(
         x: wp.array(dtype=vec3),
         origin: vec3,
@@ -300,7 +300,7 @@ def make_grid_kernels(scalar):
         keys[i] = (cz * dim_y + cy) * dim_x + cx
         values[i] = i
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def invert_permutation(
         perm: wp.array(dtype=wp.int32),
         # outputs
@@ -310,7 +310,7 @@ def make_grid_kernels(scalar):
         i = wp.tid()
         inverse[perm[i]] = i
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def renumber_rows(
         inverse: wp.array(dtype=wp.int32),
         nbr_count: wp.array(dtype=wp.int32),
@@ -351,7 +351,7 @@ def make_gather(dtype):
     if dtype in _gathers:
         return _gathers[dtype]
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def gather(
         src: wp.array(dtype=dtype),
         perm: wp.array(dtype=wp.int32),
@@ -362,7 +362,7 @@ def make_gather(dtype):
         i = wp.tid()
         dst[i] = src[perm[i]]
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def gather_rows(
         src: wp.array(dtype=dtype),
         perm: wp.array(dtype=wp.int32),
@@ -375,7 +375,7 @@ def make_gather(dtype):
         i, k = wp.tid()
         dst[i * row_stride + k * slot_stride] = src[perm[i] * row_stride + k * slot_stride]
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def widen_rows(
         src: wp.array(dtype=dtype),
         row_stride: int,

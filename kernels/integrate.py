@@ -27,7 +27,7 @@ def make_integrators(scalar):
         if wp.dot(vi, vi) > max_speed_sq:
             error[ERROR_SPEED] = 1
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def integrate_initial(
         f: wp.array(dtype=vec3),
         t: wp.array(dtype=vec3),
@@ -47,7 +47,7 @@ def make_integrators(scalar):
         x[i] = x[i] + dt * vi
         w[i] = w[i] + (half * inv_inertia[i]) * t[i]
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def integrate_final(
         f: wp.array(dtype=vec3),
         t: wp.array(dtype=vec3),
@@ -74,7 +74,7 @@ def make_integrators(scalar):
         w[i] = wi
         check_state(x[i], vi, wi, max_speed_sq, error)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def integrate_between(
         f: wp.array(dtype=vec3),
         t: wp.array(dtype=vec3),

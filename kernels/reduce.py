@@ -11,7 +11,7 @@ def make_reductions(scalar):
         return _kernels[scalar]
     vec3 = wp.types.vector(3, scalar)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def kinetic_energy(
         v: wp.array(dtype=vec3),
         w: wp.array(dtype=vec3),
@@ -27,7 +27,7 @@ def make_reductions(scalar):
         wp.atomic_add(energy, 0, et)
         wp.atomic_add(energy, 1, er)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def max_displacement(
         x: wp.array(dtype=vec3),
         x_ref: wp.array(dtype=vec3),
