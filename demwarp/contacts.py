@@ -17,6 +17,7 @@ import math
 import numpy as np
 import warp as wp
 
+from demwarp.kernels.forces import HELD_BITS
 from demwarp.kernels.grid import make_gather, make_grid_kernels
 
 log = logging.getLogger(__name__)
@@ -72,6 +73,8 @@ class Contacts:
         spring_t: (N*K,) vec3, tangential spring ξ [m] of each pair, grain i's view.
         spring_r: (N*K,) vec3, EPSD2 rolling torque history [N m], grain i's view.
         wall_spring_t, wall_spring_r: (N*W,) vec3, the same for each (grain, wall).
+        wall_held: (N,) int32 (empty without walls), bit k set where grain i's wall-k springs may be non-zero
+            (clear: they are zero, and the force kernel neither reads nor zeroes them; see :func:`held_mask`).
         x_at_build: (N,) vec3, positions at the last build [m].
         rebuilds: number of builds so far.
     """
@@ -98,6 +101,7 @@ class Contacts:
         self.nbr_count = wp.zeros(n, dtype=wp.int32, device=device)
         self.wall_spring_t = wp.zeros(n * self.wall_count, dtype=self.vec3, device=device)
         self.wall_spring_r = wp.zeros(n * self.wall_count, dtype=self.vec3, device=device)
+        self.wall_held = wp.zeros(n if self.wall_count else 0, dtype=wp.int32, device=device)
         self.x_at_build = wp.zeros(n, dtype=self.vec3, device=device)
         self.flag = wp.zeros(1, dtype=wp.int32, device=device)
         self._count_max = wp.zeros(1, dtype=wp.int32, device=device)
@@ -312,7 +316,7 @@ class Contacts:
         rows, walls = (self.capacity, self.strides), (self.wall_count, (self.wall_count, 1))
         for name, (width, strides) in (("nbr_index", rows), ("nbr_count", (1, None)), ("spring_t", rows),
                                        ("spring_r", rows), ("wall_spring_t", walls), ("wall_spring_r", walls),
-                                       ("x_at_build", (1, None))):
+                                       ("wall_held", (min(self.wall_count, 1), None)), ("x_at_build", (1, None))):
             if width:
                 permute_in_place(getattr(self, name), perm, width, through, strides)
         inverse = self.scratch(wp.int32, n, 2)
@@ -366,8 +370,11 @@ class Contacts:
         self.nbr_count = wp.array(count, dtype=wp.int32, device=dev)
         for name in ("spring_t", "spring_r"):
             setattr(self, name, self._device_rows(rows[name][ids], self.vec3))
-        for name in ("wall_spring_t", "wall_spring_r") if self.wall_count else ():
-            setattr(self, name, wp.array(rows[name][ids].reshape(-1, 3), dtype=self.vec3, device=dev))
+        if self.wall_count:
+            for name in ("wall_spring_t", "wall_spring_r"):
+                setattr(self, name, wp.array(rows[name][ids].reshape(-1, 3), dtype=self.vec3, device=dev))
+            held = held_mask(rows["wall_spring_t"][ids], rows["wall_spring_r"][ids])
+            self.wall_held = wp.array(held, dtype=wp.int32, device=dev)
         if x_at_build is None:
             self.rebuild(state, overlapping_only=overlapping_only)
             return
@@ -378,7 +385,15 @@ class Contacts:
         """The history arrays (and the build counter) by attribute name, for restore points."""
         return {name: getattr(self, name) for name in
                 ("nbr_index", "nbr_count", "spring_t", "spring_r", "wall_spring_t",
-                 "wall_spring_r", "x_at_build", "_rebuilds")}
+                 "wall_spring_r", "wall_held", "x_at_build", "_rebuilds")}
+
+
+def held_mask(spring_t, spring_r) -> np.ndarray:
+    """The ``wall_held`` mask of (N, W, 3) wall springs: bit k of grain i set where either spring of wall k is
+    non-zero (walls from ``HELD_BITS`` on are read whatever the mask)."""
+    tracked = min(spring_t.shape[1], int(HELD_BITS))
+    nonzero = (np.any(spring_t != 0, axis=2) | np.any(spring_r != 0, axis=2))[:, :tracked]
+    return (nonzero.astype(np.int64) << np.arange(tracked, dtype=np.int64)).sum(axis=1).astype(np.int32)
 
 
 def permute_in_place(array, perm, width, scratch, strides=None):

@@ -27,6 +27,8 @@ from .walls import make_wall_geometry
 _kernels = {}
 _wall_sums = {}
 
+HELD_BITS = wp.constant(31)  # walls whose springs a sphere's ``wall_held`` mask tracks (bits of an int32)
+
 
 def make_wall_sum(scalar, rolling_model: int, friction: bool):
     """Return the ``wp.func`` summing the wall contacts of one sphere (a grain or a projectile)."""
@@ -56,12 +58,17 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool):
         cap_total: int,
         wall_spring_t: wp.array(dtype=vec3),
         wall_spring_r: wp.array(dtype=vec3),
+        held: int,
     ):
-        """Force [N] and torque [N m] of every wall on sphere i, max δ/R_i and the number of wall contacts.
+        """Force [N] and torque [N m] of every wall on sphere i, max δ/R_i, the number of wall contacts and the
+        new ``held`` mask.
 
         Walls are partners of infinite radius and mass (R* = R_i, m* = m_i) with their own material; the
         rolling ω_rel is ω_i (R_i − δ/2)/(R_i − δ) (physics.md §4.0, §5). Springs (row i of
-        ``wall_spring_*``, one slot per wall) are zeroed on the first step without overlap.
+        ``wall_spring_*``, one slot per wall) are zeroed on the first step without overlap. Bit k of ``held``
+        (k < ``HELD_BITS``) clear means that wall k's springs are zero: they are then neither read nor zeroed
+        again, so a sphere away from the walls moves no spring memory (walls from ``HELD_BITS`` on are always
+        read; ``held = -1`` reads them all).
         """
         zero = scalar(0.0)
         fi = vec3(zero)
@@ -70,13 +77,23 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool):
         touching = int(0)
         for k in range(walls.count):
             s = i * walls.count + k
+            bit = int(0)
+            if k < HELD_BITS:
+                bit = int(1) << k
+            kept = bit == 0 or (held & bit) != 0  # the springs may be non-zero
             dw, n = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], xi)
             delta = ri - dw
             if delta <= zero:
-                if update_history != 0:
+                if update_history != 0 and kept:
                     wall_spring_t[s] = vec3(zero)
                     wall_spring_r[s] = vec3(zero)
+                    held = held & ~bit
                 continue
+            old_t = vec3(zero)
+            old_r = vec3(zero)
+            if kept:
+                old_t = wall_spring_t[s]
+                old_r = wall_spring_r[s]
             p = mat_i * tables.count + walls.material[k]
             lever_i = ri - scalar(0.5) * delta
             fc, tc, st, sr, fn = law(
@@ -93,8 +110,8 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool):
                 lever_i * wi,
                 wi * (lever_i / (ri - delta)),
                 lever_i,
-                wall_spring_t[s],
-                wall_spring_r[s],
+                old_t,
+                old_r,
                 dt,
                 update_history,
                 limit_force,
@@ -106,9 +123,10 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool):
             if update_history != 0:
                 wall_spring_t[s] = st
                 wall_spring_r[s] = sr
+                held = held | bit
             worst = wp.max(worst, delta / ri)
             touching += 1
-        return fi, ti, worst, touching
+        return fi, ti, worst, touching, held
 
     _wall_sums[key] = wall_sum
     return wall_sum
@@ -179,7 +197,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         )
         return n, lever_i, lever_j, fc, tc, st, sr
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def grain_forces(
         x: wp.array(dtype=vec3),
         v: wp.array(dtype=vec3),
@@ -208,6 +226,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         spring_r: wp.array(dtype=vec3),
         wall_spring_t: wp.array(dtype=vec3),
         wall_spring_r: wp.array(dtype=vec3),
+        wall_held: wp.array(dtype=wp.int32),
         proj_spring_t: wp.array(dtype=vec3),
         proj_spring_r: wp.array(dtype=vec3),
         proj_f: wp.array(dtype=vec3),
@@ -223,7 +242,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         ``tables`` holds the pair coefficients (E*, G*, β, μ, μ_r; physics.md §1.2), ``walls`` the walls and
         ``bodies`` the projectiles (see :mod:`demwarp.kernels.types`).
         Springs of pairs that no longer overlap are zeroed unless ``keep_separated`` (LIGGGHTS keeps
-        them until the next rebuild, physics.md §7.2); wall springs are zeroed at once (§5).
+        them until the next rebuild, physics.md §7.2); wall springs are zeroed at once (§5). ``wall_held[i]`` marks
+        the walls whose springs grain i may hold non-zero (see ``wall_sum``; a set bit is always safe).
         With ``measure``, ``max_overlap_ratio`` gets max δ/min(R_i, R_j) and ``contact_count`` the number of
         touching pairs and wall contacts; error[ERROR_OVERLAP] is set above ``overlap_limit`` on every step.
         """
@@ -279,10 +299,13 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
             elif i < j:
                 touching += 1
         if wp.static(has_walls):
-            fw, tw, worst_w, touching_w = wall_sum(
+            held = wall_held[i]
+            fw, tw, worst_w, touching_w, held_now = wall_sum(
                 i, xi, vi, wi, ri, mi, mat_i, walls, tables, dt, update_history, limit_force, tangential_damping,
-                cap_total, wall_spring_t, wall_spring_r,
+                cap_total, wall_spring_t, wall_spring_r, held,
             )
+            if held_now != held:
+                wall_held[i] = held_now
             fi = fi + fw
             ti = ti + tw
             worst = wp.max(worst, worst_w)

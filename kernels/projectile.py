@@ -23,7 +23,7 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool):
     types = make_types(scalar)
     wall_sum = make_wall_sum(scalar, rolling_model, friction)
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def projectile_walls_gravity(
         bodies: types.Bodies,
         walls: types.Walls,
@@ -45,16 +45,17 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool):
         """Projectile k: keeps the grains' contact force [N] and torque [N m] (gravity excluded, the
         ``/observables/projectile/force`` of DESIGN §7), then adds its wall contacts and gravity."""
         k = wp.tid()
-        fw, tw, worst, touching = wall_sum(
+        fw, tw, worst, touching, held = wall_sum(
             k, bodies.x[k], bodies.v[k], bodies.w[k], bodies.radius[k], bodies.mass[k], bodies.material[k], walls,
             tables, dt, update_history, limit_force, tangential_damping, cap_total, wall_spring_t, wall_spring_r,
+            -1,  # (every wall's springs read: a few projectiles)
         )
         contact_f[k] = f[k]
         contact_t[k] = t[k]
         f[k] = f[k] + fw + bodies.mass[k] * gravity
         t[k] = t[k] + tw
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def record_sample(
         slot: int,
         x: wp.array(dtype=vec3),

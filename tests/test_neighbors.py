@@ -318,3 +318,37 @@ def test_pair_history_after_separation(device, mode):
         assert spring() > 0
     sim.solver.force_rebuild()
     assert spring() == 0
+
+
+def test_wall_held_mask_changes_nothing(device, tmp_path):
+    """The force kernel skips the wall springs of a grain whose ``wall_held`` bit is clear (they are zero): grains
+    hitting and leaving the box's walls follow the same trajectory, with the same springs, bit for bit, as a run
+    whose mask is set to "every wall held" before each step; a clear bit never hides a non-zero spring."""
+    from demwarp.contacts import held_mask
+
+    g = random_bed(343, speed=0.8, seed=3)
+    box = "{shape: box, size: [0.011, 0.011], material: steel}"
+    runs, masks = [], []
+    for every_step_held in (False, True):
+        sim = bed_simulation(tmp_path, g, device, precision="float32", container=box)
+        s, c = sim.solver, sim.contacts
+        s.setup()
+        for step in range(600):
+            if every_step_held:
+                c.wall_held.fill_(-1)
+            s.advance(1)
+            if not every_step_held and step % 20 == 0:
+                w = c.wall_count
+                t, r = (a.numpy().reshape(-1, w, 3) for a in (c.wall_spring_t, c.wall_spring_r))
+                held = c.wall_held.numpy()
+                assert np.all(held_mask(t, r) & ~held == 0), "a non-zero wall spring behind a clear bit"
+                masks.append(held.copy())
+        runs.append({k: a.numpy() for k, a in (("x", sim.state.x), ("w", sim.state.w),
+                                                ("wall_spring_t", c.wall_spring_t),
+                                                ("wall_spring_r", c.wall_spring_r))})
+    masks = np.array(masks)
+    side = 0b11110  # the box's side walls (wall 0 is the floor)
+    assert np.any(masks & 1) and np.any(masks & side), "grains must touch the floor and the sides"
+    assert np.any(masks[:-1] & ~masks[1:]), "some wall contacts must end"
+    for k in runs[0]:
+        assert np.array_equal(runs[0][k], runs[1][k]), k
