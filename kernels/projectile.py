@@ -45,7 +45,7 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool):
         """Projectile k: keeps the grains' contact force [N] and torque [N m] (gravity excluded, the
         ``/observables/projectile/force`` of DESIGN §7), then adds its wall contacts and gravity."""
         k = wp.tid()
-        fw, tw, worst, touching, held = wall_sum(
+        fw, tw, _worst, _touching, _held = wall_sum(
             k, bodies.x[k], bodies.v[k], bodies.w[k], bodies.radius[k], bodies.mass[k], bodies.material[k], walls,
             tables, dt, update_history, limit_force, tangential_damping, cap_total, wall_spring_t, wall_spring_r,
             -1,  # (every wall's springs read: a few projectiles)
