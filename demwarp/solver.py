@@ -366,8 +366,8 @@ class Solver:
                 self.gravity, self.dt, int(update_history), int(m.limit_force), int(m.tangential_damping),
                 int(m.cap_total), int(m.keep_separated), self.scalar(m.max_overlap_ratio), int(measure),
             ],
-            outputs=[c.spring_t, c.spring_r, c.wall_spring_t, c.wall_spring_r, c.wall_held, pj.spring_t, pj.spring_r, pj.f, pj.t,
-                     st.f, st.t, self.max_overlap, self.contact_count, self.error],
+            outputs=[c.spring_t, c.spring_r, c.wall_spring_t, c.wall_spring_r, c.wall_held, pj.spring_t, pj.spring_r,
+                     pj.f, pj.t, st.f, st.t, self.max_overlap, self.contact_count, self.error],
             device=self.device,
         )
         if pj.count:

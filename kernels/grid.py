@@ -63,6 +63,11 @@ def make_grid_kernels(scalar):
         return k
 
     @wp.func
+    def cell_index(cx: int, cy: int, cz: int, dim_x: int, dim_y: int) -> int:
+        """The linear index of cell (cx, cy, cz), z-major: the linked cells and the reordering keys share it."""
+        return (cz * dim_y + cy) * dim_x + cx
+
+    @wp.func
     def cell_span(dim: int):
         """The neighbour offsets (lowest, highest) to visit on an axis of ``dim`` cells: -1..1, or each distinct cell
         once where the axis wraps onto itself (0..1 for 2 cells, 0..0 for 1)."""
@@ -100,7 +105,7 @@ def make_grid_kernels(scalar):
         removes."""
         i = wp.tid()
         c = (x[i] - origin) * inv_cell
-        cell = (wrapped_cell(c[2], dim_z) * dim_y + wrapped_cell(c[1], dim_y)) * dim_x + wrapped_cell(c[0], dim_x)
+        cell = cell_index(wrapped_cell(c[0], dim_x), wrapped_cell(c[1], dim_y), wrapped_cell(c[2], dim_z), dim_x, dim_y)
         cell_next[i] = wp.atomic_exch(cell_head, cell, i)
 
     @wp.kernel(module="unique", enable_backward=False)
@@ -151,7 +156,7 @@ def make_grid_kernels(scalar):
                 cy = (gy + oy + dim_y) % dim_y
                 for ox in range(lo_x, hi_x + 1):
                     cx = (gx + ox + dim_x) % dim_x
-                    j = cell_head[(cz * dim_y + cy) * dim_x + cx]
+                    j = cell_head[cell_index(cx, cy, cz, dim_x, dim_y)]
                     while j >= 0:
                         pid = grain_id[j]
                         is_listed = listed(i, j, id_i, pid, half, xi, ri, x[j], radius[j], skin)
@@ -297,7 +302,7 @@ def make_grid_kernels(scalar):
         cx = wp.clamp(int(wp.floor(c[0])), 0, dim_x - 1)
         cy = wp.clamp(int(wp.floor(c[1])), 0, dim_y - 1)
         cz = wp.clamp(int(wp.floor(c[2])), 0, dim_z - 1)
-        keys[i] = (cz * dim_y + cy) * dim_x + cx
+        keys[i] = cell_index(cx, cy, cz, dim_x, dim_y)
         values[i] = i
 
     @wp.kernel(module="unique", enable_backward=False)

@@ -1,8 +1,8 @@
 """The CUDA code of the kernels a study run uses compiles for an H100/H200 (sm_90), on any machine.
 
 Warp's NVRTC compiles CUDA modules without a GPU, so a machine without one (CI) still checks that every
-kernel of the GPU path builds: the force kernel in the variants a study run takes (full list, the CUDA
-default, with and without projectiles; the half list with them), the projectile kernels, the integrators,
+kernel of the GPU path builds: the force kernel in the variants a study run takes (the half list, the CUDA
+default, with and without projectiles; the full list too), the projectile kernels, the integrators,
 the reductions, the neighbour search and the row gathers. The numbers the kernels give on a GPU are tested
 by the rest of the suite where a GPU is present.
 """
@@ -31,7 +31,7 @@ def _study_modules(scalar):
 
     epsd2 = int(RollingModel.EPSD2)
     kernels = [make_grain_force_kernel(scalar, epsd2, True, True, projectiles, half)
-               for projectiles, half in ((False, False), (True, False), (True, True))]
+               for projectiles, half in ((False, True), (True, True), (False, False), (True, False))]
     kernels += _kernels(make_projectile_kernels(scalar, epsd2, True))
     kernels += _kernels(make_integrators(scalar)) + _kernels(make_reductions(scalar)) + _kernels(
         make_grid_kernels(scalar))
