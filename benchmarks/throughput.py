@@ -10,7 +10,9 @@ EPSD2 rolling friction, walls, dt = 8e-7 s, projectile sampled every step.
 
 For each case it reports grain-steps per second and ms per step (warm: graphs captured, modules
 loaded), neighbour rebuilds per 1000 steps, the share of each phase of a step (timed launch by
-launch, outside the graph), the bytes a step must move at the least (the roofline estimate) and the
+launch, outside the graph: integration, grain-grain forces, walls, projectile, the rebuild over its interval,
+and output — the projectile's sample on every step and the copy of one frame to the host per snapshot
+interval of the study's scenes), the bytes a step must move at the least (the roofline estimate) and the
 device memory per grain. Run by hand, never as a test:
 
     python benchmarks/throughput.py --device cuda:0 --sizes 1e4 1e5 1e6
@@ -63,6 +65,7 @@ stages:
 """
 DROP_HEIGHT = 0.5  # m
 PROJECTILE_DIAMETER = 0.015  # m
+SNAPSHOT_STEPS = 12500  # the study scenes' snapshot interval (scenarios/paper: snapshot_every 0.01 s at dt = 8e-7 s)
 
 
 def tile_copies(x, r, side, height, nx, nz):
@@ -186,6 +189,10 @@ def phases(sim, repeat):
 
     no_projectile = type(pj).empty(s.scalar, dev)
 
+    def sample():  # the projectile's trajectory sample, recorded on every step as in the study's scenes
+        wp.launch(s.projectile_kernels[1], dim=pj.count, inputs=[0, pj.x, pj.v, pj.w, pj.contact_f, pj.contact_t],
+                  outputs=[s._samples], device=dev)
+
     def with_kernel(kernel, projectiles_on):
         def run():
             saved = s.force_kernel, s.projectiles
@@ -207,6 +214,7 @@ def phases(sim, repeat):
         "all_forces": timed(with_kernel(s.force_kernel, True), dev, repeat),
         "rebuild": timed(lambda: c.refresh(st, s.error, overlapping_only=m.keep_separated), dev, max(2, repeat // 4)),
         "frame_to_host": timed(lambda: st.to_host(("x", "v", "w")), dev, 2),
+        "sample": timed(sample, dev, repeat),
     }
     s.error.zero_()
     return out
@@ -241,6 +249,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
         "walls": max(0.0, ph["grain_grain+walls"] - ph["grain_grain"]),
         "projectile": max(0.0, ph["all_forces"] - ph["grain_grain+walls"]),
         "rebuild": ph["rebuild"] * rebuilds / steps,
+        "output": ph["sample"] + ph["frame_to_host"] / SNAPSHOT_STEPS,  # sample per step, a frame per snapshot
     }
     total = sum(per_step.values())
     s.reorder()  # (a run reorders every few thousand steps: its buffers count in the census)
