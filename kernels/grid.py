@@ -45,13 +45,19 @@ def make_grid_kernels(scalar):
         return id_i > id_j
 
     @wp.func
-    def listed(i: int, j: int, id_i: int, id_j: int, half: int, xi: vec3, ri: scalar, xj: vec3, rj: scalar,
-               skin: scalar) -> bool:
+    def listed(i: int, j: int, id_i: int, id_j: int, half: int, xi: vec3, ri: scalar, x: wp.array(dtype=vec3),
+               radius: wp.array(dtype=scalar), skin: scalar) -> bool:
         """The listing criterion of physics.md §7.1: j ≠ i and |x_i − x_j| ≤ R_i + R_j + skin; a half list
-        (``half`` ≠ 0) keeps the pair only in the row of its owner (see ``owns``)."""
-        cut = ri + rj + skin
-        d = xi - xj
-        return j != i and (half == 0 or owns(id_i, id_j)) and wp.dot(d, d) <= cut * cut
+        (``half`` ≠ 0) keeps the pair only in the row of its owner (see ``owns``). The distance is computed only
+        for the pairs the row may hold, and j's position and radius are read only then (Warp's ``and`` evaluates
+        both sides)."""
+        if j == i:
+            return False
+        if half != 0 and not owns(id_i, id_j):
+            return False
+        cut = ri + radius[j] + skin
+        d = xi - x[j]
+        return wp.dot(d, d) <= cut * cut
 
     @wp.func
     def wrapped_cell(c: scalar, dim: int) -> int:
@@ -78,6 +84,29 @@ def make_grid_kernels(scalar):
         if dim < 2:
             hi = 0
         return lo, hi
+
+    @wp.func
+    def neighbour_cell(g: int, offset: int, dim: int) -> int:
+        """Cell ``g + offset`` (offset -1, 0 or 1) on an axis of ``dim`` cells, wrapped (no integer division)."""
+        k = g + offset
+        if k < 0:
+            k += dim
+        elif k >= dim:
+            k -= dim
+        return k
+
+    @wp.func
+    def face_gap(offset: int, frac: scalar, dim: int) -> scalar:
+        """The distance [cells] from a point at fraction ``frac`` (0..1) across its cell to the neighbour cell at
+        ``offset`` (-1, 0, 1) on one axis; 0 where the axis has fewer than 3 cells (a visited cell then stands for
+        both sides)."""
+        gap = scalar(0.0)
+        if dim >= 3:
+            if offset < 0:
+                gap = frac
+            elif offset > 0:
+                gap = scalar(1.0) - frac
+        return gap
 
     @wp.kernel(module="unique", enable_backward=False)
     def clear_cells(
@@ -140,8 +169,15 @@ def make_grid_kernels(scalar):
         ri = radius[i]
         id_i = grain_id[i]
         row = i * row_stride
-        # the 27 cells around grain i's (the cell is 2 R_max + skin wide), each once on axes of fewer than 3 cells
+        # the 27 cells around grain i's (the cell is 2 R_max + skin wide), each once on axes of fewer than 3 cells,
+        # less those farther from x_i than any partner can be, R_i + R_max + skin (about a third of them; a
+        # partner lies within one cell width, so its cell is one of the 27 and never skipped)
         q = (xi - origin) * inv_cell
+        fx = q[0] - wp.floor(q[0])
+        fy = q[1] - wp.floor(q[1])
+        fz = q[2] - wp.floor(q[2])
+        reach = (ri + skin) * inv_cell + scalar(0.5) * (scalar(1.0) - skin * inv_cell)  # [cells]
+        reach_sq = reach * reach * scalar(1.001)  # (a margin for rounding: a skipped cell holds no partner)
         gx = wrapped_cell(q[0], dim_x)
         gy = wrapped_cell(q[1], dim_y)
         gz = wrapped_cell(q[2], dim_z)
@@ -151,15 +187,23 @@ def make_grid_kernels(scalar):
         c = int(0)
         total = int(0)
         for oz in range(lo_z, hi_z + 1):
-            cz = (gz + oz + dim_z) % dim_z
+            cz = neighbour_cell(gz, oz, dim_z)
+            gap_z = face_gap(oz, fz, dim_z)
             for oy in range(lo_y, hi_y + 1):
-                cy = (gy + oy + dim_y) % dim_y
+                cy = neighbour_cell(gy, oy, dim_y)
+                gap_y = face_gap(oy, fy, dim_y)
+                gap_zy = gap_z * gap_z + gap_y * gap_y
+                if gap_zy > reach_sq:
+                    continue
                 for ox in range(lo_x, hi_x + 1):
-                    cx = (gx + ox + dim_x) % dim_x
+                    cx = neighbour_cell(gx, ox, dim_x)
+                    gap_x = face_gap(ox, fx, dim_x)
+                    if gap_zy + gap_x * gap_x > reach_sq:
+                        continue
                     j = cell_head[cell_index(cx, cy, cz, dim_x, dim_y)]
                     while j >= 0:
                         pid = grain_id[j]
-                        is_listed = listed(i, j, id_i, pid, half, xi, ri, x[j], radius[j], skin)
+                        is_listed = listed(i, j, id_i, pid, half, xi, ri, x, radius, skin)
                         if is_listed:
                             total += 1
                         if is_listed and c < capacity:

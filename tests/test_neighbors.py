@@ -57,6 +57,34 @@ def test_neighbor_list_equals_brute_force(device, tmp_path, d_min, d_max, pair_l
     assert _pairs_from_list(sim) == expected
 
 
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+def test_pairs_just_inside_the_cutoff_are_listed(device, tmp_path, precision):
+    """Pairs set at 0.99999 of their listing distance R_i + R_j + skin in random directions, the largest grains
+    among them, across the cells' faces, edges and corners: the neighbour walk skips only cells no partner can
+    be in, so every such pair is listed (and nothing else than the brute force's pairs)."""
+    from demwarp.grains import GrainSet
+
+    rng = np.random.default_rng(3)
+    n_pairs, r_max = 400, 0.7e-3
+    skin = 0.35e-3  # the bed scene's solver.skin (checked below)
+    r_a = np.full(n_pairs, r_max)
+    r_b = rng.uniform(0.3e-3, r_max, n_pairs)
+    a = np.column_stack([rng.uniform(-8e-3, 8e-3, (n_pairs, 2)), rng.uniform(1e-3, 17e-3, n_pairs)])
+    u = rng.normal(size=(n_pairs, 3))
+    u /= np.linalg.norm(u, axis=1)[:, None]
+    b = a + u * ((r_a + r_b + skin) * (1.0 - 1e-5))[:, None]
+    x, r = np.concatenate([a, b]), np.concatenate([r_a, r_b])
+    n = len(r)
+    g = GrainSet(x, r, np.zeros(n, dtype=np.int32), np.zeros((n, 3)), np.zeros((n, 3)))
+    sim = bed_simulation(tmp_path, g, device, precision=precision, gravity=0.0, extra=["solver.pair_list=full"])
+    assert sim.model.skin == pytest.approx(skin)
+    assert min(sim.contacts.dims) >= 3  # every axis walks three cells: the skipping is in play
+    sim.contacts.rebuild(sim.state)
+    expected = _pairs_brute_force(g, skin)
+    assert {(k, k + n_pairs) for k in range(n_pairs)} <= expected
+    assert _pairs_from_list(sim) == expected
+
+
 def _final_positions(sim):
     return sim.state.to_host(("x", "v", "w"))
 
