@@ -189,10 +189,6 @@ def phases(sim, repeat):
 
     no_projectile = type(pj).empty(s.scalar, dev)
 
-    def sample():  # the projectile's trajectory sample, recorded on every step as in the study's scenes
-        wp.launch(s.projectile_kernels[1], dim=pj.count, inputs=[0, pj.x, pj.v, pj.w, pj.contact_f, pj.contact_t],
-                  outputs=[s._samples], device=dev)
-
     def with_kernel(kernel, projectiles_on):
         def run():
             saved = s.force_kernel, s.projectiles
@@ -214,7 +210,7 @@ def phases(sim, repeat):
         "all_forces": timed(with_kernel(s.force_kernel, True), dev, repeat),
         "rebuild": timed(lambda: c.refresh(st, s.error, overlapping_only=m.keep_separated), dev, max(2, repeat // 4)),
         "frame_to_host": timed(lambda: st.to_host(("x", "v", "w")), dev, 2),
-        "sample": timed(sample, dev, repeat),
+        "sample": timed(lambda: s._record_sample(0), dev, repeat),  # the projectile's sample, every step here
     }
     s.error.zero_()
     return out

@@ -209,11 +209,14 @@ class Solver:
         for k in range(steps):
             self._launch_step(measure=(k == steps - 1), first=(k == 0), last=(k == steps - 1))
             if first + k + 1 in sampled:
-                pj = self.projectiles
-                wp.launch(self.projectile_kernels[1], dim=pj.count,
-                          inputs=[slot, pj.x, pj.v, pj.w, pj.contact_f, pj.contact_t],
-                          outputs=[self._samples], device=self.device)
+                self._record_sample(slot)
                 slot += 1
+
+    def _record_sample(self, slot: int):
+        """Launch the recording of the projectiles' state into slot ``slot`` of the device sample buffer."""
+        pj = self.projectiles
+        wp.launch(self.projectile_kernels[1], dim=pj.count, inputs=[slot, pj.x, pj.v, pj.w, pj.contact_f, pj.contact_t],
+                  outputs=[self._samples], device=self.device)
 
     def _run_block(self, steps: int):
         """``steps`` steps: launched one by one, or as a graph captured once per block shape and memory layout
