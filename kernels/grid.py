@@ -176,7 +176,7 @@ def make_grid_kernels(scalar):
         fx = q[0] - wp.floor(q[0])
         fy = q[1] - wp.floor(q[1])
         fz = q[2] - wp.floor(q[2])
-        reach = (ri + skin) * inv_cell + scalar(0.5) * (scalar(1.0) - skin * inv_cell)  # [cells]
+        reach = (ri + scalar(0.5) * skin) * inv_cell + scalar(0.5)  # R_i + R_max + skin [cells]: R_max = (cell-skin)/2
         reach_sq = reach * reach * scalar(1.001)  # (a margin for rounding: a skipped cell holds no partner)
         gx = wrapped_cell(q[0], dim_x)
         gy = wrapped_cell(q[1], dim_y)
