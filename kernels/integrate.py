@@ -10,6 +10,12 @@ from .types import ERROR_NONFINITE, ERROR_SPEED
 
 _kernels = {}
 
+# No fused multiply-add contraction (nvcc's --fmad=false): ``integrate_between`` computes each kick's product once
+# for both kicks, and the CUDA compiler then fuses other multiplies with adds than in ``integrate_final`` and
+# ``integrate_initial``; without contraction the three round alike, so a block's length changes no bit on CUDA
+# either. (Memory-bound kernels: the separate multiply costs nothing measurable.)
+NO_CONTRACTION = {"fuse_fp": False}
+
 
 def make_integrators(scalar):
     """Return ``(integrate_initial, integrate_final, integrate_between)`` kernels for one scalar type."""
@@ -27,7 +33,7 @@ def make_integrators(scalar):
         if wp.dot(vi, vi) > max_speed_sq:
             error[ERROR_SPEED] = 1
 
-    @wp.kernel(module="unique", enable_backward=False)
+    @wp.kernel(module="unique", enable_backward=False, module_options=NO_CONTRACTION)
     def integrate_initial(
         f: wp.array(dtype=vec3),
         t: wp.array(dtype=vec3),
@@ -47,7 +53,7 @@ def make_integrators(scalar):
         x[i] = x[i] + dt * vi
         w[i] = w[i] + (half * inv_inertia[i]) * t[i]
 
-    @wp.kernel(module="unique", enable_backward=False)
+    @wp.kernel(module="unique", enable_backward=False, module_options=NO_CONTRACTION)
     def integrate_final(
         f: wp.array(dtype=vec3),
         t: wp.array(dtype=vec3),
@@ -74,7 +80,7 @@ def make_integrators(scalar):
         w[i] = wi
         check_state(x[i], vi, wi, max_speed_sq, error)
 
-    @wp.kernel(module="unique", enable_backward=False)
+    @wp.kernel(module="unique", enable_backward=False, module_options=NO_CONTRACTION)
     def integrate_between(
         f: wp.array(dtype=vec3),
         t: wp.array(dtype=vec3),

@@ -78,7 +78,10 @@ def test_rows_that_outgrow_their_slots_rerun_the_block(device, tmp_path, pair_li
     assert wide.contacts.capacity == 64
     a, b = wide.state.to_host(("x", "v", "w")), narrow.state.to_host(("x", "v", "w"))
     for k in a:
-        assert np.array_equal(a[k], b[k]), k
+        if pair_list == "full" or _moving(device):
+            assert np.array_equal(a[k], b[k]), k
+        else:  # (half list on CUDA: the partners' reactions are added with atomics, in an order that varies)
+            np.testing.assert_allclose(b[k], a[k], rtol=0, atol=1e-9 * np.abs(a[k]).max(), err_msg=k)
 
 
 @pytest.mark.parametrize("pair_list", ["full", "half"])
