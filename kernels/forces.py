@@ -27,6 +27,12 @@ from .walls import make_wall_geometry
 _kernels = {}
 _wall_sums = {}
 
+# Registers per thread the CUDA compiler may give the grain force kernel: 3 blocks of 256 threads per SM in float32
+# (80), 2 in float64 (128). Unbounded, the kernel with walls and projectiles takes 92 (float32) and 156 (float64), so
+# only 2 blocks (1 in float64) fit beside each other; the few values it spills to L1 cost less than the latency the
+# missing warps would hide (H100, 10^6 grains: 0.585 -> 0.495 ms per launch; NOTES §14). No effect on the CPU.
+FORCE_KERNEL_REGISTERS = {wp.float32: 80, wp.float64: 128}
+
 HELD_BITS = wp.constant(31)  # walls whose springs a sphere's ``wall_held`` mask tracks (bits of an int32)
 
 
@@ -197,7 +203,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         )
         return n, lever_i, lever_j, fc, tc, st, sr
 
-    @wp.kernel(module="unique", enable_backward=False)
+    @wp.kernel(module="unique", enable_backward=False, cuda_max_registers=FORCE_KERNEL_REGISTERS[scalar])
     def grain_forces(
         x: wp.array(dtype=vec3),
         v: wp.array(dtype=vec3),
