@@ -224,6 +224,10 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     sim = build(n, device, precision, friction, skin, block, graph, tile_path, pair_list, slot_layout)
     s = sim.solver
     s.advance(2 * block)  # setup, module loads, the graph of a block captured and replayed once
+    for _ in range(8):  # warm: until a block replays its graph (rows that grew are a new layout, captured anew)
+        if not s.use_graph or s.block_log[-1][1]:
+            break
+        s.advance(block)
     s.samples.clear()
     wp.synchronize_device(s.device)
     built = time.perf_counter() - t0
@@ -233,6 +237,8 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     wp.synchronize_device(s.device)
     wall = time.perf_counter() - t
     rebuilds = sim.contacts.rebuilds - rebuilds0
+    timed_blocks = s.block_log[-min(len(s.block_log), -(-steps // block)):]
+    replayed = sum(1 for _, r in timed_blocks if r)
     obs = s.observables()
     counts = sim.contacts.nbr_count.numpy()
     n_act = sim.state.grain_count
@@ -256,7 +262,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     record = {
         "grains": n_act, "device": str(s.device), "precision": precision, "friction": friction, "graph": s.use_graph,
         "pair_list": "half" if sim.contacts.half else "full", "slot_layout": sim.contacts.layout,
-        "steps": steps, "wall_s": wall, "ms_per_step": ms, "grain_steps_per_s": n_act * steps / wall,
+        "steps": steps, "blocks_timed": len(timed_blocks), "blocks_replayed": replayed, "wall_s": wall, "ms_per_step": ms, "grain_steps_per_s": n_act * steps / wall,
         "rebuilds_per_1000_steps": 1000 * rebuilds / steps, "listed_per_grain": listed,
         "contacts_per_grain": touching, "capacity": sim.contacts.capacity,
         "phase_ms_per_step": {k: v * 1e3 for k, v in per_step.items()},
@@ -302,6 +308,7 @@ def main(argv=None):
         records.append(r)
         print(f"N={r['grains']:>8} {prec} friction={fr:3} graph={r['graph']!s:5} list={r['pair_list']} slots={r['slot_layout']} "
               f"{r['ms_per_step']:8.3f} ms/step {r['grain_steps_per_s']:.3g} grain-steps/s "
+              f"replayed={r['blocks_replayed']}/{r['blocks_timed']} "
               f"rebuilds/1000={r['rebuilds_per_1000_steps']:.1f} listed={r['listed_per_grain']:.1f} "
               f"touching={r['contacts_per_grain']:.2f} mem={r['memory_bytes_per_grain']:.0f} B/grain "
               f"{r['achieved_GB_per_s']:.0f} GB/s(min) shares="
