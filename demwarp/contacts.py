@@ -25,8 +25,36 @@ log = logging.getLogger(__name__)
 #: initial slots per grain; rows grow by this factor over the largest count when they overflow
 MIN_CAPACITY = 8
 GROWTH = 1.25
-#: grid cells per axis at most (the grid wraps, so this bounds memory, not the domain)
-MAX_GRID_DIM = 128
+#: grid cells at most: max(MIN_GRID_CELLS, GRID_CELLS_PER_GRAIN × grains) (the grid wraps, so this bounds its
+#: memory, 4 B a cell, not the domain); a domain of no more than 128³ cells gets all of them
+MIN_GRID_CELLS = 128**3
+GRID_CELLS_PER_GRAIN = 2
+
+
+def grid_dims(extent, cell: float, grain_count: int) -> list:
+    """Cells per axis of the linked-cell grid for a domain of ``extent`` [m] and cells of ``cell`` [m].
+
+    The domain's own cells, unless there are more than max(:data:`MIN_GRID_CELLS`, :data:`GRID_CELLS_PER_GRAIN` ×
+    ``grain_count``): then every axis shrinks by one factor and the grid wraps (a sparse domain, e.g. a tall
+    cloud settling, whose far cells share a list). A wide bed keeps a cell per cell width, so the cells' lists stay
+    as short at 4·10⁷ grains as at 10⁴ (the cap of 128 cells per axis before folded the benchmark's bed one tile
+    deep, 1037 cells wide at 4·10⁷ grains, 66 cells into each: the rebuild was 81 % of a step on an H100)."""
+    dims = [max(1, math.ceil(float(e) / cell)) for e in extent]
+    cap = max(MIN_GRID_CELLS, GRID_CELLS_PER_GRAIN * int(grain_count))
+    total = math.prod(dims)
+    if total > cap:
+        shrink = (cap / total) ** (1.0 / 3.0)
+        need = dims
+        dims = [max(1, int(d * shrink)) for d in need]
+        grown = True
+        while grown:  # (the truncation left room: give it to the axes folded most)
+            grown = False
+            for k in sorted(range(3), key=lambda k: dims[k] / need[k]):
+                if dims[k] < need[k] and math.prod(dims) // dims[k] * (dims[k] + 1) <= cap:
+                    dims[k] += 1
+                    grown = True
+                    break
+    return [int(d) for d in dims]
 
 
 def half_list(pair_list: str) -> bool:
@@ -112,7 +140,7 @@ class Contacts:
             origin, extent = lo - self.cell, (hi - lo) + 2 * self.cell
         self.origin = np.asarray(origin, dtype=np.float64)
         if dims is None:
-            dims = [int(min(MAX_GRID_DIM, max(1, math.ceil(e / self.cell)))) for e in extent]
+            dims = grid_dims(extent, self.cell, n)
         self.dims = [int(d) for d in dims]
         # linked-cell grid (cells of 2 R_max + skin, wrapping): the first grain of each cell, the next of each grain
         self.cell_head = wp.zeros(math.prod(self.dims), dtype=wp.int32, device=device)

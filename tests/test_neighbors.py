@@ -57,6 +57,38 @@ def test_neighbor_list_equals_brute_force(device, tmp_path, d_min, d_max, pair_l
     assert _pairs_from_list(sim) == expected
 
 
+@pytest.mark.parametrize("cells", [8, 150])
+@pytest.mark.parametrize("pair_list", ["full", "half"])
+def test_a_wrapping_grid_lists_the_same_pairs(device, tmp_path, monkeypatch, cells, pair_list):
+    """A grid of fewer cells than the domain (capped at ``cells``) folds far cells into one list; the list still
+    equals the brute force's, with the walk's skipping (150 cells: every axis ≥ 3) and without (8: axes of 1-4)."""
+    monkeypatch.setattr("demwarp.contacts.MIN_GRID_CELLS", cells)
+    monkeypatch.setattr("demwarp.contacts.GRID_CELLS_PER_GRAIN", 0)
+    g = random_bed(300, d_min=0.6e-3, d_max=1.4e-3, spacing=0.8)
+    sim = bed_simulation(tmp_path, g, device, gravity=0.0, extra=[f"solver.pair_list={pair_list}"])
+    c = sim.contacts
+    assert np.prod(c.dims) <= cells and (min(c.dims) >= 3) == (cells == 150)
+    assert any(np.ptp(g.position, axis=0) > np.array(c.dims) * c.cell)  # the grains span more cells: it wraps
+    c.rebuild(sim.state)
+    assert _pairs_from_list(sim) == _pairs_brute_force(g, sim.model.skin)
+
+
+def test_grid_cells_follow_the_domain_up_to_a_cap_per_grain():
+    """Every cell of the domain up to max(128³, 2 N) cells, whatever one axis's length (a wide bed one tile deep
+    keeps one cell per cell width); beyond that every axis shrinks by one factor."""
+    from demwarp.contacts import MIN_GRID_CELLS, grid_dims
+
+    cell = 1.7e-3
+    assert grid_dims([1037 * cell, 1037 * cell, 9.5 * cell], cell, 40_000_000) == [1037, 1037, 10]
+    assert grid_dims([127.5 * cell, 127.5 * cell, 127.5 * cell], cell, 10) == [128, 128, 128]
+    assert grid_dims([300 * cell, 5 * cell, 5 * cell], cell, 10) == [300, 5, 5]
+    sparse = grid_dims([1000 * cell, 1000 * cell, 4000 * cell], cell, 1000)
+    assert MIN_GRID_CELLS * 0.99 < np.prod(sparse) <= MIN_GRID_CELLS
+    assert abs(sparse[0] - sparse[1]) <= 1 and abs(sparse[2] / sparse[0] - 4) < 0.05
+    many = grid_dims([1000 * cell, 1000 * cell, 4000 * cell], cell, 10_000_000)
+    assert np.prod(many) <= 2 * 10_000_000 < np.prod(many) * 1.01
+
+
 @pytest.mark.parametrize("precision", ["float32", "float64"])
 def test_pairs_just_inside_the_cutoff_are_listed(device, tmp_path, precision):
     """Pairs set at 0.99999 of their listing distance R_i + R_j + skin in random directions, the largest grains
