@@ -262,7 +262,8 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     record = {
         "grains": n_act, "device": str(s.device), "precision": precision, "friction": friction, "graph": s.use_graph,
         "pair_list": "half" if sim.contacts.half else "full", "slot_layout": sim.contacts.layout,
-        "steps": steps, "blocks_timed": len(timed_blocks), "blocks_replayed": replayed, "wall_s": wall, "ms_per_step": ms, "grain_steps_per_s": n_act * steps / wall,
+        "steps": steps, "blocks_timed": len(timed_blocks), "blocks_replayed": replayed,
+        "wall_s": wall, "ms_per_step": ms, "grain_steps_per_s": n_act * steps / wall,
         "rebuilds_per_1000_steps": 1000 * rebuilds / steps, "listed_per_grain": listed,
         "contacts_per_grain": touching, "capacity": sim.contacts.capacity,
         "phase_ms_per_step": {k: v * 1e3 for k, v in per_step.items()},
