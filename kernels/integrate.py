@@ -13,7 +13,7 @@ _kernels = {}
 # No fused multiply-add contraction (nvcc's --fmad=false): ``integrate_between`` computes each kick's product once
 # for both kicks, and the CUDA compiler then fuses other multiplies with adds than in ``integrate_final`` and
 # ``integrate_initial``; without contraction the three round alike, so a block's length changes no bit on CUDA
-# either. (Memory-bound kernels: integration took 0.047 ms per step of 10^6 grains on an H100 before, 0.046 after.)
+# either. (Memory-bound kernels: integration took 0.052 ms per step of 10^6 grains on an H100 before and after.)
 NO_CONTRACTION = {"fuse_fp": False}
 
 
