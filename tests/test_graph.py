@@ -17,7 +17,17 @@ from demwarp.projectile import Projectiles
 
 
 def _moving(device):
+    """Whether the test projectile moves: on the CPU only, where its reaction (an atomic sum) adds up in one order."""
     return str(device).startswith("cpu")
+
+
+def _assert_same(x, y, exact, name):
+    """Bit for bit if ``exact``; else to 1e-9 of the largest value (a half list on CUDA: the partners' reactions are
+    added with atomics, in an order that varies from run to run)."""
+    if exact:
+        assert np.array_equal(x, y), name
+    else:
+        np.testing.assert_allclose(y, x, rtol=0, atol=1e-9 * max(np.abs(x).max(), 1e-30), err_msg=name)
 
 
 def _impact(tmp_path, device, graph, squeeze=0.0, pair_list="auto", slot_layout="auto", block_steps=50,
@@ -78,10 +88,7 @@ def test_rows_that_outgrow_their_slots_rerun_the_block(device, tmp_path, pair_li
     assert wide.contacts.capacity == 64
     a, b = wide.state.to_host(("x", "v", "w")), narrow.state.to_host(("x", "v", "w"))
     for k in a:
-        if pair_list == "full" or _moving(device):
-            assert np.array_equal(a[k], b[k]), k
-        else:  # (half list on CUDA: the partners' reactions are added with atomics, in an order that varies)
-            np.testing.assert_allclose(b[k], a[k], rtol=0, atol=1e-9 * np.abs(a[k]).max(), err_msg=k)
+        _assert_same(a[k], b[k], pair_list == "full" or _moving(device), k)
 
 
 @pytest.mark.parametrize("pair_list", ["full", "half"])
@@ -115,10 +122,7 @@ def test_slot_layouts_give_the_same_run(device, tmp_path, pair_list, monkeypatch
     for k in ("count", "partner"):
         assert np.array_equal(ha[k], hb[k]), k
     for k, x, y in [*((k, a[k], b[k]) for k in a), *((k, ha[k], hb[k]) for k in ("spring_t", "spring_r"))]:
-        if exact:
-            assert np.array_equal(x, y), k
-        else:
-            np.testing.assert_allclose(y, x, rtol=0, atol=1e-9 * max(np.abs(x).max(), 1e-30), err_msg=k)
+        _assert_same(x, y, exact, k)
 
 
 def test_block_length_does_not_change_the_run(device, tmp_path):
