@@ -44,10 +44,10 @@ paper)
   ;;
 settle)
   date -u | tee -a "$out/settle.log"
-  resume=""
-  [ -f /tmp/demwarp_paper_full/checkpoint.h5 ] && resume="--resume /tmp/demwarp_paper_full"
-  timeout -s TERM 540 python3 -m demwarp.scenario scenarios/paper/impact_phi0554.yaml --device cuda --quiet \
-    $([ -z "$resume" ] && echo --out /tmp/demwarp_paper_full) $resume 2>&1 | quiet | tee -a "$out/settle.log"
+  where="--out /tmp/demwarp_paper_full"  # (a second call goes on from the first one's checkpoint)
+  [ -f /tmp/demwarp_paper_full/checkpoint.h5 ] && where="--resume /tmp/demwarp_paper_full"
+  timeout -s TERM 540 python3 -m demwarp.scenario scenarios/paper/impact_phi0554.yaml --device cuda --quiet $where \
+    2>&1 | quiet | tee -a "$out/settle.log"
   ;;
 *)
   echo "unknown part: $part (throughput, tests, paper or settle)" >&2
