@@ -54,7 +54,7 @@ def grid_dims(extent, cell: float, grain_count: int) -> list:
                     dims[k] += 1
                     grown = True
                     break
-    return [int(d) for d in dims]
+    return dims
 
 
 def half_list(pair_list: str) -> bool:
