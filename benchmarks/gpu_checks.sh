@@ -8,10 +8,13 @@
 #   bash benchmarks/gpu_checks.sh settle OUT       # the study's scene from its generated cloud: settle, trim,
 #                                                  # relax, impact; stopped by SIGTERM after 9 min (an exact
 #                                                  # checkpoint), run `settle` again on the same machine to go on
+#   bash benchmarks/gpu_checks.sh precision OUT    # issue 18: 10^6 grains in float32, mixed and float64 (half list,
+#                                                  # column slots), interleaved twice, in one run; the CUDA suite
+#   bash benchmarks/gpu_checks.sh late OUT         # issue 18: benchmarks/late_time.py (impacts to rest, settles)
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e .).
 set -u
-part=${1:?part: throughput, tests, paper or settle}
+part=${1:?part: throughput, tests, precision, late, paper or settle}
 out=${2:?output directory}
 mkdir -p "$out"
 quiet() { grep -v "^Module"; }
@@ -37,6 +40,17 @@ tests)
   tp _off 50 --sizes 1e6 --friction off
   tp _f64 60 --sizes 1e6 --precision float64
   ;;
+precision)
+  nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.max.sm --format=csv | tee "$out/gpu.txt"
+  date -u | tee -a "$out/gpu.txt"
+  tp _precision 330 --sizes 1e6 --precision float32 mixed float64 float32 mixed
+  (cd tests && timeout 240 python3 -m pytest -q -p no:cacheprovider -k cuda --durations=10 . 2>&1 | tail -30) \
+    | tee "$out/tests_cuda.log"
+  ;;
+late)
+  date -u | tee "$out/late.log"
+  timeout 570 python3 benchmarks/late_time.py --device cuda:0 --out "$out" "${@:3}" 2>&1 | quiet | tee -a "$out/late.log"
+  ;;
 paper)
   date -u
   timeout 560 python3 benchmarks/paper_timing.py --device cuda --out /tmp/demwarp_paper_timing \
@@ -50,7 +64,7 @@ settle)
     2>&1 | quiet | tee -a "$out/settle.log"
   ;;
 *)
-  echo "unknown part: $part (throughput, tests, paper or settle)" >&2
+  echo "unknown part: $part (throughput, tests, precision, late, paper or settle)" >&2
   exit 2
   ;;
 esac

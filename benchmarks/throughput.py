@@ -127,7 +127,8 @@ def build(n_target, device, precision, friction, skin, block, graph, tile_path, 
     v_p = math.sqrt(2 * 9.81 * DROP_HEIGHT)
     steel = sim.model.material_names.index("steel")
     pj = Projectiles([[0.0, 0.0, z_c]], [[0.0, 0.0, -v_p]], [[0.0, 0.0, 0.0]], [r_p], [steel], [7865.0],
-                     sim.state.grain_count, len(sim.model.walls), sim.state.scalar, sim.device)
+                     sim.state.grain_count, len(sim.model.walls), sim.state.scalar, sim.device,
+                     compensated=sim.state.compensated)
     sim.solver.add_projectiles(pj, sample_every=1)
     return sim
 
@@ -185,7 +186,7 @@ def phases(sim, repeat):
         wp.launch(s.integrate_between, dim=st.grain_count,
                   inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, s.dt, s.max_speed_sq, c.x_at_build,
                           c.displacement_limit_sq],
-                  outputs=[st.x, st.v, st.w, s.error, c.flag], device=dev)
+                  outputs=[st.x, st.x_lo, st.v, st.w, s.error, c.flag], device=dev)
 
     no_projectile = type(pj).empty(s.scalar, dev)
 
@@ -274,7 +275,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
         "memory_bytes": memory, "memory_bytes_per_grain": memory["total"] / n_act,
         "device_pool_bytes_per_grain": pool / n_act if pool is not None else None,
         "build_and_warmup_s": built,
-        "projectile_depth_m": float(s.projectiles.x.numpy()[0, 2]),
+        "projectile_depth_m": float(s.projectiles.positions()[0, 2]),
     }
     del sim
     return record
@@ -284,7 +285,7 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--device", default="cuda:0")
     p.add_argument("--sizes", nargs="+", type=float, default=[1e4, 1e5, 1e6])
-    p.add_argument("--precision", nargs="+", default=["float32"], choices=["float32", "float64"])
+    p.add_argument("--precision", nargs="+", default=["mixed"], choices=["mixed", "float32", "float64"])
     p.add_argument("--friction", nargs="+", default=["on"], choices=["on", "off"])
     p.add_argument("--graph", choices=["auto", "on", "off"], default="auto")
     p.add_argument("--pair-list", nargs="+", default=["auto"], choices=["auto", "full", "half"],

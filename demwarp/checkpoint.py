@@ -24,6 +24,20 @@ from .errors import ConfigError
 FORMAT = 1
 #: per-grain arrays stored exactly (everything of State but the stable id, which is the row)
 GRAIN_ARRAYS = ("x", "v", "w", "f", "t", "radius", "mass", "inv_mass", "inv_inertia", "material")
+#: a projectile's arrays stored exactly (but its springs with the grains, stored in stable-id order)
+PROJECTILE_ARRAYS = ("x", "v", "w", "f", "t", "contact_f", "contact_t", "radius", "mass", "inv_mass", "inv_inertia",
+                     "material", "wall_spring_t", "wall_spring_r")
+
+
+def grain_arrays(state) -> tuple:
+    """The grain arrays a checkpoint of ``state`` holds: :data:`GRAIN_ARRAYS`, and ``x_lo`` in the mixed
+    precision (the positions' residuals: without them a resume would round every position to float32)."""
+    return GRAIN_ARRAYS + (("x_lo",) if state.x_lo is not None else ())
+
+
+def projectile_arrays(projectiles) -> tuple:
+    """:data:`PROJECTILE_ARRAYS`, and ``x_lo`` with compensated positions."""
+    return PROJECTILE_ARRAYS + (("x_lo",) if projectiles.x_lo is not None else ())
 
 
 def write_checkpoint(path, sim, *, stage_index: int, stage_steps: int, scene_yaml: str):
@@ -48,7 +62,7 @@ def write_checkpoint(path, sim, *, stage_index: int, stage_steps: int, scene_yam
         f.attrs["precision"] = sim.model.precision
         f.attrs["radius_max"] = sim.model.radius_max
         g = f.create_group("grains")
-        for name in GRAIN_ARRAYS:
+        for name in grain_arrays(st):
             g.create_dataset(name, data=getattr(st, name).numpy()[order])
         # the memory order (stable id at each index): a resume restores it, so that every sum whose order
         # follows memory (the projectile's reaction) and the reordering schedule stay the same
@@ -68,8 +82,7 @@ def write_checkpoint(path, sim, *, stage_index: int, stage_steps: int, scene_yam
         if pj.count:
             q = f.create_group("projectiles")
             q.attrs["sample_every"] = s.sample_every
-            for name in ("x", "v", "w", "f", "t", "contact_f", "contact_t", "radius", "mass", "inv_mass",
-                         "inv_inertia", "material", "wall_spring_t", "wall_spring_r"):
+            for name in projectile_arrays(pj):
                 q.create_dataset(name, data=getattr(pj, name).numpy())
             q.create_dataset("spring_t", data=pj.spring_t.numpy().reshape(-1, pj.count, 3)[order])
             q.create_dataset("spring_r", data=pj.spring_r.numpy().reshape(-1, pj.count, 3)[order])
@@ -126,7 +139,7 @@ def restore_simulation(scene, data, device):
     # exact values in the run's precision (the float64 GrainSet above only sized the arrays; masses
     # recomputed from rounded radii would differ in the last bit)
     memory = g["memory_order"]  # stable id at each memory index, as in the run that wrote the checkpoint
-    for name in GRAIN_ARRAYS:
+    for name in grain_arrays(state):
         dst = getattr(state, name)
         dst.assign(wp.array(g[name][memory], dtype=dst.dtype, device=dev))
     state.grain_id.assign(wp.array(memory.astype(np.int32), dtype=wp.int32, device=dev))
@@ -142,9 +155,8 @@ def restore_simulation(scene, data, device):
         q = data["projectiles"]
         p = len(q["radius"])
         pj = Projectiles(q["x"], q["v"], q["w"], q["radius"], q["material"], np.zeros(p) + 1.0, state.grain_count,
-                         contacts.wall_count, state.scalar, dev)
-        for name in ("x", "v", "w", "f", "t", "contact_f", "contact_t", "radius", "mass", "inv_mass", "inv_inertia",
-                     "material", "wall_spring_t", "wall_spring_r"):
+                         contacts.wall_count, state.scalar, dev, compensated=state.compensated)
+        for name in projectile_arrays(pj):
             dst = getattr(pj, name)
             dst.assign(wp.array(q[name], dtype=dst.dtype, device=dev))
         pj.spring_t = wp.array(q["spring_t"][memory].reshape(-1, 3), dtype=state.vec3, device=dev)

@@ -23,6 +23,10 @@ import yaml
 
 from .errors import ConfigError
 
+#: the scene's ``precision`` names, the default first: ``mixed`` computes in float32 and keeps every position's
+#: rounding residual (compensated drift, :mod:`demwarp.kernels.integrate`); ``float32`` and ``float64`` are plain
+PRECISIONS = ("mixed", "float32", "float64")
+
 # --------------------------------------------------------------------------------------------
 # YAML with line numbers and YAML 1.2 floats
 
@@ -541,7 +545,7 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
     device = c.string(top, "device", "", "auto")
     if not re.fullmatch(r"auto|cpu|cuda(:\d+)?", device):
         c.fail("device", c.line(top, "device", None), f"must be auto, cpu, cuda or cuda:N, got {device!r}")
-    precision = c.choice(top, "precision", "", "float32", ("float32", "float64"))
+    precision = c.choice(top, "precision", "", PRECISIONS[0], PRECISIONS)
     seed = c.number(top, "seed", "", 1, integer=True, lo=0)
     gravity = c.vector(top, "gravity", "", (0.0, 0.0, -9.81))
 

@@ -72,7 +72,7 @@ class WriterH5MD:
 
     def particles(self, group: str, radius, species, ids, species_names, frame_dtype=np.float64):
         """Create ``/particles/<group>``: box, radius, species, id and the position/velocity/
-        angular_velocity time series (in ``frame_dtype``: a float32 run writes float32 frames, half the
+        angular_velocity time series (in ``frame_dtype``: a float32 or mixed run writes float32 frames, half the
         bytes), for ``len(radius)`` grains in stable-id order."""
         n = len(radius)
         g = self.file["particles"].create_group(group)

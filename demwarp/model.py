@@ -88,7 +88,8 @@ class Model:
     """Everything static about a run.
 
     Attributes:
-        precision: "float32" or "float64" (the scalar of every device array and kernel).
+        precision: "mixed", "float32" or "float64" (float64: the scalar of every device array and kernel; float32
+            and mixed: float32, mixed with the positions' rounding residuals kept, see :mod:`demwarp.state`).
         material_names: material names; their index is the ``material`` of a grain or wall.
         pair_e, pair_g, pair_beta, pair_mu, pair_mu_r: (M, M) float64 tables of E* [Pa], G* [Pa], β,
             μ and μ_r for every material pair (0 where no interaction is given).

@@ -17,6 +17,7 @@ class Projectiles:
 
     Attributes:
         x, v, w: position [m], velocity [m/s], angular velocity [rad/s], (P,) vec3.
+        x_lo: the rounding residual of ``x`` [m] with ``compensated`` positions (the mixed precision), else None.
         f, t: total force [N] and torque [N m] of the last evaluation (grains, walls, gravity), (P,) vec3.
         contact_f, contact_t: the grains' part of f and t (gravity and walls excluded), (P,) vec3.
         radius [m], mass [kg], inv_mass, inv_inertia (I = 0.4 m R²): (P,); material: (P,) int32.
@@ -25,7 +26,9 @@ class Projectiles:
     """
 
     def __init__(self, positions, velocities, angular_velocities, radii, materials, densities, grain_count,
-                 wall_count, scalar, device):
+                 wall_count, scalar, device, compensated=False):
+        from .state import split_positions
+
         self.device = device
         self.scalar = scalar
         self.vec3 = wp.types.vector(3, scalar)
@@ -41,7 +44,9 @@ class Projectiles:
         def sca(a):
             return wp.array(np.asarray(a, dtype=np_s).reshape(p), dtype=scalar, device=device)
 
-        self.x, self.v, self.w = vec(positions), vec(velocities), vec(angular_velocities)
+        x, x_lo = split_positions(np.asarray(positions, dtype=np.float64).reshape(p, 3), np_s)
+        self.x, self.v, self.w = vec(x), vec(velocities), vec(angular_velocities)
+        self.x_lo = vec(x_lo) if compensated else None
         self.f, self.t = vec(np.zeros((p, 3))), vec(np.zeros((p, 3)))
         self.contact_f, self.contact_t = vec(np.zeros((p, 3))), vec(np.zeros((p, 3)))
         self.radius, self.mass = sca(r), sca(mass)
@@ -58,6 +63,12 @@ class Projectiles:
         return cls(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3)), [], [], [], 0, 0, scalar, device)
 
     def arrays(self) -> dict:
-        """Every device array by name (for checkpoints and restore points)."""
-        return {k: getattr(self, k) for k in ("x", "v", "w", "f", "t", "contact_f", "contact_t", "spring_t",
-                                               "spring_r", "wall_spring_t", "wall_spring_r")}
+        """Every device array a step changes, by name (for checkpoints and restore points)."""
+        names = ("x", "v", "w", "f", "t", "contact_f", "contact_t", "spring_t", "spring_r", "wall_spring_t",
+                 "wall_spring_r") + (("x_lo",) if self.x_lo is not None else ())
+        return {k: getattr(self, k) for k in names}
+
+    def positions(self) -> np.ndarray:
+        """The projectiles' positions [m] on the host, (P, 3) float64 (x + x_lo with compensated positions)."""
+        x = self.x.numpy().astype(np.float64)
+        return x + self.x_lo.numpy() if self.x_lo is not None else x

@@ -172,7 +172,7 @@ class Runner:
             g, pj = self.sim.grains, s.projectiles
             body = None
             if pj.count:
-                body = {"position": pj.x.numpy(), "velocity": pj.v.numpy(), "angular_velocity": pj.w.numpy(),
+                body = {"position": pj.positions(), "velocity": pj.v.numpy(), "angular_velocity": pj.w.numpy(),
                         "radius": pj.radius.numpy()}
             self.vtk.frame(s.time, h["x"], h["v"], h["w"], g.radius, g.material, np.arange(g.count), projectile=body)
 
@@ -270,4 +270,4 @@ class Runner:
 
 def _frame_dtype(sim):
     """The dtype of the grain frames in result.h5: the run's precision."""
-    return np.float32 if sim.model.precision == "float32" else np.float64
+    return np.float64 if sim.model.precision == "float64" else np.float32

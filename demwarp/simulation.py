@@ -81,15 +81,13 @@ class Simulation:
         (Warp's own buffers and allocation granularity included; other simulations of the process too)."""
         import warp as wp
 
-        from .state import PER_GRAIN
-
         s, c = self.solver, self.contacts
 
         def total(arrays):
             return int(sum(a.capacity for a in arrays if a is not None and a.capacity))
 
         out = {
-            "state": total(getattr(self.state, k) for k in PER_GRAIN),
+            "state": total(getattr(self.state, k) for k in self.state.per_grain),
             "contacts": total(c.arrays().values()) + total([c.flag, c._count_max]),
             "scratch": total(c._scratch.values()),
             "projectiles": total(s.projectiles.arrays().values()),

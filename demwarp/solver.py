@@ -24,7 +24,7 @@ from demwarp.kernels.types import ERROR_CAPACITY, ERROR_NONFINITE, ERROR_OVERLAP
 from .contacts import Contacts, permute_in_place
 from .errors import InstabilityError
 from .projectile import Projectiles
-from .state import MOVING, PER_GRAIN, State
+from .state import State
 
 log = logging.getLogger(__name__)
 
@@ -95,7 +95,7 @@ class Solver:
         self._sample_steps = []
         self.samples = []  # host copies: (step, time, (P, 5, 3) array), drained by the runner
         self.samples_written = []  # the last sample the runner wrote
-        self.integrate_initial, self.integrate_final, self.integrate_between = make_integrators(s)
+        self.integrate_initial, self.integrate_final, self.integrate_between = make_integrators(s, state.compensated)
         self.reductions = make_reductions(s)
         np_s = np.float64 if s == wp.float64 else np.float32
 
@@ -148,14 +148,18 @@ class Solver:
         """Put projectiles in the scene (compiles the force-kernel variant with projectile contacts) and
         sample their trajectory every ``sample_every`` steps (0: never) into :attr:`samples`."""
         m = self.model
+        if self.state.compensated and projectiles.x_lo is None:  # (built without compensated=True: no residual yet)
+            projectiles.x_lo = wp.zeros_like(projectiles.x)
         self.projectiles = projectiles
         self.force_kernel = make_grain_force_kernel(self.scalar, int(m.rolling_model), m.friction, bool(m.walls),
                                                     True, self.contacts.half)
-        self.projectile_kernels = make_projectile_kernels(self.scalar, int(m.rolling_model), m.friction)
+        self.projectile_kernels = make_projectile_kernels(self.scalar, int(m.rolling_model), m.friction,
+                                                          self.state.compensated)
         self.sample_every = sample_every
         if sample_every:
             slots = self.block_steps // sample_every + 2
-            self._samples = wp.zeros((slots, projectiles.count, 5), dtype=self.vec3, device=self.device)
+            fields = 6 if self.state.compensated else 5  # (the position's residual last)
+            self._samples = wp.zeros((slots, projectiles.count, fields), dtype=self.vec3, device=self.device)
         self.forces_valid = False  # the projectile's forces are not known yet: a setup evaluation follows
 
     def _launch_step(self, *, measure: bool, first: bool = True, last: bool = True):
@@ -169,10 +173,10 @@ class Solver:
         # 1. initial_integrate: kick and drift (grains, then projectiles)
         if first:
             wp.launch(self.integrate_initial, dim=n, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, self.dt],
-                      outputs=[st.x, st.v, st.w], device=self.device)
+                      outputs=[st.x, st.x_lo, st.v, st.w], device=self.device)
         if pj.count:
             wp.launch(self.integrate_initial, dim=pj.count, inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, self.dt],
-                      outputs=[pj.x, pj.v, pj.w], device=self.device)
+                      outputs=[pj.x, pj.x_lo, pj.v, pj.w], device=self.device)
         # 2. neighbour decision on the device: rebuild when some grain moved more than skin/2
         if first:
             c.check_displacement(st)
@@ -189,7 +193,7 @@ class Solver:
             wp.launch(self.integrate_between, dim=n,
                       inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, self.dt, self.max_speed_sq, c.x_at_build,
                               c.displacement_limit_sq],
-                      outputs=[st.x, st.v, st.w, self.error, c.flag], device=self.device)
+                      outputs=[st.x, st.x_lo, st.v, st.w, self.error, c.flag], device=self.device)
         if pj.count:
             wp.launch(self.integrate_final, dim=pj.count,
                       inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, pj.x, self.dt, self.max_speed_sq],
@@ -215,8 +219,9 @@ class Solver:
     def _record_sample(self, slot: int):
         """Launch the recording of the projectiles' state into slot ``slot`` of the device sample buffer."""
         pj = self.projectiles
-        wp.launch(self.projectile_kernels[1], dim=pj.count, inputs=[slot, pj.x, pj.v, pj.w, pj.contact_f, pj.contact_t],
-                  outputs=[self._samples], device=self.device)
+        wp.launch(self.projectile_kernels[1], dim=pj.count,
+                  inputs=[slot, pj.x, pj.x_lo, pj.v, pj.w, pj.contact_f, pj.contact_t], outputs=[self._samples],
+                  device=self.device)
 
     def _run_block(self, steps: int):
         """``steps`` steps: launched one by one, or as a graph captured once per block shape and memory layout
@@ -284,7 +289,7 @@ class Solver:
     def _layout_key(self) -> tuple:
         """What a captured block depends on: the address and length of every array it touches, and the capacity."""
         st, c, pj, t, w = self.state, self.contacts, self.projectiles, self.tables, self.walls
-        arrays = [getattr(st, name) for name in PER_GRAIN] + list(c.arrays().values()) + list(pj.arrays().values())
+        arrays = [getattr(st, name) for name in st.per_grain] + list(c.arrays().values()) + list(pj.arrays().values())
         arrays += [c.flag, c._count_max, t.e, t.g, t.beta, t.mu, t.mu_r, w.kind, w.point, w.axis, w.radius,
                    w.material, pj.radius, pj.mass, pj.inv_mass, pj.inv_inertia, pj.material, self.error,
                    self.max_overlap, self.contact_count, self._samples]
@@ -296,6 +301,9 @@ class Solver:
         if not self._sample_slot:
             return
         data = self._samples.numpy()[: self._sample_slot].astype(np.float64)
+        if data.shape[2] == 6:  # the whole position: x + x_lo
+            data = data[:, :, :5].copy()
+            data[:, :, 0] += self._samples.numpy()[: self._sample_slot, :, 5]
         dt = self.model.time_step
         for k, step in enumerate(self._sample_steps):
             self.samples.append((step, self.time_origin + step * dt, data[k]))
@@ -394,7 +402,7 @@ class Solver:
             return
         perm = c.reorder_permutation(st)
         through = c.reorder_buffers(self._idle_restore_buffer)
-        for name in PER_GRAIN:
+        for name in st.per_grain:
             permute_in_place(getattr(st, name), perm, 1, through)
         c.permute(perm, spare=self._idle_restore_buffer)
         pj = self.projectiles
@@ -460,7 +468,7 @@ class Solver:
         """What a block changes: the moving state, the contact history, the projectiles (the grains' radius,
         mass, material and ids change only by a reordering, which happens between blocks)."""
         st, c, pj = self.state, self.contacts, self.projectiles
-        arrays = {("state", name): getattr(st, name) for name in MOVING}
+        arrays = {("state", name): getattr(st, name) for name in st.moving}
         arrays.update({("contacts", name): a for name, a in c.arrays().items()})
         arrays.update({("projectiles", name): a for name, a in pj.arrays().items()})
         return arrays

@@ -11,15 +11,28 @@ import math
 import numpy as np
 import warp as wp
 
-# per-grain arrays permuted together when grains are reordered
+# per-grain arrays permuted together when grains are reordered (and ``x_lo`` in the mixed precision)
 PER_GRAIN = ("x", "v", "w", "f", "t", "radius", "mass", "inv_mass", "inv_inertia", "material", "grain_id")
 # the per-grain arrays a step changes (the rest change only when grains are reordered, between step blocks)
 MOVING = ("x", "v", "w", "f", "t")
 
 
 def scalar_type(precision: str):
-    """The Warp scalar of a precision name ("float32" or "float64")."""
+    """The Warp scalar of a precision name: float64 for "float64", float32 for "float32" and "mixed"."""
     return wp.float64 if precision == "float64" else wp.float32
+
+
+def compensated(precision: str) -> bool:
+    """Whether positions carry a rounding residual (``precision: mixed``): x + x_lo is the position, each drift
+    adds Δt·v to it by an error-free sum (TwoSum), so displacements below half an ulp of x are kept."""
+    return precision == "mixed"
+
+
+def split_positions(position, np_scalar):
+    """(x, x_lo): float64 positions [m] as the nearest ``np_scalar`` value and the rest (zero in float64)."""
+    position = np.asarray(position, dtype=np.float64)
+    hi = position.astype(np_scalar)
+    return hi, (position - hi.astype(np.float64)).astype(np_scalar)
 
 
 class State:
@@ -27,6 +40,8 @@ class State:
 
     Attributes:
         x: position [m], (N,) vec3.
+        x_lo: the rounding residual of ``x`` [m], (N,) vec3, in the mixed precision (the position is x + x_lo);
+            None otherwise.
         v: velocity [m/s], (N,) vec3 (half-step between the two kicks of a step).
         w: angular velocity [rad/s], (N,) vec3.
         f: total force [N], (N,) vec3, of the last force evaluation.
@@ -54,7 +69,13 @@ class State:
         def sca(a):
             return wp.array(np.asarray(a, dtype=np_scalar).reshape(n), dtype=self.scalar, device=device)
 
-        self.x = vec(grains.position)
+        self.compensated = compensated(model.precision)
+        x, x_lo = split_positions(np.asarray(grains.position).reshape(n, 3), np_scalar)
+        self.x = vec(x)
+        self.x_lo = vec(x_lo) if self.compensated else None
+        #: the per-grain arrays a reordering permutes, and those a step changes (restore points)
+        self.per_grain = PER_GRAIN + (("x_lo",) if self.compensated else ())
+        self.moving = MOVING + (("x_lo",) if self.compensated else ())
         self.v = vec(grains.velocity)
         self.w = vec(grains.angular_velocity)
         self.f = vec(np.zeros((n, 3)))
@@ -74,11 +95,14 @@ class State:
         return inv
 
     def to_host(self, names=("x", "v", "w")) -> dict:
-        """Copies of the named arrays, in stable-id order, as float64 numpy arrays."""
+        """Copies of the named arrays, in stable-id order, as float64 numpy arrays (``x``: x + x_lo, the whole
+        position, in the mixed precision)."""
         ids = self.grain_id.numpy()
         out = {}
         for name in names:
             a = getattr(self, name).numpy()
+            if name == "x" and self.x_lo is not None:
+                a = a.astype(np.float64) + self.x_lo.numpy()
             b = np.empty_like(a, dtype=np.float64 if a.dtype.kind == "f" else a.dtype)
             b[ids] = a
             out[name] = b

@@ -2,6 +2,12 @@
 
 Forces are evaluated between the two half kicks, so they see x(t+Δt) and the half-step
 velocities v(t+Δt/2), ω(t+Δt/2). Sphere orientation is not integrated.
+
+Compensated drift (the ``mixed`` precision): a float32 coordinate cannot take a displacement below half its ulp
+(at z = 72 mm, 3.7e-9 m: any speed below 4.7 mm/s at Δt = 8e-7 s moves nothing). There each position is carried as
+a pair, x + x_lo, with x_lo the rounding residual of x: the drift adds Δt·v + x_lo to x by an error-free sum
+(Knuth's TwoSum, exact whatever the magnitudes) and keeps what x could not take in x_lo. x alone, within half an
+ulp of the true position, is what the contact kernels read; the residual only makes the drift exact.
 """
 
 import warp as wp
@@ -17,11 +23,23 @@ _kernels = {}
 NO_CONTRACTION = {"fuse_fp": False}
 
 
-def make_integrators(scalar):
-    """Return ``(integrate_initial, integrate_final, integrate_between)`` kernels for one scalar type."""
-    if scalar in _kernels:
-        return _kernels[scalar]
+def make_integrators(scalar, compensated: bool = False):
+    """Return ``(integrate_initial, integrate_final, integrate_between)`` kernels for one scalar type; with
+    ``compensated`` the drift keeps its rounding residual in ``x_lo`` (see the module's docstring), else ``x_lo``
+    is not read (pass None)."""
+    key = (scalar, bool(compensated))
+    if key in _kernels:
+        return _kernels[key]
     vec3 = wp.types.vector(3, scalar)
+
+    @wp.func
+    def two_sum(a: vec3, b: vec3):
+        """(s, e) with s = fl(a + b) and a + b = s + e exactly, per coordinate (Knuth's TwoSum: no condition on the
+        magnitudes; needs the unfused, unreordered arithmetic these kernels compile with)."""
+        s = a + b
+        bb = s - a
+        e = (a - (s - bb)) + (b - bb)
+        return s, e
 
     @wp.func
     def check_state(xi: vec3, vi: vec3, wi: vec3, max_speed_sq: scalar, error: wp.array(dtype=wp.int32)):
@@ -42,6 +60,7 @@ def make_integrators(scalar):
         dt: scalar,
         # outputs
         x: wp.array(dtype=vec3),
+        x_lo: wp.array(dtype=vec3),
         v: wp.array(dtype=vec3),
         w: wp.array(dtype=vec3),
     ):
@@ -50,7 +69,12 @@ def make_integrators(scalar):
         half = scalar(0.5) * dt
         vi = v[i] + (half * inv_mass[i]) * f[i]
         v[i] = vi
-        x[i] = x[i] + dt * vi
+        if wp.static(compensated):
+            xs, xe = two_sum(x[i], dt * vi + x_lo[i])
+            x[i] = xs
+            x_lo[i] = xe
+        else:
+            x[i] = x[i] + dt * vi
         w[i] = w[i] + (half * inv_inertia[i]) * t[i]
 
     @wp.kernel(module="unique", enable_backward=False, module_options=NO_CONTRACTION)
@@ -92,6 +116,7 @@ def make_integrators(scalar):
         limit_sq: scalar,
         # outputs
         x: wp.array(dtype=vec3),
+        x_lo: wp.array(dtype=vec3),
         v: wp.array(dtype=vec3),
         w: wp.array(dtype=vec3),
         error: wp.array(dtype=wp.int32),
@@ -112,7 +137,11 @@ def make_integrators(scalar):
         wi = w[i] + kick_w * ti
         check_state(xi, vi, wi, max_speed_sq, error)
         vi = vi + kick_v * fi
-        xi = xi + dt * vi
+        if wp.static(compensated):
+            xi, xe = two_sum(xi, dt * vi + x_lo[i])
+            x_lo[i] = xe
+        else:
+            xi = xi + dt * vi
         v[i] = vi
         x[i] = xi
         w[i] = wi + kick_w * ti
@@ -120,5 +149,5 @@ def make_integrators(scalar):
         if wp.dot(d, d) > limit_sq:
             flag[0] = 1
 
-    _kernels[scalar] = (integrate_initial, integrate_final, integrate_between)
-    return _kernels[scalar]
+    _kernels[key] = (integrate_initial, integrate_final, integrate_between)
+    return _kernels[key]

@@ -14,9 +14,10 @@ from .types import make_types
 _kernels = {}
 
 
-def make_projectile_kernels(scalar, rolling_model: int, friction: bool):
-    """Return ``(projectile_walls_gravity, record_sample)`` for one scalar type and switches."""
-    key = (scalar, int(rolling_model), bool(friction))
+def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensated: bool = False):
+    """Return ``(projectile_walls_gravity, record_sample)`` for one scalar type and switches (``compensated``: the
+    positions carry a residual ``x_lo``, recorded as a sixth field of each sample; see ``integrate``)."""
+    key = (scalar, int(rolling_model), bool(friction), bool(compensated))
     if key in _kernels:
         return _kernels[key]
     vec3 = wp.types.vector(3, scalar)
@@ -59,6 +60,7 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool):
     def record_sample(
         slot: int,
         x: wp.array(dtype=vec3),
+        x_lo: wp.array(dtype=vec3),
         v: wp.array(dtype=vec3),
         w: wp.array(dtype=vec3),
         contact_f: wp.array(dtype=vec3),
@@ -67,13 +69,16 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool):
         samples: wp.array(dtype=vec3, ndim=3),
     ):
         """samples[slot, k] = (position, velocity, angular velocity, contact force, contact torque) of
-        projectile k: a device buffer flushed to the host once per step block."""
+        projectile k: a device buffer flushed to the host once per step block (compensated: the position's residual
+        x_lo in field 5)."""
         k = wp.tid()
         samples[slot, k, 0] = x[k]
         samples[slot, k, 1] = v[k]
         samples[slot, k, 2] = w[k]
         samples[slot, k, 3] = contact_f[k]
         samples[slot, k, 4] = contact_t[k]
+        if wp.static(compensated):
+            samples[slot, k, 5] = x_lo[k]
 
     _kernels[key] = (projectile_walls_gravity, record_sample)
     return _kernels[key]

@@ -4,7 +4,7 @@
 # Expected run time: about 25 s on one CPU core (settle ~0.12 s simulated, 23k steps); packing
 # fraction about 0.55.
 name: bed-small
-precision: float32
+precision: mixed
 seed: 3
 time_step: {rayleigh_fraction: 0.1}
 materials:

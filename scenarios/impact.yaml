@@ -9,7 +9,7 @@
 # bed's realisation (4.66 mm with solver.pair_list=full, whose settle sums in another order; 2.46 mm with
 # seed 2): the sphere (5 grains across) lands on a handful of grains.
 name: impact-small
-precision: float32
+precision: mixed
 seed: 1
 gravity: [0.0, 0.0, -9.81]
 time_step: {rayleigh_fraction: 0.1}

@@ -1,7 +1,7 @@
 # The base scene of sweep_small.yaml: the default scene shrunk to ~1500 grains in a 30 mm cylinder, a 6 mm
 # projectile, short stages.
 name: sweep-small
-precision: float32
+precision: mixed
 seed: 1
 gravity: [0.0, 0.0, -9.81]
 time_step: {rayleigh_fraction: 0.1}

@@ -35,6 +35,9 @@ def _study_modules(scalar):
     kernels += _kernels(make_projectile_kernels(scalar, epsd2, True))
     kernels += _kernels(make_integrators(scalar)) + _kernels(make_reductions(scalar)) + _kernels(
         make_grid_kernels(scalar))
+    if scalar == wp.float32:  # the mixed precision's compensated drift and samples
+        kernels += _kernels(make_projectile_kernels(scalar, epsd2, True, True)) + _kernels(
+            make_integrators(scalar, True))
     for dtype in (wp.int32, scalar, wp.types.vector(3, scalar)):
         kernels += _kernels(make_gather(dtype))
     return list({id(k.module): k.module for k in kernels}.values())

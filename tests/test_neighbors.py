@@ -121,16 +121,17 @@ def _final_positions(sim):
     return sim.state.to_host(("x", "v", "w"))
 
 
-@pytest.mark.parametrize("pair_list", ["full", "half"])
-def test_rebuilds_and_reordering_do_not_change_the_trajectory(device, tmp_path, pair_list):
+@pytest.mark.parametrize("pair_list,precision", [("full", "float64"), ("half", "float64"), ("full", "mixed")])
+def test_rebuilds_and_reordering_do_not_change_the_trajectory(device, tmp_path, pair_list, precision):
     """Forced rebuilds and reorderings every 7 steps give the same trajectory as a plain run: bit-identical with a
     full list (gather sums in partner-id order); with a half list the partners' reactions add up in memory order,
-    so a reordering changes the last bits only."""
+    so a reordering changes the last bits only. In the mixed precision the positions' residuals move with their
+    grains (else the full list's runs would part)."""
     g = random_bed(216, d_min=1.2e-3, spacing=1.0, speed=0.5)
     extra = [f"solver.pair_list={pair_list}"]
-    plain = bed_simulation(tmp_path, g, device, extra=extra)
+    plain = bed_simulation(tmp_path, g, device, extra=extra, precision=precision)
     plain.solver.advance(700)
-    shuffled = bed_simulation(tmp_path, g, device, extra=extra)
+    shuffled = bed_simulation(tmp_path, g, device, extra=extra, precision=precision)
     shuffled.solver.setup()
     for _ in range(100):
         shuffled.solver.advance(7)

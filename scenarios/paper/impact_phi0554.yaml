@@ -5,7 +5,7 @@
 # (the study: 0.075 to 1 m).
 name: paper-phi0554
 device: auto
-precision: float32
+precision: mixed
 seed: 1
 gravity: [0.0, 0.0, -9.81]
 time_step: 8.0e-7
