@@ -11,10 +11,12 @@
 #   bash benchmarks/gpu_checks.sh precision OUT    # issue 18: 10^6 grains in float32, mixed and float64 (half list,
 #                                                  # column slots), interleaved twice, in one run; the CUDA suite
 #   bash benchmarks/gpu_checks.sh late OUT         # issue 18: benchmarks/late_time.py (impacts to rest, settles)
+#   bash benchmarks/gpu_checks.sh beds OUT ARGS... # issue 17: benchmarks/bed_packing.py ARGS (packing fraction
+#                                                  # against the settle friction)
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e .).
 set -u
-part=${1:?part: throughput, tests, precision, late, paper or settle}
+part=${1:?part: throughput, tests, precision, late, beds, paper or settle}
 out=${2:?output directory}
 mkdir -p "$out"
 quiet() { grep -v "^Module"; }
@@ -51,6 +53,10 @@ late)
   date -u | tee "$out/late.log"
   timeout 570 python3 benchmarks/late_time.py --device cuda:0 --out "$out" "${@:3}" 2>&1 | quiet | tee -a "$out/late.log"
   ;;
+beds)
+  date -u | tee -a "$out/beds.log"
+  timeout 570 python3 benchmarks/bed_packing.py --device cuda:0 --out "$out" "${@:3}" 2>&1 | quiet | tee -a "$out/beds.log"
+  ;;
 paper)
   date -u
   timeout 560 python3 benchmarks/paper_timing.py --device cuda --out /tmp/demwarp_paper_timing \
@@ -64,7 +70,7 @@ settle)
     2>&1 | quiet | tee -a "$out/settle.log"
   ;;
 *)
-  echo "unknown part: $part (throughput, tests, precision, late, paper or settle)" >&2
+  echo "unknown part: $part (throughput, tests, precision, late, beds, paper or settle)" >&2
   exit 2
   ;;
 esac
