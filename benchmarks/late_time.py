@@ -10,8 +10,9 @@ and then rests (or, where the precision cannot represent slow motion, hovers). T
 (``rest_time`` longer than the window), so every run covers the same window. Each precision runs R realisations:
 the same bed with one grain moved by 1 nm (none in the first), so that float64's own spread sets the tolerance.
 
-Measured per run: δ, the final depth, the rebound z(end) − min z, t_c both ways (``first_stop_time``: the first
-V_z ≥ 0; ``stopping_time``: until the speed stays below 1 mm/s), t_c at 1 % of V_p, and the projectile's
+Measured per run: δ, the final depth, the rebound z(end) − min z, t_c three ways (``first_stop_time``: the first
+V_z ≥ 0; ``final_stop_time``: V_z's zero once the speed stays below 1 % of V_p; ``stopping_time``: until the speed
+stays below 1 mm/s), the instant the speed stays below 1 % of V_p, and the projectile's
 position-velocity consistency over the second half of the window: Δz against ∫V_z dt (trapezoids of the
 recorded samples). A precision that loses slow motion moves less than its velocity says.
 
@@ -155,7 +156,8 @@ def run_impact(precision, bed, width, cfg, device, work):
     v_p = float(np.sqrt(2 * 9.81 * cfg["drop_height"]))
     late = late_measures(series["time"], series["position"], series["velocity"], v_p,
                          res["t_contact"])
-    keys = ("penetration_depth", "final_depth", "rebound", "first_stop_time", "stopping_time", "peak_deceleration")
+    keys = ("penetration_depth", "final_depth", "rebound", "first_stop_time", "final_stop_time", "stopping_time",
+            "peak_deceleration")
     return {"precision": precision, "bed": bed, "wall_s": wall, **{k: float(res.get(k, np.nan)) for k in keys}, **late}
 
 
@@ -235,7 +237,7 @@ def main(argv=None):
                 save()
                 print(f"impact {prec:8s} {bed}: {r['wall_s']:6.1f} s  δ {r['penetration_depth'] * 1e3:.4f} mm  final "
                       f"{r['final_depth'] * 1e3:.4f} mm  rebound {r['rebound'] * 1e6:8.3f} µm  t_first "
-                      f"{r['first_stop_time'] * 1e3:.2f} ms  t_c(1 mm/s) {r['stopping_time'] * 1e3:.2f} ms  "
+                      f"{r['first_stop_time'] * 1e3:.2f} ms  t_c(final) {r['final_stop_time'] * 1e3:.2f} ms  t_c(1 mm/s) {r['stopping_time'] * 1e3:.2f} ms  "
                       f"t_c(1 %) {r['stopping_time_1pc'] * 1e3:.2f} ms  late Δz {r['late_dz_m'] * 1e6:9.3f} µm  "
                       f"∫v dt {r['late_int_vz_dt_m'] * 1e6:9.3f} µm", flush=True)
     if "settle" in a.parts:
@@ -253,7 +255,8 @@ def main(argv=None):
         rows = [r for r in result["impact"] if r["precision"] == prec]
         if rows:
             summary[prec] = {k: spread(rows, k) for k in ("penetration_depth", "final_depth", "rebound",
-                                                           "first_stop_time", "stopping_time", "stopping_time_1pc",
+                                                           "first_stop_time", "final_stop_time", "stopping_time",
+                                                           "stopping_time_1pc",
                                                            "late_dz_m", "late_int_vz_dt_m")}
     result["summary"] = summary
     save()

@@ -138,7 +138,8 @@ def step_bytes(sim, contacts_listed: float, touching: float) -> float:
 
     ``contacts_listed`` is the mean row length of the list in use, ``touching`` the touching pairs (and wall
     contacts) per grain, each counted once. Integration (two kicks, a drift and the skin check in one
-    pass): x, v, w, f, t, 1/m, 1/I and x_at_build read, x, v, w written; the force kernel reads the grain's own data, every
+    pass): x, v, w, f, t, 1/m, 1/I and x_at_build read, x, v, w written (and x_lo read and written in the mixed
+    precision); the force kernel reads the grain's own data, every
     listed partner's index, position, velocity, spin, radius and material (gathers, counted in full, no cache
     reuse), reads and writes both springs of every touching slot (a touching pair has two slots in the full
     list, one in the half list), writes zeros to the springs of the listed slots that do not touch, and writes
@@ -150,6 +151,8 @@ def step_bytes(sim, contacts_listed: float, touching: float) -> float:
     vec = 3 * s
     half = sim.contacts.half
     integrate = 6 * vec + 2 * s + 3 * vec  # read x, v, w, f, t, x_at_build, 1/m, 1/I; write x, v, w
+    if sim.state.x_lo is not None:
+        integrate += 2 * vec  # the mixed precision: the positions' residuals read and written
     own = 3 * vec + 2 * s + 4 + 4  # x, v, w, radius, mass, material, count
     partner = 4 + 3 * vec + s + 4  # index, x, v, w, radius, material
     touching_slots = min(contacts_listed, touching if half else 2 * touching)

@@ -79,6 +79,41 @@ def core_packing_fraction(position, radius, container, height, margin) -> float:
     return float(np.sum(4.0 / 3.0 * math.pi * radius[inside] ** 3) / (area * (z_hi - z_lo)))
 
 
+#: the share of the impact speed below which a projectile counts as stopped for :func:`final_stop_time`
+STOP_FRACTION = 0.01
+
+
+def final_stop_time(time, velocity, fraction=STOP_FRACTION) -> float:
+    """The instant [s] the projectile's vertical velocity reaches zero for good (the study's end of the impact).
+
+    ``time`` (S,) and ``velocity`` (S, 3) start at the first contact, with the impact speed V_p = |v| there. The
+    projectile is stopping once its speed stays below ``fraction`` V_p to the end; the instant is the first zero
+    of V_z from the last sample at or above ``fraction`` V_p on (the sign change, linearly interpolated between
+    samples), or, when V_z does not change sign after it, the first sample of the stop. Jitter at rest, below
+    ``fraction`` V_p, can at most bring the instant forward to its own first zero. NaN when the speed does not
+    stay below ``fraction`` V_p (the projectile did not stop).
+    """
+    time = np.asarray(time, dtype=float)
+    v = np.asarray(velocity, dtype=float)
+    if time.size == 0:
+        return float("nan")
+    speed = np.linalg.norm(v, axis=1)
+    fast = np.nonzero(speed >= fraction * speed[0])[0]
+    if fast.size == 0:
+        return float(time[0])
+    last = int(fast[-1])  # the last sample at or above fraction V_p
+    if last + 1 >= time.size:
+        return float("nan")
+    vz = v[last:, 2]
+    change = np.nonzero(np.sign(vz[1:]) != np.sign(vz[:-1]))[0]
+    if change.size == 0:
+        return float(time[last + 1])
+    j = last + int(change[0])
+    a, b = v[j, 2], v[j + 1, 2]
+    w = a / (a - b) if a != b else 0.0
+    return float(time[j] + w * (time[j + 1] - time[j]))
+
+
 def projectile_metrics(time, position, velocity, contact_force, *, surface_height, radius, mass, gravity,
                        rest_speed) -> dict:
     """The projectile's impact measures of physics.md §12.1 from its sampled trajectory.
@@ -91,8 +126,10 @@ def projectile_metrics(time, position, velocity, contact_force, *, surface_heigh
     Returns a dict (SI): ``t_contact`` (t = 0 of the study: the first sample with a grain force),
     ``penetration_depth`` δ = max y with y = z_s − (z_c − R) (positive downward), ``final_depth`` (y at
     the end), ``rebound`` = z_c(end) − min z_c ≥ 0, ``first_stop_time`` (first V_z ≥ 0 after contact,
-    when δ is reached), ``stopping_time`` t_c (from contact until the speed stays below ``rest_speed``;
-    NaN if it never does), ``peak_deceleration`` max a_y with a_y = F_c,z/m − g (positive upward).
+    when δ is reached), ``final_stop_time`` (the study's t_c, the instant V_z reaches zero for good: see
+    :func:`final_stop_time`; NaN if the projectile does not stop), ``stopping_time`` (from contact until the speed
+    stays below ``rest_speed``; NaN if it never does), ``peak_deceleration`` max a_y with a_y = F_c,z/m − g
+    (positive upward). The times are from the first contact.
     """
     time = np.asarray(time, dtype=float)
     z = np.asarray(position, dtype=float)[:, 2]
@@ -102,7 +139,7 @@ def projectile_metrics(time, position, velocity, contact_force, *, surface_heigh
     nan = float("nan")
     if touching.size == 0:
         return {"t_contact": nan, "penetration_depth": nan, "final_depth": nan, "rebound": nan,
-                "first_stop_time": nan, "stopping_time": nan, "peak_deceleration": nan}
+                "first_stop_time": nan, "final_stop_time": nan, "stopping_time": nan, "peak_deceleration": nan}
     k0 = int(touching[0])
     t0 = time[k0]
     y = surface_height - (z - radius)
@@ -118,6 +155,7 @@ def projectile_metrics(time, position, velocity, contact_force, *, surface_heigh
         t_rest = nan
     return {
         "t_contact": float(t0),
+        "final_stop_time": final_stop_time(time[k0:], v[k0:]) - float(t0),
         "penetration_depth": float(np.max(y[after])),
         "final_depth": float(y[-1]),
         "rebound": float(z[-1] - np.min(z[after])),

@@ -82,7 +82,37 @@ def test_projectile_metrics_on_a_synthetic_trajectory():
     assert out["rebound"] == pytest.approx(0.0, abs=1e-12)
     assert out["first_stop_time"] == pytest.approx(v0 / a, abs=2e-4)
     assert out["stopping_time"] == pytest.approx(v0 / a, abs=2e-4)
+    assert out["final_stop_time"] == pytest.approx(v0 / a, abs=2e-4)
     assert out["peak_deceleration"] == pytest.approx(a, rel=1e-6)
+
+
+def test_final_stop_time_ignores_jitter_at_rest():
+    """The study's t_c on a trajectory that decelerates, rebounds, comes to rest at t_end and then jitters at
+    ±2 mm/s for ever (a float32 projectile that cannot rest): ``final_stop_time`` is the last zero of V_z before
+    the speed stays below 1 % of V_p; ``stopping_time`` (below 1 mm/s for good) is NaN, as the projectile never
+    goes below the rest speed. Without the jitter both are found; a projectile still fast at the end has none."""
+    from demwarp.analysis import final_stop_time
+
+    dt = 1e-5
+    t = np.arange(0.0, 0.1, dt)
+    v_p, t_down, t_end = 1.4, 0.02, 0.03
+    # down at V_p to 0 at t_down, up to +0.05 m/s and back to 0 at t_end (the rebound), then rest
+    vz = np.where(t < t_down, -v_p * (1 - t / t_down),
+                  np.where(t < t_end, 0.05 * np.sin(np.pi * (t - t_down) / (t_end - t_down)), 0.0))
+    jitter = np.where(t > t_end, 2e-3 * np.sign(np.sin(2 * np.pi * t / 7e-4)), 0.0)
+    vel = np.column_stack([0 * t, 0 * t, vz + jitter])
+    z = 0.1 + np.cumsum(vel[:, 2]) * dt
+    pos = np.column_stack([0 * t, 0 * t, z])
+    force = np.column_stack([0 * t, 0 * t, np.full_like(t, 0.1)])
+    out = analysis.projectile_metrics(t, pos, vel, force, surface_height=0.1, radius=0.005, mass=0.01, gravity=9.81,
+                                      rest_speed=1e-3)
+    assert out["final_stop_time"] == pytest.approx(t_end, abs=2 * dt)
+    assert out["first_stop_time"] == pytest.approx(t_down, abs=2 * dt)
+    assert np.isnan(out["stopping_time"])
+    calm = np.column_stack([0 * t, 0 * t, vz])
+    assert final_stop_time(t, calm) == pytest.approx(t_end, abs=2 * dt)
+    still_going = np.column_stack([0 * t, 0 * t, -v_p * np.exp(-t / 0.5)])
+    assert np.isnan(final_stop_time(t, still_going))
 
 
 @pytest.mark.parametrize("rim", [0.0220, 0.0223, 0.0226, 0.0229])
