@@ -65,7 +65,7 @@ def main(argv=None):
     from demwarp.simulation import Simulation, init_warp
 
     wp = init_warp()
-    grains, width, height = stacked_bed(1, HERE / "data" / "tile.npz")
+    grains, width, _ = stacked_bed(1, HERE / "data" / "tile.npz")
     text = SCENE.format(precision="float64", mu=0.5, mur=0.05, mu_ss=0.52, mur_ss=0.3, width=width + 1e-5,
                         skin=3e-4, block=100, pair_list="full", slot_layout="row")
     sim = Simulation.from_scene(load_scene_text(text, source="<history>"), device=a.device, grains=grains)

@@ -270,8 +270,9 @@ class StageRelax:
 @dataclass(frozen=True)
 class ProjectileSpec:
     """The projectile of an ``impact``: ``material``, ``diameter`` [m], ``drop_height`` h [m] (its bottom above
-    the surface at release; it starts just above the grains with V_p = sqrt(2 g h)), and its spin: a vector
-    ``spin`` [rad/s], or ``spin_ratio`` K_ω/K_v about the unit ``spin_axis`` (physics.md §12.1)."""
+    the surface at release; it starts just above the grains with V_p = sqrt(2 g h)), its spin: a vector
+    ``spin`` [rad/s], or ``spin_ratio`` K_ω/K_v about the unit ``spin_axis`` (physics.md §12.1), and the
+    ``position`` (x, y) [m] of the impact point (default the container's axis; the crater is measured about it)."""
 
     material: str
     diameter: float
@@ -279,6 +280,7 @@ class ProjectileSpec:
     spin: tuple = (0.0, 0.0, 0.0)
     spin_ratio: float | None = None
     spin_axis: tuple = (0.0, 0.0, 1.0)
+    position: tuple = (0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -478,7 +480,8 @@ def _impact(c, bd, path, line, material_name):
     ppath = f"{path}.projectile"
     pline = c.line(bd, "projectile", line) if bd is not None else line
     pd = c.mapping((bd or {}).get("projectile"), ppath, pline,
-                   ("material", "diameter", "drop_height", "spin"), required=("material", "diameter", "drop_height"))
+                   ("material", "diameter", "drop_height", "spin", "position"),
+                   required=("material", "diameter", "drop_height"))
     spin, ratio, axis = (0.0, 0.0, 0.0), None, (0.0, 0.0, 1.0)
     if pd is not None and isinstance(pd.get("spin"), dict):
         sd = c.mapping(pd["spin"], f"{ppath}.spin", c.line(pd, "spin", pline), ("ratio", "axis"), required=("ratio",))
@@ -496,6 +499,7 @@ def _impact(c, bd, path, line, material_name):
         diameter=c.number(pd, "diameter", ppath, 0.01, lo=0.0, lo_open=True),
         drop_height=c.number(pd, "drop_height", ppath, 0.1, lo=0.0),
         spin=spin, spin_ratio=ratio, spin_axis=axis,
+        position=c.vector(pd, "position", ppath, (0.0, 0.0), length=2),
     )
     return StageImpact(
         projectile=proj,
@@ -877,10 +881,25 @@ def _check_stage_order(c, stages, raw, line, *, generated, container):
     width = container.diameter if container.shape == "cylinder" else (
         min(container.size) if container.shape == "box" and container.size else None)
     for k in impacts:
-        d = stages[k].projectile.diameter
+        p = stages[k].projectile
+        d = p.diameter
         if width is not None and d >= width:
             c.fail(f"stages[{k}].impact.projectile.diameter", c.line(raw, k, line),
                    f"{d:g} m does not fit in the container ({width:g} m wide)")
+        elif _outside(container, p.position, 0.5 * d):
+            c.fail(f"stages[{k}].impact.projectile.position", c.line(raw, k, line),
+                   f"a {d:g} m projectile at (x, y) = ({p.position[0]:g}, {p.position[1]:g}) m does not fit in the "
+                   f"container")
+
+
+def _outside(container, xy, radius) -> bool:
+    """Whether a sphere of ``radius`` [m] centred above (x, y) [m] crosses the container's side walls."""
+    x, y = xy
+    if container.shape == "cylinder":
+        return math.hypot(x, y) + radius > 0.5 * container.diameter
+    if container.shape == "box" and container.size:
+        return abs(x) + radius > 0.5 * container.size[0] or abs(y) + radius > 0.5 * container.size[1]
+    return False
 
 
 def load_scene(path, overrides=()) -> Scene:
@@ -948,7 +967,8 @@ def _stage_dict(stage, plain) -> dict:
     body = {k: v for k, v in plain(stage).items() if v is not None}
     if stage.kind == "impact":
         p = stage.projectile
-        proj = {"material": p.material, "diameter": p.diameter, "drop_height": p.drop_height}
+        proj = {"material": p.material, "diameter": p.diameter, "drop_height": p.drop_height,
+                "position": list(p.position)}
         proj["spin"] = list(p.spin) if p.spin_ratio is None else {"ratio": p.spin_ratio, "axis": list(p.spin_axis)}
         body["projectile"] = proj
     return body

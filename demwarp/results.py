@@ -192,6 +192,7 @@ def run_row(result: Result) -> dict:
             omega = np.asarray(spec.spin, dtype=float)
         axis = omega / np.linalg.norm(omega) if np.linalg.norm(omega) > 0 else np.array([0.0, 0.0, 1.0])
         row.update(drop_height=spec.drop_height, projectile_diameter=spec.diameter, impact_speed=v_p,
+                   impact_x=spec.position[0], impact_y=spec.position[1],
                    spin=float(np.linalg.norm(omega)), spin_ratio=analysis.spin_ratio(np.linalg.norm(omega), v_p,
                                                                                      spec.diameter),
                    spin_axis_label="none" if not np.any(omega) else

@@ -132,8 +132,9 @@ def _surface_height(runner):
 
 
 def place_projectile(runner, spec):
-    """A :class:`demwarp.projectile.Projectiles` of one sphere above the axis, just clear of every grain,
-    moving down at V_p = sqrt(2 g h) with the asked spin (|ω| = (V_p/D_p) sqrt(10 K_ω/K_v), physics.md §12.1)."""
+    """A :class:`demwarp.projectile.Projectiles` of one sphere above the impact point ``spec.position`` (the axis by
+    default), just clear of every grain, moving down at V_p = sqrt(2 g h) with the asked spin
+    (|ω| = (V_p/D_p) sqrt(10 K_ω/K_v), physics.md §12.1)."""
     from .projectile import Projectiles
 
     sim = runner.sim
@@ -141,7 +142,8 @@ def place_projectile(runner, spec):
     r_p = 0.5 * spec.diameter
     h = sim.state.to_host(("x", "radius"))
     x, r = h["x"], h["radius"]
-    rho = np.hypot(x[:, 0], x[:, 1])
+    x0, y0 = spec.position
+    rho = np.hypot(x[:, 0] - x0, x[:, 1] - y0)
     under = rho < r_p + r
     # lowest centre height at which the sphere touches no grain, plus a gap of 1 % of the smallest radius
     z_c = float(np.max(x[under, 2] + np.sqrt((r_p + r[under]) ** 2 - rho[under] ** 2))) if under.any() else r_p
@@ -155,7 +157,7 @@ def place_projectile(runner, spec):
     names = sim.model.material_names
     m = names.index(spec.material)
     down = np.asarray(sim.model.gravity) / g if g > 0 else np.array([0.0, 0.0, -1.0])
-    return Projectiles([[0.0, 0.0, z_c]], [v_p * down], [omega], [r_p], [m], [scene.materials[spec.material].density],
+    return Projectiles([[x0, y0, z_c]], [v_p * down], [omega], [r_p], [m], [scene.materials[spec.material].density],
                        sim.state.grain_count, len(sim.model.walls), sim.state.scalar, sim.device,
                        compensated=sim.state.compensated), v_p, omega
 
@@ -209,7 +211,7 @@ def impact_results(runner, spec, z_s, rest_speed) -> dict:
     d_max = 2 * sim.model.radius_max
     h = sim.state.to_host(("x", "radius"))
     r, prof = analysis.crater_profile(h["x"], h["radius"], sim.scene.container, cell=d_max, margin=d_max,
-                                      bin_width=d_max)
+                                      bin_width=d_max, centre=spec.position)
     out["crater_diameter"] = analysis.crater_diameter(r, prof)
     out["surface_height"] = z_s
     return out

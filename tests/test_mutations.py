@@ -154,6 +154,10 @@ BROKEN = [
     ("projectile-wider-than-container", _set("stages.3.impact.projectile.diameter", 0.05),
      "stages[3].impact.projectile.diameter"),
     ("box-one-side", _set("container", {"shape": "box", "size": [0.02], "material": "wall"}), "container.size"),
+    ("projectile-outside", _set("stages.3.impact.projectile.position", [0.5, 0.0]),
+     "stages[3].impact.projectile.position"),
+    ("projectile-position-3d", _set("stages.3.impact.projectile.position", [0.0, 0.0, 0.1]),
+     "stages[3].impact.projectile.position"),
     # missing files
     ("missing-grain-file", _set("grains", {"file": "no/such/bed.h5"}), "no/such/bed.h5"),
     ("missing-csv", _set("grains", {"file": "no/such/grains.csv", "material": "sand"}), "no/such/grains.csv"),
@@ -212,6 +216,24 @@ def test_valid_mutation_runs(mutate, tmp_path, capsys):
     code, err = _run(tmp_path, scene, capsys)
     assert code == 0, err
     assert (tmp_path / "out" / "result.h5").exists()
+
+
+def test_off_axis_impact_lands_where_asked(tmp_path, capsys):
+    """``projectile.position`` puts the impact point off the axis: the projectile starts above (x, y), and the
+    run's table row records the point (the crater is measured about it)."""
+    import h5py
+
+    from demwarp import results
+
+    scene = _base()
+    _set("stages.3.impact.projectile.position", [0.002, -0.001])(scene)
+    code, err = _run(tmp_path, scene, capsys)
+    assert code == 0, err
+    with h5py.File(tmp_path / "out" / "result.h5") as f:
+        first = f["observables/projectile/position/value"][0]
+    assert first[:2] == pytest.approx([0.002, -0.001], abs=1e-9)
+    row = results.table(tmp_path)[0]
+    assert (row["impact_x"], row["impact_y"]) == (0.002, -0.001)
 
 
 def test_base_scene_runs(tmp_path, capsys):
