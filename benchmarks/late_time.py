@@ -205,6 +205,7 @@ def main(argv=None):
     p.add_argument("--precision", nargs="+", default=list(PRECISIONS), choices=PRECISIONS)
     p.add_argument("--parts", nargs="+", default=["impact", "settle"], choices=["impact", "settle"])
     p.add_argument("--realisations", type=int, help="beds per precision (default 3; --quick 2)")
+    p.add_argument("--first", type=int, default=0, help="the first realisation to run (more beds for the spread)")
     p.add_argument("--out", default=str(HERE / "results"))
     a = p.parse_args(argv)
     cfg = dict(QUICK if a.quick else STANDARD)
@@ -222,7 +223,9 @@ def main(argv=None):
     result = {"meta": meta, "impact": [], "settle": []}
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    path = out / f"late_time_{'cuda' if dev.is_cuda else 'cpu'}_{date}{'_quick' if a.quick else ''}.json"
+    tag = ("_quick" if a.quick else "") + (f"_from{a.first}" if a.first else "") + \
+        ("" if a.precision == list(PRECISIONS) else "_" + "_".join(a.precision))
+    path = out / f"late_time_{'cuda' if dev.is_cuda else 'cpu'}_{date}{tag}.json"
 
     def save():
         path.write_text(json.dumps(result, indent=1))
@@ -230,7 +233,7 @@ def main(argv=None):
     if "impact" in a.parts:
         beds, width, n = write_beds(work, cfg["grains"], cfg["realisations"])
         meta["impact_grains"] = n
-        for bed in beds:  # realisation by realisation, so that an interrupted run has every precision of a bed
+        for bed in beds[a.first:]:  # realisation by realisation, so that an interrupted run has every precision of a bed
             for prec in a.precision:
                 r = run_impact(prec, bed, width, cfg, a.device, work)
                 result["impact"].append(r)
