@@ -57,6 +57,20 @@ def lattice_sites(container, pitch, count, floor_gap):
     return sites[:count]
 
 
+#: the least gap [share of the radius] between a generated grain and a cylinder's wall
+WALL_GAP = 0.01
+
+
+def _inside_cylinder(xy, radius, wall_radius):
+    """(x, y) [m] of grains of ``radius`` moved radially inward where they would reach the cylinder's wall."""
+    rho = np.hypot(xy[:, 0], xy[:, 1])
+    limit = wall_radius - (1.0 + WALL_GAP) * radius
+    out = rho > limit
+    xy = xy.copy()
+    xy[out] *= (limit[out] / rho[out])[:, None]
+    return xy
+
+
 def generate_bed(count, diameters, weights, material_index, container, seed) -> GrainSet:
     """A loose, overlap-free column of ``count`` grains in ``container`` (see the module docstring)."""
     rng = np.random.default_rng(seed)
@@ -65,6 +79,11 @@ def generate_bed(count, diameters, weights, material_index, container, seed) -> 
     x = lattice_sites(container, pitch, count, floor_gap=0.0)
     slack = 0.5 * (pitch - d)[:, None]
     x = x + rng.uniform(-1.0, 1.0, (count, 3)) * slack * 0.9
+    if container.shape == "cylinder":
+        # a site near the wall on a diagonal has its lattice cell's corner outside the cylinder, and a jitter
+        # towards that corner would put the grain into the wall: such grains move in, radially, to a gap of
+        # WALL_GAP of their radius (the lattice's room between sites keeps them clear of their neighbours)
+        x[:, :2] = _inside_cylinder(x[:, :2], 0.5 * d, 0.5 * container.diameter)
     v = rng.normal(0.0, INITIAL_SPEED / math.sqrt(3), (count, 3))
     return GrainSet(position=x, radius=0.5 * d, material=np.full(count, material_index, dtype=np.int32),
                     velocity=v, angular_velocity=np.zeros((count, 3)))

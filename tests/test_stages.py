@@ -44,6 +44,16 @@ def test_draw_diameters_follows_the_weights():
     assert np.all(np.abs(counts - 10000 * np.array(w) / sum(w)) <= 1)
 
 
+@pytest.mark.parametrize("diameter", [0.12, 0.125])
+def test_generated_grains_clear_a_wide_cylinder_wall(diameter):
+    """Three layers in a wide cylinder, where some outermost lattice sites lie near the diagonal: jittered towards
+    their cell's corner, grains used to reach into the wall (the study's dense scene by 0.24 of a radius)."""
+    n = int(3 * np.pi * (diameter / 2) ** 2 / 1.47e-3**2)
+    g = generate_bed(n, [0.6e-3, 1.4e-3], [1, 1], 0, Container("cylinder", diameter=diameter, material="w"), seed=3)
+    reach = np.hypot(g.position[:, 0], g.position[:, 1]) + g.radius
+    assert reach.max() < 0.5 * diameter
+
+
 @pytest.mark.parametrize("container", [Container("cylinder", diameter=0.03, material="w"),
                                        Container("box", size=(0.02, 0.03), material="w")])
 def test_generated_bed_has_no_overlap_and_fits(container):
