@@ -176,7 +176,8 @@ def run_row(result: Result) -> dict:
     projectile diameter, V_p, spin ω, K_ω/K_v, spin axis label, the friction of each material pair) and every
     ``/results`` measure, plus the revolution angle α about the spin axis."""
     sc = result.scene
-    row = {"name": sc.name, "run": str(__import__("pathlib").Path(result.path).parent)}
+    row = {"name": sc.name, "run": str(__import__("pathlib").Path(result.path).parent),
+           "device_name": str(result.file["h5md/creator"].attrs.get("device", ""))}
     for inter in sc.interactions:
         a, b = inter.between
         row[f"friction_{a}_{b}"] = inter.friction

@@ -86,7 +86,10 @@ class Runner:
                 log.warning("output.vtk: pyvista is not installed here, so no VTK files are written")
         if resume is None:
             (self.out_dir / "scene.yaml").write_text(self.scene_yaml)
-            self.writer = WriterH5MD(self.out_dir / "result.h5", self.scene_yaml)
+            import warp as wp
+
+            self.writer = WriterH5MD(self.out_dir / "result.h5", self.scene_yaml,
+                                     device_name=wp.get_device(sim.device).name)
             g = sim.grains
             self.writer.particles("grains", g.radius, g.material, range(g.count), sim.model.material_names,
                                  frame_dtype=_frame_dtype(sim))

@@ -1,6 +1,7 @@
 """Parameter sweeps on Dask (DESIGN §10).
 
-    python -m demwarp.sweep SWEEP.yaml [--scheduler local|ADDRESS] [--workers N] [--out DIR]
+    python -m demwarp.sweep SWEEP.yaml [--scheduler local|serial|ADDRESS] [--workers N] [--out DIR]
+                                       [--max-time SECONDS] [--skip-done TABLE.csv]
 
 A sweep file names a base scene and the overrides to vary, in ``--set`` syntax::
 
@@ -25,6 +26,13 @@ and ``done.json`` once finished), and ``table.csv`` / ``table.h5``: one row per 
 (``set:<key>`` columns), status, error and ``/results``, rewritten as runs finish. A sweep run again skips what
 is done (an interrupted sweep resumes). Progress lines give the done / running / failed counts; the Dask
 dashboard address is printed at the start.
+
+``--scheduler serial`` runs the beds, then the impacts, one after another in this process, without Dask (a machine
+without ``distributed``, or one GPU). With ``--max-time`` it starts no run after that many seconds and stops the
+one that would run past them with SIGTERM (its checkpoint is kept: the next call resumes it), so a sweep can go
+on in slots of fixed length. ``--skip-done TABLE.csv`` leaves out the runs that a table of an earlier sweep (this
+sweep's ``table.csv``, or a table gathered from several) lists as ok, by run id (a digest of the overrides), so
+their beds are not computed again either: a sweep whose output directory is gone goes on from its table.
 """
 
 from __future__ import annotations
@@ -182,10 +190,11 @@ def _worker_device(device: str) -> str:
     return f"cuda:{index % max(count, 1)}"
 
 
-def run_job(job: dict, device: str, after=None) -> dict:
+def run_job(job: dict, device: str, after=None, timeout=None) -> dict:
     """Run one scene in a subprocess (a Dask task): writes scene.yaml, overrides.json and, on success, done.json.
-    Returns the job's outcome: status ok / failed / skipped, the error line, the wall time. ``after`` is the
-    outcome of the bed this run starts from (a failed bed fails the run)."""
+    Returns the job's outcome: status ok / failed / interrupted / skipped, the error line, the wall time. ``after``
+    is the outcome of the bed this run starts from (a failed bed fails the run). After ``timeout`` seconds the run
+    is sent SIGTERM: it checkpoints and stops, and the outcome is "interrupted" (a later call resumes it)."""
     import yaml
 
     out = pathlib.Path(job["dir"])
@@ -203,13 +212,22 @@ def run_job(job: dict, device: str, after=None) -> dict:
     if (out / "checkpoint.h5").exists() and (out / "result.h5").exists():  # an interrupted run: continue it
         cmd = [sys.executable, "-m", "demwarp.scenario", str(scene_path), "--quiet", "--resume", str(out),
                "--device", _worker_device(device)]
-    p = subprocess.run(cmd, capture_output=True, text=True)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        stdout, stderr = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.terminate()  # SIGTERM: the scene checkpoints at the end of its step block
+        stdout, stderr = proc.communicate()
+        return {"id": job["id"], "status": "interrupted", "error": "stopped at --max-time (resumable)",
+                "wall_s": time.perf_counter() - t}
+    p = subprocess.CompletedProcess(cmd, proc.returncode, stdout, stderr)
     wall = time.perf_counter() - t
     if p.returncode != 0:
         lines = [ln for ln in p.stderr.strip().splitlines() if ln.startswith("error:")] or \
             p.stderr.strip().splitlines()[-1:] or [f"exit status {p.returncode}"]
         return {"id": job["id"], "status": "failed", "error": lines[-1], "exit_status": p.returncode, "wall_s": wall}
-    outcome = {"id": job["id"], "status": "ok", "error": "", "wall_s": wall}
+    outcome = {"id": job["id"], "status": "ok", "error": "", "wall_s": wall, "device": _worker_device(device),
+               "date": time.strftime("%Y-%m-%d")}
     (out / "done.json").write_text(json.dumps(outcome))
     return outcome
 
@@ -235,8 +253,8 @@ def write_table(sweep: Sweep, impacts, outcomes):
     rows = []
     for job in impacts:
         o = outcomes.get(job["id"], {"status": job.get("status", "pending"), "error": job.get("error", "")})
-        row = {"run": job["id"], "status": o.get("status"), "error": o.get("error", ""),
-               "wall_s": o.get("wall_s", np.nan)}
+        row = {"run": job["id"], "bed": job.get("bed", ""), "status": o.get("status"), "error": o.get("error", ""),
+               "wall_s": o.get("wall_s", np.nan), "device": o.get("device", ""), "date": o.get("date", "")}
         row.update({f"set:{k}": v for k, v in job["overrides"].items()})
         row.update(o.get("measures", {}))
         rows.append(row)
@@ -288,11 +306,26 @@ def client_for(scheduler: str, workers: int | None, device: str):
     return Client(cluster)
 
 
-def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, quiet=False) -> list:
-    """Plan the sweep, run the beds then the impacts on Dask, keep the table up to date; returns its rows."""
-    from distributed import as_completed
+def done_runs(table_path) -> set:
+    """The ids of the runs a sweep table (``table.csv``, or one gathered from several) lists as ok."""
+    import csv
 
+    path = pathlib.Path(table_path)
+    if not path.is_file():
+        raise ConfigError([("--skip-done", f"no table at {path}")])
+    with open(path, newline="") as fh:
+        return {row["run"] for row in csv.DictReader(fh) if row.get("status") == "ok" and row.get("run")}
+
+
+def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, quiet=False, max_time=None, skip=()) -> list:
+    """Plan the sweep, run the beds then the impacts (on Dask, or one after another with ``scheduler="serial"``,
+    for at most ``max_time`` seconds), keep the table up to date; returns its rows. Runs whose id is in ``skip``
+    are left out (done in an earlier sweep)."""
     beds, impacts = plan(sweep)
+    if skip:
+        impacts = [j for j in impacts if j["id"] not in skip]
+        needed = {j.get("bed") for j in impacts}
+        beds = {k: v for k, v in beds.items() if k in needed}
     device = sweep.device
     if device in ("cuda", "auto"):
         device = "cuda" if _gpu_count() else "cpu"
@@ -300,6 +333,13 @@ def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, quiet=False) -> 
     write_table(sweep, impacts, outcomes)
     todo = [j for j in impacts if j.get("status") != "invalid"]
     say = (lambda *a: None) if quiet else (lambda msg: print(msg, flush=True))
+    if scheduler == "serial":
+        return _run_serial(sweep, beds, impacts, todo, outcomes, device, max_time, say)
+    try:
+        from distributed import as_completed
+    except ImportError:
+        raise ConfigError([("--scheduler", "Dask's distributed is not installed here: pip install "
+                                           "'dask[distributed]', or run with --scheduler serial")]) from None
     with client_for(scheduler, workers or sweep.workers, device) as client:
         say(f"demwarp sweep: {len(beds)} bed(s), {len(todo)} impact run(s) ({len(outcomes)} invalid); "
             f"dashboard {client.dashboard_link}")
@@ -330,6 +370,46 @@ def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, quiet=False) -> 
     return rows
 
 
+def _run_serial(sweep, beds, impacts, todo, outcomes, device, max_time, say) -> list:
+    """The beds, then the impacts, one after another (``--scheduler serial``), within ``max_time`` seconds."""
+    t0 = time.perf_counter()
+    say(f"demwarp sweep: {len(beds)} bed(s), {len(todo)} impact run(s) ({len(outcomes)} invalid), one at a time"
+        + (f", for at most {max_time:g} s" if max_time is not None else ""))
+
+    def left():
+        return None if max_time is None else max_time - (time.perf_counter() - t0)
+
+    bed_outcomes = {}
+    stopped = False
+    counts = {"ok": 0, "failed": 0, "interrupted": 0}
+    for job in [*beds.values(), *todo]:
+        is_bed = job["id"] in beds
+        if left() is not None and left() <= 0:
+            stopped = True
+            break
+        after = None if is_bed else bed_outcomes.get(job.get("bed"))
+        o = run_job(job, device, after, timeout=left())
+        if is_bed:
+            bed_outcomes[job["id"]] = o
+        else:
+            if o["status"] == "ok":
+                o = {**o, "measures": measures(job)}
+            outcomes[job["id"]] = o
+            write_table(sweep, impacts, outcomes)
+        counts[o["status"] if o["status"] in counts else "failed"] += not is_bed
+        say(f"  {o['id']}: {o['status']}{' (already done)' if o.get('skipped') else ''}"
+            f"{' — ' + o['error'] if o.get('error') else ''}   [done {counts['ok']}, failed {counts['failed']}, "
+            f"interrupted {counts['interrupted']}]")
+        if o["status"] == "interrupted":
+            stopped = True
+            break
+    rows = write_table(sweep, impacts, outcomes)
+    pending = sum(1 for r in rows if r["status"] in ("pending", "interrupted"))
+    say(f"table: {sweep.out / 'table.csv'}" + (f" ({pending} run(s) left for the next call: --max-time reached)"
+                                              if stopped else ""))
+    return rows
+
+
 def _gpu_count() -> int:
     """CUDA devices Warp sees here (0 without a driver)."""
     try:
@@ -343,7 +423,12 @@ def _gpu_count() -> int:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m demwarp.sweep", description="Run a demwarp parameter sweep on Dask.")
     p.add_argument("sweep", help="sweep file (YAML)")
-    p.add_argument("--scheduler", default="local", help="local (a new local cluster) or a scheduler address")
+    p.add_argument("--scheduler", default="local",
+                   help="local (a new local Dask cluster), serial (one run after another, no Dask) or a scheduler "
+                        "address")
+    p.add_argument("--max-time", type=float, help="serial: start no run after this many seconds; stop the one "
+                                                  "running then with a checkpoint (the next call resumes it)")
+    p.add_argument("--skip-done", metavar="TABLE", help="leave out the runs this table lists as ok (by run id)")
     p.add_argument("--workers", type=int, help="workers of the local cluster (default: one per GPU, else per core)")
     p.add_argument("--out", help="output directory (default: the sweep's out)")
     p.add_argument("--quiet", action="store_true")
@@ -353,7 +438,11 @@ def main(argv=None) -> int:
         logging.getLogger(name).setLevel(logging.WARNING)
     try:
         sweep = load_sweep(a.sweep, out=a.out)
-        rows = run_sweep(sweep, scheduler=a.scheduler, workers=a.workers, quiet=a.quiet)
+        if a.max_time is not None and a.scheduler != "serial":
+            raise ConfigError([("--max-time", "needs --scheduler serial (a Dask sweep runs its runs at once)")])
+        skip = done_runs(a.skip_done) if a.skip_done else set()
+        rows = run_sweep(sweep, scheduler=a.scheduler, workers=a.workers, quiet=a.quiet, max_time=a.max_time,
+                         skip=skip)
     except ConfigError as exc:
         for line in exc.lines():
             print(f"error: {line}", file=sys.stderr)
@@ -361,7 +450,11 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("error: interrupted; finished runs are kept, run the sweep again to go on", file=sys.stderr)
         return 130
-    return 0 if all(r["status"] == "ok" for r in rows) else 1
+    if any(r["status"] in ("failed", "invalid") for r in rows):
+        return 1
+    if any(r["status"] in ("pending", "interrupted") for r in rows):
+        return 4  # --max-time reached: call again to go on
+    return 0
 
 
 if __name__ == "__main__":

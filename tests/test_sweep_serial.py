@@ -1,0 +1,82 @@
+"""Sweeps without Dask (``--scheduler serial``): in slots of fixed length (``--max-time``), and from the table of
+an earlier sweep whose output is gone (``--skip-done``) — how the study's GPU campaign goes on across sessions."""
+
+import csv
+
+import yaml
+
+from conftest import ROOT
+
+
+def _sweep(tmp_path, heights):
+    s = yaml.safe_load((ROOT / "scenarios" / "sweep_small.yaml").read_text())
+    s["base"] = str(ROOT / "scenarios" / "sweep_small_base.yaml")
+    s["grid"] = {"stages.impact.projectile.drop_height": heights}
+    s.pop("runs")
+    path = tmp_path / "sweep.yaml"
+    path.write_text(yaml.safe_dump(s))
+    return path
+
+
+def _table(out):
+    with open(out / "table.csv") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_serial_sweep_in_slots_and_from_an_earlier_table(tmp_path, capsys):
+    from demwarp.sweep import main
+
+    path = _sweep(tmp_path, [0.02, 0.05])
+    out = tmp_path / "out"
+    # a slot of no time starts nothing: every run pending, exit 4 (call again)
+    assert main([str(path), "--out", str(out), "--scheduler", "serial", "--max-time", "0"]) == 4
+    assert [r["status"] for r in _table(out)] == ["pending", "pending"]
+    # a slot long enough: the bed and both impacts, one after another
+    assert main([str(path), "--out", str(out), "--scheduler", "serial", "--max-time", "900"]) == 0
+    rows = _table(out)
+    assert [r["status"] for r in rows] == ["ok", "ok"]
+    assert all(float(r["penetration_depth"]) > 0 and r["device_name"] == "CPU" and r["date"] for r in rows)
+    assert "one at a time" in capsys.readouterr().out
+    # the output directory gone, a third height added: only the new run (and its bed) are computed
+    table = tmp_path / "campaign.csv"
+    (out / "table.csv").rename(table)
+    path = _sweep(tmp_path, [0.02, 0.05, 0.1])
+    fresh = tmp_path / "fresh"
+    assert main([str(path), "--out", str(fresh), "--scheduler", "serial", "--skip-done", str(table)]) == 0
+    rows = _table(fresh)
+    assert len(rows) == 1 and rows[0]["set:stages.impact.projectile.drop_height"] == "0.1"
+    assert len(list((fresh / "beds").iterdir())) == 1
+
+
+def test_a_run_stopped_at_the_slot_end_resumes(tmp_path):
+    """run_job with a timeout sends SIGTERM: the outcome is interrupted, and the next call finishes the run (from
+    its checkpoint when the scene had started stepping)."""
+    from demwarp.sweep import load_sweep, plan, run_job
+
+    path = _sweep(tmp_path, [0.05])
+    beds, impacts = plan(load_sweep(path, out=tmp_path / "out"))
+    bed = next(iter(beds.values()))
+    first = run_job(bed, "cpu", timeout=6.0)
+    assert first["status"] == "interrupted" and "resumable" in first["error"]
+    again = run_job(bed, "cpu")
+    assert again["status"] == "ok"
+    assert run_job(impacts[0], "cpu", again)["status"] == "ok"
+
+
+def test_dask_missing_is_one_line(tmp_path, capsys, monkeypatch):
+    """Without distributed, a Dask sweep says what to do instead (one line, exit 2)."""
+    import builtins
+
+    from demwarp.sweep import main
+
+    real = builtins.__import__
+
+    def no_distributed(name, *a, **k):
+        if name == "distributed" or name.startswith("distributed."):
+            raise ImportError(name)
+        return real(name, *a, **k)
+
+    monkeypatch.setattr(builtins, "__import__", no_distributed)
+    assert main([str(_sweep(tmp_path, [0.05])), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--scheduler serial" in err[0]
