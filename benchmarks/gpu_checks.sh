@@ -13,10 +13,12 @@
 #   bash benchmarks/gpu_checks.sh late OUT         # issue 18: benchmarks/late_time.py (impacts to rest, settles)
 #   bash benchmarks/gpu_checks.sh beds OUT ARGS... # issue 17: benchmarks/bed_packing.py ARGS (packing fraction
 #                                                  # against the settle friction)
+#   bash benchmarks/gpu_checks.sh study OUT SWEEP [SECONDS] # issue 17: a slot of a study sweep (default 540 s),
+#                                                  # packed into OUT (table and trajectories)
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e .).
 set -u
-part=${1:?part: throughput, tests, precision, late, beds, paper or settle}
+part=${1:?part: throughput, tests, precision, late, beds, study, paper or settle}
 out=${2:?output directory}
 mkdir -p "$out"
 quiet() { grep -v "^Module"; }
@@ -57,6 +59,13 @@ beds)
   date -u | tee -a "$out/beds.log"
   timeout 570 python3 benchmarks/bed_packing.py --device cuda:0 --out "$out" "${@:3}" 2>&1 | quiet | tee -a "$out/beds.log"
   ;;
+study)
+  sweep=${3:?the study sweep file}; slot=${4:-540}
+  date -u | tee -a "$out/study.log"
+  python3 -m demwarp.sweep "$sweep" --scheduler serial --max-time "$slot" --skip-done docs/study/runs.csv \
+    --out /tmp/demwarp_study 2>&1 | quiet | tee -a "$out/study.log"
+  python3 benchmarks/study_campaign.py pack /tmp/demwarp_study "$out" 2>&1 | tee -a "$out/study.log"
+  ;;
 paper)
   date -u
   timeout 560 python3 benchmarks/paper_timing.py --device cuda --out /tmp/demwarp_paper_timing \
@@ -70,7 +79,7 @@ settle)
     2>&1 | quiet | tee -a "$out/settle.log"
   ;;
 *)
-  echo "unknown part: $part (throughput, tests, precision, late, beds, paper or settle)" >&2
+  echo "unknown part: $part (throughput, tests, precision, late, beds, study, paper or settle)" >&2
   exit 2
   ;;
 esac

@@ -9,6 +9,8 @@ A sweep file names a base scene and the overrides to vary, in ``--set`` syntax::
     out: runs/sweep-morphology        # where the runs go (--out wins)
     device: auto                      # each run's --device (cuda: one Dask worker per GPU)
     impact_keys: [stages.impact, stages.relax]   # keys that do not change the bed (prefixes)
+    set:                              # overrides of every run (before its own)
+      stages.impact.duration: 0.1
     grid:                             # every combination...
       stages.impact.projectile.drop_height: [0.075, 0.25, 0.5, 1.0]
       stages.settle.friction: [0.52, 0.1, 0.0]
@@ -56,7 +58,7 @@ from .errors import ConfigError
 
 log = logging.getLogger(__name__)
 
-SWEEP_KEYS = ("base", "out", "device", "impact_keys", "grid", "runs", "name", "workers")
+SWEEP_KEYS = ("base", "out", "device", "impact_keys", "set", "grid", "runs", "name", "workers")
 
 
 @dataclass
@@ -104,11 +106,15 @@ def load_sweep(path, out=None) -> Sweep:
     listed = raw.get("runs") or []
     if not isinstance(listed, list) or any(not isinstance(r, dict) for r in listed):
         raise ConfigError([(f"{where}: runs", "must be a list of mappings of overrides")])
+    common = raw.get("set") or {}
+    if not isinstance(common, dict):
+        raise ConfigError([(f"{where}: set", "must map keys to values (the overrides of every run)")])
     keys = list(grid)
     combos = [dict(zip(keys, (_text(v) for v in values))) for values in itertools.product(*grid.values())]
     runs = (combos if grid else []) + [{k: _text(v) for k, v in r.items()} for r in listed]
     if not runs:
         runs = [{}]
+    runs = [{**{k: _text(v) for k, v in common.items()}, **r} for r in runs]
     out_dir = pathlib.Path(out) if out else pathlib.Path(str(raw.get("out", f"runs/sweep-{path.stem}")))
     impact_keys = tuple(raw.get("impact_keys", ("stages.impact", "stages.relax")))
     return Sweep(source=path, base=base, out=out_dir, device=str(raw.get("device", "auto")),

@@ -85,8 +85,8 @@ def test_morphology_notebook_draws_the_sweep(sweep_file, tmp_path, monkeypatch):
     assert (tmp_path / "fig2_morphology.png").exists()
 
 
-@pytest.mark.parametrize("name,beds,runs", [("sweep_morphology", 4, 24), ("sweep_friction", 1, 3),
-                                            ("sweep_spin", 1, 9)])
+@pytest.mark.parametrize("name,beds,runs", [("study_phi0554", 1, 23), ("study_phi0602", 1, 8),
+                                            ("study_phi0629", 1, 8)])
 def test_paper_sweeps_plan(name, beds, runs):
     """The study's sweep files validate every run's scene and share the beds as meant."""
     from demwarp.sweep import load_sweep, plan

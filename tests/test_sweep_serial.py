@@ -2,6 +2,7 @@
 an earlier sweep whose output is gone (``--skip-done``) — how the study's GPU campaign goes on across sessions."""
 
 import csv
+import sys
 
 import yaml
 
@@ -37,6 +38,15 @@ def test_serial_sweep_in_slots_and_from_an_earlier_table(tmp_path, capsys):
     assert [r["status"] for r in rows] == ["ok", "ok"]
     assert all(float(r["penetration_depth"]) > 0 and r["device_name"] == "CPU" and r["date"] for r in rows)
     assert "one at a time" in capsys.readouterr().out
+    # the campaign's pack (on the GPU machine) and ingest (here): rows and trajectories into a study folder
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import study_campaign
+
+    study_campaign.pack(out, tmp_path / "packed")
+    study_campaign.ingest(tmp_path / "packed", tmp_path / "study")
+    runs, traj = study_campaign.load_runs(tmp_path / "study")
+    assert sorted(r["drop_height"] for r in runs) == [0.02, 0.05] and set(traj) == {r["run"] for r in runs}
+    assert all(t.time[0] == 0 and t.velocity_y[0] < 0 for t in traj.values())
     # the output directory gone, a third height added: only the new run (and its bed) are computed
     table = tmp_path / "campaign.csv"
     (out / "table.csv").rename(table)

@@ -1,0 +1,126 @@
+"""The study campaign's table, figures and claims (benchmarks/study_campaign.py) on small synthetic tables: CI
+checks the figure and claim code; the full-scale runs themselves are GPU work outside CI."""
+
+import csv
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "benchmarks"))
+import study_campaign  # noqa: E402
+
+G = 9.81
+FRICTION = {"all": (0.52, 0.5), "mu=0": (0.0, 0.0), "mu_gg=0": (0.0, 0.5)}
+
+
+def _row(run, phi, h, *, case="all", spin=0.0, delta=None, d_c=None, t_c=0.036, rebound=1e-4, x=0.0):
+    """A run row as the sweep table writes it; by default δ and D_c follow the study's laws."""
+    big_h = h + 0.02
+    delta = delta if delta is not None else 0.002 * big_h**0.4 / phi**4.5
+    d_c = d_c if d_c is not None else 0.06 * big_h**0.25
+    gg, gp = FRICTION[case]
+    return {"run": run, "status": "ok", "packing_fraction": phi, "drop_height": h, "penetration_depth": delta,
+            "crater_diameter": d_c, "final_stop_time": t_c, "rebound": rebound, "peak_deceleration": 100 * h,
+            "friction_sand_sand": gg, "friction_sand_steel": gp, "spin_ratio": spin,
+            "spin_axis_label": "horizontal" if spin else "none", "impact_x": x, "impact_y": 0.0,
+            "device_name": "test", "wall_s": 1.0, "date": "2026-12-17"}
+
+
+def _study_table(**changes):
+    rows = []
+    for phi in (0.55, 0.60, 0.63):
+        for h in (0.075, 0.25, 0.5, 1.0):
+            rows.append(_row(f"r{phi}-{h}", phi, h))
+    rows.append(_row("r-0.1", 0.55, 0.1))
+    base = rows[0]
+    rows.append(_row("mu0", 0.55, 0.075, case="mu=0", delta=4 * base["penetration_depth"],
+                     d_c=1.5 * base["crater_diameter"], rebound=0.0))
+    rows.append(_row("mugg0", 0.55, 0.075, case="mu_gg=0", delta=3.8 * base["penetration_depth"],
+                     d_c=1.45 * base["crater_diameter"], rebound=0.0))
+    plain = rows[-3]
+    for k in (0.1, 0.5, 1.0, 2.0):
+        f = k / 2
+        rows.append(_row(f"spin{k}", 0.55, 0.1, spin=k, delta=plain["penetration_depth"] * (1 + 0.4 * f),
+                         d_c=plain["crater_diameter"] * (1 + 0.2 * f), rebound=1e-4 * (1 - 0.9 * f)))
+    for r in rows:
+        r.update(changes.get(r["run"], {}))
+    return rows
+
+
+def _write_study(tmp_path, rows):
+    keys = sorted({k for r in rows for k in r})
+    with open(tmp_path / "runs.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+    (tmp_path / "traj").mkdir()
+    from demwarp.results import Trajectory
+
+    t = np.linspace(0, 0.1, 500)
+    for r in rows:
+        v = -np.sqrt(2 * G * r["drop_height"]) * np.clip(1 - t / 0.03, -0.05, None)
+        tr = Trajectory(time=t, depth=np.cumsum(-v) * (t[1] - t[0]), velocity_y=v, deceleration=np.gradient(v, t),
+                        position=np.zeros((t.size, 3)), velocity=np.column_stack([0 * t, 0 * t, v]),
+                        angular_velocity=np.zeros((t.size, 3)), force=np.zeros((t.size, 3)))
+        study_campaign.write_trajectory(tmp_path / "traj" / f"{r['run']}.npz", tr, every=1)
+
+
+def _verdicts(table):
+    return {claim: holds for _, claim, _, _, holds in table}
+
+
+def test_claims_hold_on_a_table_that_follows_the_study(tmp_path):
+    _write_study(tmp_path, _study_table())
+    verdicts = _verdicts(study_campaign.figures(tmp_path))
+    assert set(verdicts.values()) == {"yes"}, verdicts
+    for name in ("fig2_morphology.png", "fig3_depth_collapse.png", "fig4_deceleration.png", "fig5_velocity.png",
+                 "fig7_friction.png", "fig8_spin.png", "claims.md"):
+        assert (tmp_path / name).stat().st_size > 0, name
+    assert "| 2a | D_c ∝ H^{1/4} |" in (tmp_path / "claims.md").read_text()
+
+
+def test_claims_fail_on_a_table_that_does_not(tmp_path):
+    """D_c growing as H^0.5, δ the same on every bed, a frictionless δ no larger, no rebound anywhere."""
+    rows = _study_table()
+    for r in rows:
+        r["crater_diameter"] = 0.06 * (r["drop_height"] + 0.02) ** 0.5 * (1 + (r["packing_fraction"] - 0.55) * 5)
+        r["rebound"] = 0.0
+        if r["run"] in ("mu0", "mugg0"):
+            r["penetration_depth"] = rows[0]["penetration_depth"]
+        elif not r["spin_ratio"]:
+            r["penetration_depth"] = 0.01 * (r["drop_height"] + 0.02) ** 0.4
+    _write_study(tmp_path, rows)
+    verdicts = _verdicts(study_campaign.figures(tmp_path))
+    for claim in ("D_c ∝ H^{1/4}", "D_c independent of φ", "δ grows as φ falls (at each h)",
+                  "the projectile rebounds before it stops", "δ about 4× larger without friction (μ = 0)"):
+        assert verdicts[claim] == "no", (claim, verdicts)
+
+
+def test_too_few_runs_withhold_the_verdict(tmp_path):
+    rows = [r for r in _study_table() if r["packing_fraction"] == 0.55 and r["drop_height"] in (0.075, 0.25)]
+    _write_study(tmp_path, rows)
+    verdicts = _verdicts(study_campaign.figures(tmp_path))
+    assert verdicts["D_c independent of φ"] in ("not measured", "not yet: too few runs")
+    assert verdicts["t_c ≈ t_o, independent of V_p"] == "not yet: too few runs"
+
+
+def test_ingest_keeps_one_row_per_run(tmp_path):
+    """A slot's packed table merges into runs.csv: a run seen again replaces its row, failed runs are left out."""
+    src = tmp_path / "slot"
+    (src / "traj").mkdir(parents=True)
+    rows = [_row("a", 0.55, 0.1), {**_row("b", 0.55, 0.25), "status": "failed"}]
+    keys = sorted({k for r in rows for k in r})
+    for name in ("table.csv",):
+        with open(src / name, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=keys)
+            w.writeheader()
+            w.writerows(rows)
+    study = tmp_path / "study"
+    study_campaign.ingest(src, study)
+    study_campaign.ingest(src, study)
+    got, _ = study_campaign.load_runs(study)
+    assert [r["run"] for r in got] == ["a"]
+    assert got[0]["penetration_depth"] == pytest.approx(rows[0]["penetration_depth"])
