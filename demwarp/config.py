@@ -895,7 +895,7 @@ def _check_stage_order(c, stages, raw, line, *, generated, container):
 def _outside(container, xy, radius) -> bool:
     """Whether a sphere of ``radius`` [m] centred above (x, y) [m] crosses the container's side walls."""
     x, y = xy
-    if container.shape == "cylinder":
+    if container.shape == "cylinder" and container.diameter:
         return math.hypot(x, y) + radius > 0.5 * container.diameter
     if container.shape == "box" and container.size:
         return abs(x) + radius > 0.5 * container.size[0] or abs(y) + radius > 0.5 * container.size[1]
