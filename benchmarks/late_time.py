@@ -91,7 +91,10 @@ stages:
   - trim: {{}}
 output: {{observables_every: 5000, snapshot_every: 0, vtk: false}}
 """
-PRECISIONS = ("float64", "mixed", "float32")
+#: the variants compared, by label: their scene overrides
+VARIANTS = {"float64": ["precision=float64"], "mixed": ["precision=mixed"],
+            "mixed-rounded": ["precision=mixed", "solver.contact_positions=rounded"], "float32": ["precision=float32"]}
+PRECISIONS = ("float64", "mixed", "mixed-rounded", "float32")
 REST_SPEED = 1e-3  # m/s, the impact stage's default
 STANDARD = {"grains": 30000, "diameter": 0.005, "drop_height": 0.05, "duration": 0.1, "realisations": 3,
             "settle_grains": 20000, "settle_diameter": 0.03, "settle_max_time": 0.4, "settle_kinetic_energy": 1e-12,
@@ -145,7 +148,7 @@ def run_impact(precision, bed, width, cfg, device, work):
     out = work / f"impact_{precision}_{pathlib.Path(bed).stem}"
     text = IMPACT_SCENE.format(width=width + 1e-5, bed=bed, diameter=cfg["diameter"], drop_height=cfg["drop_height"],
                                duration=cfg["duration"])
-    scene = load_scene_text(text, overrides=[f"precision={precision}", f"output.directory={out}"],
+    scene = load_scene_text(text, overrides=[*VARIANTS[precision], f"output.directory={out}"],
                             source=str(work / "late_time.yaml"), base_dir=str(work))
     t0 = time.perf_counter()
     run_scene(scene, device=device, quiet=True)
@@ -169,7 +172,7 @@ def run_settle(precision, seed, cfg, device, work):
     out = work / f"settle_{precision}_{seed}"
     text = SETTLE_SCENE.format(diameter=cfg["settle_diameter"], count=cfg["settle_grains"],
                                max_time=cfg["settle_max_time"], kinetic_energy=cfg["settle_kinetic_energy"])
-    scene = load_scene_text(text, overrides=[f"precision={precision}", f"seed={seed}", f"output.directory={out}"],
+    scene = load_scene_text(text, overrides=[*VARIANTS[precision], f"seed={seed}", f"output.directory={out}"],
                             source=str(work / "settle.yaml"), base_dir=str(work))
     t0 = time.perf_counter()
     run_scene(scene, device=device, quiet=True)

@@ -59,7 +59,8 @@ interactions:
 contact: {{rolling_model: epsd2}}
 container: {{shape: box, size: [{width}, {width}], material: wall}}
 grains: {{count: 1, diameters: [0.001], material: sand}}
-solver: {{skin: {skin}, block_steps: {block}, pair_list: {pair_list}, slot_layout: {slot_layout}}}
+solver: {{skin: {skin}, block_steps: {block}, pair_list: {pair_list}, slot_layout: {slot_layout},
+          contact_positions: {contact_positions}}}
 stages:
   - run: {{steps: 1}}
 """
@@ -113,9 +114,11 @@ def build(n_target, device, precision, friction, skin, block, graph, tile_path, 
 
     grains, width, _ = stacked_bed(n_target, tile_path)
     mu, mur, mu_ss, mur_ss = (0.5, 0.05, 0.52, 0.3) if friction else (0.0, 0.0, 0.0, 0.0)
-    text = SCENE.format(precision=precision, mu=mu, mur=mur, mu_ss=mu_ss, mur_ss=mur_ss, width=width + 1e-5,
-                        skin=skin, block=block, pair_list=pair_list,
-                        slot_layout=slot_layout)
+    # "mixed-rounded": the mixed precision with contact distances from the rounded float32 positions
+    base, _, rounded = precision.partition("-")
+    text = SCENE.format(precision=base, mu=mu, mur=mur, mu_ss=mu_ss, mur_ss=mur_ss, width=width + 1e-5,
+                        skin=skin, block=block, pair_list=pair_list, slot_layout=slot_layout,
+                        contact_positions="rounded" if rounded else "compensated")
     scene = load_scene_text(text, source="<throughput>")
     sim = Simulation.from_scene(scene, device=device, grains=grains)
     sim.solver.use_graph = graph if graph is not None else sim.solver.use_graph
@@ -203,8 +206,8 @@ def phases(sim, repeat):
         return run
 
     rm, fr = int(m.rolling_model), m.friction
-    bare = make_grain_force_kernel(s.scalar, rm, fr, False, False, c.half)
-    walls = make_grain_force_kernel(s.scalar, rm, fr, True, False, c.half)
+    bare = make_grain_force_kernel(s.scalar, rm, fr, False, False, c.half, m.residual_contacts)
+    walls = make_grain_force_kernel(s.scalar, rm, fr, True, False, c.half, m.residual_contacts)
     for k in (bare, walls):
         k.module.load(dev)
     out = {
@@ -288,7 +291,8 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--device", default="cuda:0")
     p.add_argument("--sizes", nargs="+", type=float, default=[1e4, 1e5, 1e6])
-    p.add_argument("--precision", nargs="+", default=["mixed"], choices=["mixed", "float32", "float64"])
+    p.add_argument("--precision", nargs="+", default=["mixed"], choices=["mixed", "mixed-rounded", "float32", "float64"],
+                   help="mixed-rounded: mixed with solver.contact_positions: rounded")
     p.add_argument("--friction", nargs="+", default=["on"], choices=["on", "off"])
     p.add_argument("--graph", choices=["auto", "on", "off"], default="auto")
     p.add_argument("--pair-list", nargs="+", default=["auto"], choices=["auto", "full", "half"],

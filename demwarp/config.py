@@ -212,7 +212,8 @@ class SolverOptions:
     ``full`` (every pair in both grains' rows), ``half`` (once, the reaction added to the partner) or ``auto``
     (half: the fastest on the CPU and on an H100), and ``slot_layout``: ``row`` (a grain's slots side by side), ``column``
     (slot k of every grain side by side: a GPU warp reads them in one sweep) or ``auto`` (row on the CPU,
-    column on CUDA)."""
+    column on CUDA), and ``contact_positions`` (the mixed precision only): ``compensated`` (contact distances from
+    x + x_lo, the positions with their residuals) or ``rounded`` (from the float32 positions alone)."""
 
     skin: float | None = None
     reorder_every: int = 20
@@ -221,6 +222,7 @@ class SolverOptions:
     max_speed: float = 100.0
     pair_list: str = "auto"
     slot_layout: str = "auto"
+    contact_positions: str = "compensated"
 
 
 @dataclass(frozen=True)
@@ -732,6 +734,7 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
         max_speed=c.number(sd, "max_speed", "solver", 100.0, lo=0.0, lo_open=True),
         pair_list=c.choice(sd, "pair_list", "solver", "auto", ("auto", "full", "half")),
         slot_layout=c.choice(sd, "slot_layout", "solver", "auto", ("auto", "row", "column")),
+        contact_positions=c.choice(sd, "contact_positions", "solver", "compensated", ("compensated", "rounded")),
     )
 
     # stages

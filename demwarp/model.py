@@ -104,6 +104,7 @@ class Model:
         skin: Verlet skin [m]; radius_max: largest grain radius [m].
         max_overlap_ratio: δ/min(R) that stops the run as unstable; max_speed [m/s]: a faster body is an explosion.
         pair_list: ``solver.pair_list``: ``full``, ``half`` or ``auto`` (see :func:`demwarp.contacts.half_list`).
+        contact_positions: ``solver.contact_positions`` (see :attr:`residual_contacts`).
         slot_layout: ``solver.slot_layout``: ``row``, ``column`` or ``auto`` (see
             :func:`demwarp.contacts.column_slots`).
     """
@@ -132,6 +133,13 @@ class Model:
     max_speed: float
     pair_list: str = "auto"
     slot_layout: str = "auto"
+    contact_positions: str = "compensated"
+
+    @property
+    def residual_contacts(self) -> bool:
+        """Whether the contact kernels take the positions' residuals in (the mixed precision, with
+        ``contact_positions: compensated``): distances from x + x_lo instead of the float32 x."""
+        return self.precision == "mixed" and self.contact_positions == "compensated"
 
     @property
     def material_count(self) -> int:
@@ -275,6 +283,7 @@ def build_model(scene, grains, *, radius_max=None) -> Model:
         max_speed=scene.solver.max_speed,
         pair_list=scene.solver.pair_list,
         slot_layout=scene.solver.slot_layout,
+        contact_positions=scene.solver.contact_positions,
     )
 
 

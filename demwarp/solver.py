@@ -86,7 +86,7 @@ class Solver:
         self.max_speed_sq = s(model.max_speed**2)
         self.gravity = self.vec3(*model.gravity)
         self.force_kernel = make_grain_force_kernel(s, int(model.rolling_model), model.friction, bool(model.walls),
-                                                    False, contacts.half)
+                                                    False, contacts.half, model.residual_contacts)
         self.projectiles = Projectiles.empty(s, device)
         self.projectile_kernels = None
         self.sample_every = 0
@@ -152,9 +152,9 @@ class Solver:
             projectiles.x_lo = wp.zeros_like(projectiles.x)
         self.projectiles = projectiles
         self.force_kernel = make_grain_force_kernel(self.scalar, int(m.rolling_model), m.friction, bool(m.walls),
-                                                    True, self.contacts.half)
+                                                    True, self.contacts.half, m.residual_contacts)
         self.projectile_kernels = make_projectile_kernels(self.scalar, int(m.rolling_model), m.friction,
-                                                          self.state.compensated)
+                                                          self.state.compensated, m.residual_contacts)
         self.sample_every = sample_every
         if sample_every:
             slots = self.block_steps // sample_every + 2
@@ -371,7 +371,7 @@ class Solver:
             self.force_kernel,
             dim=st.grain_count,
             inputs=[
-                st.x, st.v, st.w, st.radius, st.mass, st.material,
+                st.x, st.x_lo if m.residual_contacts else None, st.v, st.w, st.radius, st.mass, st.material,
                 c.nbr_index, c.nbr_count, *c.strides,
                 self.walls, self._bodies(), self.tables,
                 self.gravity, self.dt, int(update_history), int(m.limit_force), int(m.tangential_damping),
@@ -435,11 +435,12 @@ class Solver:
     def _bodies(self):
         """The projectiles' struct, rebuilt only when their arrays were replaced (restore, resume)."""
         pj = self.projectiles
-        key = tuple(id(a) for a in (pj.x, pj.v, pj.w, pj.radius, pj.mass, pj.material))
+        key = tuple(id(a) for a in (pj.x, pj.x_lo, pj.v, pj.w, pj.radius, pj.mass, pj.material))
         if key != self._bodies_key:
             b = self._bodies_struct = self.types.Bodies()
             b.x, b.v, b.w, b.radius, b.mass, b.material, b.count = (pj.x, pj.v, pj.w, pj.radius, pj.mass,
                                                                     pj.material, pj.count)
+            b.x_lo = pj.x_lo if pj.x_lo is not None else pj.x  # (read only with the residuals in the contacts)
             self._bodies_key = key
         return self._bodies_struct
 

@@ -36,20 +36,22 @@ FORCE_KERNEL_REGISTERS = {wp.float32: 80, wp.float64: 128}
 HELD_BITS = wp.constant(31)  # walls whose springs a sphere's ``wall_held`` mask tracks (bits of an int32)
 
 
-def make_wall_sum(scalar, rolling_model: int, friction: bool):
-    """Return the ``wp.func`` summing the wall contacts of one sphere (a grain or a projectile)."""
-    key = (scalar, int(rolling_model), bool(friction))
+def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool = False):
+    """Return the ``wp.func`` summing the wall contacts of one sphere (a grain or a projectile); ``compensated``: its
+    centre is x + x_lo (the mixed precision's residual ``lo_i`` enters the distances), else ``lo_i`` is not read."""
+    key = (scalar, int(rolling_model), bool(friction), bool(compensated))
     if key in _wall_sums:
         return _wall_sums[key]
     vec3 = wp.types.vector(3, scalar)
     types = make_types(scalar)
     law = make_contact_law(scalar, rolling_model, friction)
-    wall_distance = make_wall_geometry(scalar)
+    wall_distance = make_wall_geometry(scalar, compensated)
 
     @wp.func
     def wall_sum(
         i: int,
         xi: vec3,
+        lo_i: vec3,
         vi: vec3,
         wi: vec3,
         ri: scalar,
@@ -87,7 +89,7 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool):
             if k < HELD_BITS:
                 bit = int(1) << k
             kept = bit == 0 or (held & bit) != 0  # the springs may be non-zero
-            dw, n = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], xi)
+            dw, n = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], xi, lo_i)
             delta = ri - dw
             if delta <= zero:
                 if update_history != 0 and kept:
@@ -139,7 +141,7 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool):
 
 
 def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: bool, projectiles: bool = False,
-                            half: bool = False):
+                            half: bool = False, compensated: bool = False):
     """Return the grain force kernel specialised for one scene (DESIGN §4).
 
     Args:
@@ -151,15 +153,19 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
             projectile; the reaction is summed on the projectile with atomics).
         half: the scatter loop over a half list (each pair once, the reaction added to the partner with
             atomics; ``f`` and ``t`` must be zero before the launch), else the gather loop over a full list.
+        compensated: positions are x + x_lo (the mixed precision): every contact distance takes the residuals in,
+            (x_i − x_j) + (x_lo_i − x_lo_j), so overlaps are not rounded to the coordinates' float32 ulp (a
+            difference of neighbours' coordinates is exact in float32); else ``x_lo`` is not read (pass None).
     """
-    key = (scalar, int(rolling_model), bool(friction), bool(walls), bool(projectiles), bool(half))
+    key = (scalar, int(rolling_model), bool(friction), bool(walls), bool(projectiles), bool(half), bool(compensated))
     if key in _kernels:
         return _kernels[key]
     vec3 = wp.types.vector(3, scalar)
     types = make_types(scalar)
     law = make_contact_law(scalar, rolling_model, friction)
-    wall_sum = make_wall_sum(scalar, rolling_model, friction)
+    wall_sum = make_wall_sum(scalar, rolling_model, friction, compensated)
     has_walls = bool(walls)
+    has_residual = bool(compensated)
     has_projectiles = bool(projectiles)
     scatter = bool(half)
     has_friction = bool(friction)
@@ -206,6 +212,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
     @wp.kernel(module="unique", enable_backward=False, cuda_max_registers=FORCE_KERNEL_REGISTERS[scalar])
     def grain_forces(
         x: wp.array(dtype=vec3),
+        x_lo: wp.array(dtype=vec3),
         v: wp.array(dtype=vec3),
         w: wp.array(dtype=vec3),
         radius: wp.array(dtype=scalar),
@@ -255,6 +262,9 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         """
         i = wp.tid()
         xi = x[i]
+        lo_i = vec3(scalar(0.0))
+        if wp.static(has_residual):
+            lo_i = x_lo[i]
         vi = v[i]
         wi = w[i]
         ri = radius[i]
@@ -270,6 +280,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
             s = row + k * slot_stride
             j = nbr_index[s]
             d = xi - x[j]
+            if wp.static(has_residual):
+                d = d + (lo_i - x_lo[j])
             rj = radius[j]
             reach = ri + rj
             dist_sq = wp.dot(d, d)
@@ -307,8 +319,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         if wp.static(has_walls):
             held = wall_held[i]
             fw, tw, worst_w, touching_w, held_now = wall_sum(
-                i, xi, vi, wi, ri, mi, mat_i, walls, tables, dt, update_history, limit_force, tangential_damping,
-                cap_total, wall_spring_t, wall_spring_r, held,
+                i, xi, lo_i, vi, wi, ri, mi, mat_i, walls, tables, dt, update_history, limit_force,
+                tangential_damping, cap_total, wall_spring_t, wall_spring_r, held,
             )
             if held_now != held:
                 wall_held[i] = held_now
@@ -322,6 +334,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                 xp = bodies.x[k]
                 rp = bodies.radius[k]
                 d = xi - xp
+                if wp.static(has_residual):
+                    d = d + (lo_i - bodies.x_lo[k])
                 dist = wp.length(d)
                 delta = ri + rp - dist
                 if delta <= zero:

@@ -14,15 +14,17 @@ from .types import make_types
 _kernels = {}
 
 
-def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensated: bool = False):
+def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensated: bool = False,
+                            residual_contacts: bool = False):
     """Return ``(projectile_walls_gravity, record_sample)`` for one scalar type and switches (``compensated``: the
-    positions carry a residual ``x_lo``, recorded as a sixth field of each sample; see ``integrate``)."""
-    key = (scalar, int(rolling_model), bool(friction), bool(compensated))
+    positions carry a residual ``x_lo``, recorded as a sixth field of each sample, see ``integrate``;
+    ``residual_contacts``: the wall distances take it in)."""
+    key = (scalar, int(rolling_model), bool(friction), bool(compensated), bool(residual_contacts))
     if key in _kernels:
         return _kernels[key]
     vec3 = wp.types.vector(3, scalar)
     types = make_types(scalar)
-    wall_sum = make_wall_sum(scalar, rolling_model, friction)
+    wall_sum = make_wall_sum(scalar, rolling_model, friction, residual_contacts)
 
     @wp.kernel(module="unique", enable_backward=False)
     def projectile_walls_gravity(
@@ -46,8 +48,11 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensa
         """Projectile k: keeps the grains' contact force [N] and torque [N m] (gravity excluded, the
         ``/observables/projectile/force`` of DESIGN §7), then adds its wall contacts and gravity."""
         k = wp.tid()
+        lo = vec3(scalar(0.0))
+        if wp.static(residual_contacts):
+            lo = bodies.x_lo[k]
         fw, tw, _worst, _touching, _held = wall_sum(
-            k, bodies.x[k], bodies.v[k], bodies.w[k], bodies.radius[k], bodies.mass[k], bodies.material[k], walls,
+            k, bodies.x[k], lo, bodies.v[k], bodies.w[k], bodies.radius[k], bodies.mass[k], bodies.material[k], walls,
             tables, dt, update_history, limit_force, tangential_damping, cap_total, wall_spring_t, wall_spring_r,
             -1,  # (every wall's springs read: a few projectiles)
         )

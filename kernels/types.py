@@ -44,10 +44,11 @@ def make_types(scalar):
 
     @wp.struct
     class Bodies:
-        """Large projectiles: position [m], velocity [m/s], angular velocity [rad/s], radius [m], mass [kg],
-        material."""
+        """Large projectiles: position [m] (and its residual x_lo in the mixed precision, else empty), velocity
+        [m/s], angular velocity [rad/s], radius [m], mass [kg], material."""
 
         x: wp.array(dtype=vec3)
+        x_lo: wp.array(dtype=vec3)
         v: wp.array(dtype=vec3)
         w: wp.array(dtype=vec3)
         radius: wp.array(dtype=scalar)

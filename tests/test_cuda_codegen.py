@@ -35,9 +35,10 @@ def _study_modules(scalar):
     kernels += _kernels(make_projectile_kernels(scalar, epsd2, True))
     kernels += _kernels(make_integrators(scalar)) + _kernels(make_reductions(scalar)) + _kernels(
         make_grid_kernels(scalar))
-    if scalar == wp.float32:  # the mixed precision's compensated drift and samples
-        kernels += _kernels(make_projectile_kernels(scalar, epsd2, True, True)) + _kernels(
+    if scalar == wp.float32:  # the mixed precision: compensated drift, samples and contact distances
+        kernels += _kernels(make_projectile_kernels(scalar, epsd2, True, True, True)) + _kernels(
             make_integrators(scalar, True))
+        kernels += [make_grain_force_kernel(scalar, epsd2, True, True, True, True, True)]
     for dtype in (wp.int32, scalar, wp.types.vector(3, scalar)):
         kernels += _kernels(make_gather(dtype))
     return list({id(k.module): k.module for k in kernels}.values())
