@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from .errors import ConfigError
-from .grains import GrainSet
+from .grainset import GrainSet
 
 #: lattice pitch over the largest diameter (the slack is the jitter room)
 LATTICE_PITCH = 1.05

@@ -16,9 +16,11 @@ from pathlib import Path
 
 import numpy as np
 
+from . import analysis
 from .config import dump_yaml, scene_to_dict
 from .errors import InstabilityError
-from .h5md import WriterH5MD
+from .io import schema
+from .io.h5md import WriterH5MD
 
 log = logging.getLogger(__name__)
 
@@ -77,10 +79,10 @@ class Runner:
         self._last_frame_step = None
         self.vtk = None
         if scene.output.vtk:
-            from .paraview import WriterVTK, pyvista_available
+            from .io.paraview import WriterVTK, pyvista_available
 
             if pyvista_available():
-                self.vtk = WriterVTK(self.out_dir, scene.container, temperature_cell=8 * sim.model.radius_max,
+                self.vtk = WriterVTK(self.out_dir, scene.container,
                                      resume_time=None if resume is None else float(resume["attrs"]["time"]))
             else:
                 log.warning("output.vtk: pyvista is not installed here, so no VTK files are written")
@@ -91,7 +93,7 @@ class Runner:
             self.writer = WriterH5MD(self.out_dir / "result.h5", self.scene_yaml,
                                      device_name=wp.get_device(sim.device).name)
             g = sim.grains
-            self.writer.particles("grains", g.radius, g.material, range(g.count), sim.model.material_names,
+            self.writer.particles(schema.GRAINS, g.radius, g.material, range(g.count), sim.model.material_names,
                                  frame_dtype=_frame_dtype(sim))
         else:
             a = resume["attrs"]
@@ -120,7 +122,7 @@ class Runner:
 
     def checkpoint(self, *, stage_index=None, stage_steps=None):
         """Write ``checkpoint.h5`` (atomically) for the current state."""
-        from .checkpoint import write_checkpoint
+        from .io.checkpoint import write_checkpoint
 
         write_checkpoint(self.checkpoint_path, self.sim,
                          stage_index=self.stage_index if stage_index is None else stage_index,
@@ -150,12 +152,10 @@ class Runner:
         s = self.solver
         if not s.samples:
             return
-        names = ("position", "velocity", "angular_velocity", "force", "torque")
         steps = [x[0] for x in s.samples]
         times = [x[1] for x in s.samples]
         data = np.stack([x[2] for x in s.samples])  # (S, P, 5, 3)
-        for q, name in enumerate(names):
-            self.writer.observable_series(f"projectile/{name}", steps, times, data[:, 0, q])
+        self.writer.projectile_samples(steps, times, data[:, 0])
         s.samples_written = s.samples[-1:]
         s.samples = []
         self.writer.flush()
@@ -166,9 +166,9 @@ class Runner:
         if self._last_frame_step == s.step_count:
             return
         h = self.sim.state.to_host(("x", "v", "w"))
-        self.writer.frame("grains", s.step_count, s.time, h["x"], h["v"], h["w"])
+        self.writer.frame(schema.GRAINS, s.step_count, s.time, h["x"], h["v"], h["w"])
         self._last_frame_step = s.step_count
-        from .paraview import write_xdmf
+        from .io.paraview import write_xdmf
 
         write_xdmf(self.writer.file, self.out_dir / "result.xdmf")
         if self.vtk is not None:
@@ -177,7 +177,9 @@ class Runner:
             if pj.count:
                 body = {"position": pj.positions(), "velocity": pj.v.numpy(), "angular_velocity": pj.w.numpy(),
                         "radius": pj.radius.numpy()}
-            self.vtk.frame(s.time, h["x"], h["v"], h["w"], g.radius, g.material, np.arange(g.count), projectile=body)
+            theta = analysis.granular_temperature(h["x"], h["v"], 8 * self.sim.model.radius_max)
+            self.vtk.frame(s.time, h["x"], h["v"], h["w"], g.radius, g.material, np.arange(g.count), projectile=body,
+                           fields={"granular_temperature": theta})
 
     def start(self):
         """Set up the forces (if not yet) and write the initial sample and frame."""
@@ -244,11 +246,11 @@ class Runner:
         """Continue on ``sim`` (fewer grains, e.g. after trim): the frames so far move to
         ``/particles/<group_before>`` and ``/particles/grains`` starts anew for the new bed."""
         self.frame()
-        self.writer.rename_particles("grains", group_before)
+        self.writer.rename_particles(schema.GRAINS, group_before)
         self.sim = sim
         self.solver = sim.solver
         g = sim.grains
-        self.writer.particles("grains", g.radius, g.material, range(g.count), sim.model.material_names,
+        self.writer.particles(schema.GRAINS, g.radius, g.material, range(g.count), sim.model.material_names,
                                  frame_dtype=_frame_dtype(sim))
         self._last_frame_step = None
         self.frame()

@@ -62,7 +62,7 @@ def run_scene(scene, *, device=None, out=None, quiet=False, resume=None):
     if resume is not None:
         from pathlib import Path
 
-        from .checkpoint import checkpoint_scene, read_checkpoint, restore_simulation
+        from .io.checkpoint import checkpoint_scene, read_checkpoint, restore_simulation
 
         data = read_checkpoint(Path(resume) / "checkpoint.h5")
         if not (Path(resume) / "result.h5").is_file():

@@ -134,7 +134,7 @@ def remove_grains(sim: Simulation, remove) -> Simulation:
     import numpy as np
 
     from .contacts import Contacts
-    from .grains import GrainSet
+    from .grainset import GrainSet
     from .solver import Solver
     from .state import State
 

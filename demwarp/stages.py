@@ -12,6 +12,7 @@ import numpy as np
 
 from . import analysis
 from .errors import ConfigError
+from .io import schema
 from .simulation import remove_grains
 
 log = logging.getLogger(__name__)
@@ -86,7 +87,7 @@ def stage_trim(runner, stage, index):
     remove = h["x"][:, 2] > height
     t0 = sim.solver.time
     new = remove_grains(sim, remove)
-    runner.replace_simulation(new, group_before="settled")
+    runner.replace_simulation(new, group_before=schema.SETTLED)
     g = runner.sim.grains
     info = {"surface_height": height, "removed": int(remove.sum()), "grain_count": g.count,
             "packing_fraction": analysis.bulk_packing_fraction(g.radius, scene.container, height)}

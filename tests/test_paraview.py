@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from demwarp.paraview import granular_temperature
+from demwarp.analysis import granular_temperature
 from demwarp.scenario import main
 
 pv = pytest.importorskip("pyvista")

@@ -1,4 +1,4 @@
-"""HDF5 output in H5MD 1.1 (DESIGN §7): grain time series, scalar observables, the scene, the stages.
+"""HDF5 output in H5MD 1.1: grain time series, scalar observables, the scene, the stages (layout: ``schema``).
 
 The file is flushed after every frame and sample, so a run stopped at any moment leaves a
 readable file. Grain arrays are written in stable-id order, chunked by one frame of about 65536 grains
@@ -12,11 +12,10 @@ import numpy as np
 
 import demwarp
 
+from . import schema
+from .schema import UNITS
+
 CHUNK_GRAINS = 65536
-UNITS = {"projectile/position": "m", "projectile/velocity": "m s-1", "projectile/angular_velocity": "rad s-1",
-         "projectile/force": "N", "projectile/torque": "N m", "position": "m", "velocity": "m s-1", "angular_velocity": "rad s-1", "radius": "m",
-         "kinetic_energy": "J", "kinetic_energy_translational": "J", "kinetic_energy_rotational": "J",
-         "max_overlap": "1", "contacts": "1", "time": "s"}
 
 
 def _series(group, name, shape_tail, dtype, unit=None):
@@ -88,7 +87,7 @@ class WriterH5MD:
         s.attrs["names"] = np.array([x.encode() for x in species_names])
         g.create_dataset("id", data=np.asarray(ids, dtype=np.int32), chunks=chunk if n else None,
                          compression="gzip" if n else None)
-        for name in ("position", "velocity", "angular_velocity"):
+        for name in schema.FRAME_FIELDS:
             _series(g, name, (n, 3), frame_dtype, UNITS[name])
         self.file.flush()
 
@@ -117,7 +116,7 @@ class WriterH5MD:
     def frame(self, group: str, step: int, time: float, position, velocity, angular_velocity):
         """Append one grain snapshot (arrays (N, 3) in stable-id order)."""
         g = self.file["particles"][group]
-        for name, a in (("position", position), ("velocity", velocity), ("angular_velocity", angular_velocity)):
+        for name, a in zip(schema.FRAME_FIELDS, (position, velocity, angular_velocity), strict=True):
             _append(g[name], step, time, a)
         self.file.flush()
 
@@ -140,11 +139,16 @@ class WriterH5MD:
     def projectile_series(self) -> dict:
         """The projectile's samples so far: time (S,) and position, velocity, angular_velocity, force,
         torque (S, 3)."""
-        p = self.file["observables/projectile"]
+        p = self.file[schema.projectile()]
         out = {"time": p["position/time"][...]}
-        for name in ("position", "velocity", "angular_velocity", "force", "torque"):
+        for name in schema.PROJECTILE_FIELDS:
             out[name] = p[f"{name}/value"][...]
         return out
+
+    def projectile_samples(self, steps, times, samples):
+        """Append the projectile's samples: ``samples`` (S, 5, 3), the fields of :data:`schema.PROJECTILE_FIELDS`."""
+        for q, name in enumerate(schema.PROJECTILE_FIELDS):
+            self.observable_series(f"{schema.PROJECTILE}/{name}", steps, times, samples[:, q])
 
     def observable_series(self, name: str, steps, times, values):
         """Append many samples of ``/observables/<name>`` at once (values (S, …))."""

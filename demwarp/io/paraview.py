@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .analysis import granular_temperature  # noqa: F401  (the VTK frames' per-grain θ)
+from . import schema
 
 log = logging.getLogger(__name__)
 
@@ -46,14 +46,13 @@ def container_surface(container, height):
 class WriterVTK:
     """Writes the ``vtk/`` folder of a run (see the module docstring)."""
 
-    def __init__(self, out_dir, container, *, temperature_cell, resume_time=None):
+    def __init__(self, out_dir, container, *, resume_time=None):
         """``resume_time``: continue an earlier run's series, keeping its frames up to that time [s]."""
         import pyvista  # noqa: F401  (fail early when missing)
 
         self.dir = Path(out_dir) / "vtk"
         self.dir.mkdir(parents=True, exist_ok=True)
         self.container = container
-        self.temperature_cell = temperature_cell
         self.entries = []
         self.count = 0
         self._container_written = False
@@ -68,8 +67,9 @@ class WriterVTK:
                     self.entries.append((float(a["timestep"]), int(a["part"]), a["file"]))
                     self.count = max(self.count, int(a["file"].rsplit("_", 1)[1].split(".")[0]) + 1)
 
-    def frame(self, time, position, velocity, angular_velocity, radius, species, ids, projectile=None):
-        """Write one frame (grains in stable-id order; ``projectile`` a dict of (P, 3) arrays and radii)."""
+    def frame(self, time, position, velocity, angular_velocity, radius, species, ids, projectile=None, fields=None):
+        """Write one frame (grains in stable-id order; ``projectile`` a dict of (P, 3) arrays and radii; ``fields``
+        more per-grain arrays by name, e.g. the granular temperature the runner computed)."""
         import pyvista as pv
 
         if not self._container_written and self.container.shape != "none":
@@ -87,7 +87,8 @@ class WriterVTK:
         cloud.point_data["angular_velocity"] = np.asarray(angular_velocity, dtype=np.float64)
         cloud.point_data["species"] = np.asarray(species, dtype=np.int32)
         cloud.point_data["id"] = np.asarray(ids, dtype=np.int32)
-        cloud.point_data["granular_temperature"] = granular_temperature(position, velocity, self.temperature_cell)
+        for key, values in (fields or {}).items():
+            cloud.point_data[key] = np.asarray(values)
         name = f"grains_{k:05d}.vtp"
         cloud.save(self.dir / name)
         self.entries.append((time, 0, name))
@@ -115,7 +116,7 @@ class WriterVTK:
         tmp.replace(self.dir / "series.pvd")
 
 
-def write_xdmf(h5file, xdmf_path, group="grains"):
+def write_xdmf(h5file, xdmf_path, group=schema.GRAINS):
     """Write an XDMF 2 sidecar for ``/particles/<group>`` of an open H5MD file (Polyvertex grids, HyperSlabs
     into the datasets; the sidecar sits beside the HDF5 file and names it relatively)."""
     g = h5file[f"particles/{group}"]

@@ -19,7 +19,7 @@ import numpy as np
 
 import demwarp
 
-from .errors import ConfigError
+from ..errors import ConfigError
 
 FORMAT = 1
 #: per-grain arrays stored exactly (everything of State but the stable id, which is the row)
@@ -111,7 +111,7 @@ def read_checkpoint(path):
 def checkpoint_scene(data, source):
     """The resolved scene stored in a checkpoint (time step in s and skin in m fixed, so a trim that
     removed the smallest or largest grains does not change them on resume)."""
-    from .config import load_scene_text
+    from ..config import load_scene_text
 
     return load_scene_text(str(data["attrs"]["scene_yaml"]), source=f"{source} (checkpoint scene)",
                            base_dir=str(Path(source).parent))
@@ -121,12 +121,12 @@ def restore_simulation(scene, data, device):
     """A :class:`demwarp.simulation.Simulation` in the exact state of a checkpoint."""
     import warp as wp
 
-    from .contacts import Contacts
-    from .grains import GrainSet
-    from .model import build_model
-    from .simulation import Simulation, resolve_device
-    from .solver import Solver
-    from .state import State
+    from ..contacts import Contacts
+    from ..grainset import GrainSet
+    from ..model import build_model
+    from ..simulation import Simulation, resolve_device
+    from ..solver import Solver
+    from ..state import State
 
     dev = resolve_device(device or scene.device)
     g = data["grains"]
@@ -150,7 +150,7 @@ def restore_simulation(scene, data, device):
     solver = Solver(model, state, contacts, dev, reorder_every=scene.solver.reorder_every,
                     block_steps=scene.solver.block_steps)
     if "projectiles" in data:
-        from .projectile import Projectiles
+        from ..projectile import Projectiles
 
         q = data["projectiles"]
         p = len(q["radius"])
