@@ -1,0 +1,76 @@
+"""Bed measures: the container's area, the columns' tops, the flat-surface height, bulk and core packing
+fractions (docs/physics.md, "Observables"). Arrays in SI: positions (N, 3) [m], radii (N,) [m]."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def container_area(container) -> float:
+    """Cross-section of the container [m²] (cylinder π D²/4, box l_x l_y)."""
+    if container.shape == "cylinder":
+        return math.pi * container.diameter**2 / 4
+    if container.shape == "box":
+        return float(container.size[0] * container.size[1])
+    raise ValueError(f"no cross-section for a container of shape {container.shape}")
+
+
+def inside_walls(xy, container, margin):
+    """Mask of points farther than ``margin`` from the container's side walls."""
+    if container.shape == "cylinder":
+        return np.hypot(xy[:, 0], xy[:, 1]) <= 0.5 * container.diameter - margin
+    lx, ly = container.size
+    return (np.abs(xy[:, 0]) <= 0.5 * lx - margin) & (np.abs(xy[:, 1]) <= 0.5 * ly - margin)
+
+
+def column_tops(position, radius, container, cell, margin):
+    """Top of the highest grain (z + R) in each column of a square grid of ``cell`` [m] over the
+    container, for the columns whose centre lies farther than ``margin`` + ``cell``/2 from the side walls.
+
+    Returns (column centres (M, 2) [m], tops (M,) [m]; NaN for an empty column).
+    """
+    half = 0.5 * (container.diameter if container.shape == "cylinder" else max(container.size))
+    n = max(1, int(math.ceil(2 * half / cell)))
+    edges = -half + cell * np.arange(n + 1)
+    centres = np.array([(0.5 * (edges[i] + edges[i + 1]), 0.5 * (edges[j] + edges[j + 1]))
+                        for j in range(n) for i in range(n)])
+    keep = inside_walls(centres, container, margin + 0.5 * cell)
+    ix = np.clip(np.floor((position[:, 0] + half) / cell).astype(int), 0, n - 1)
+    iy = np.clip(np.floor((position[:, 1] + half) / cell).astype(int), 0, n - 1)
+    tops = np.full(n * n, np.nan)
+    np.fmax.at(tops, iy * n + ix, position[:, 2] + radius)
+    return centres[keep], tops[keep]
+
+
+def flat_surface_height(position, radius, container, cell, margin) -> float:
+    """The lowest height that gives a flat surface [m]: the minimum over the columns of
+    :func:`column_tops` of the top of the highest grain (the study's "minimum height necessary
+    for having a horizontal surface"). Empty columns are ignored."""
+    _, tops = column_tops(position, radius, container, cell, margin)
+    tops = tops[np.isfinite(tops)]
+    if tops.size == 0:
+        raise ValueError("no grain inside the surface region")
+    return float(tops.min())
+
+
+def bulk_packing_fraction(radius, container, height) -> float:
+    """Bulk φ = V_grains / (A h_bed) (physics.md §12.3: the study's labels are this value)."""
+    return float(np.sum(4.0 / 3.0 * math.pi * radius**3) / (container_area(container) * height))
+
+
+def core_packing_fraction(position, radius, container, height, margin) -> float:
+    """φ in a core region: farther than ``margin`` from the side walls, the floor and the surface at
+    ``height``. Grains count by the volume of their sphere when their centre is in the core (an
+    estimate, unbiased for a core many grains wide)."""
+    if container.shape == "cylinder":
+        r = 0.5 * container.diameter - margin
+        area = math.pi * r * r
+    else:
+        area = (container.size[0] - 2 * margin) * (container.size[1] - 2 * margin)
+    z_lo, z_hi = margin, height - margin
+    if area <= 0 or z_hi <= z_lo:
+        raise ValueError("the core region is empty: the bed is too small for the margin")
+    inside = inside_walls(position[:, :2], container, margin) & (position[:, 2] >= z_lo) & (position[:, 2] <= z_hi)
+    return float(np.sum(4.0 / 3.0 * math.pi * radius[inside] ** 3) / (area * (z_hi - z_lo)))

@@ -1,0 +1,85 @@
+"""The crater: the surface height map (the study's Fig. 9), the azimuthal profile, its depth and diameter
+(docs/physics.md, "Observables")."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .bed import column_tops, inside_walls
+
+
+def surface_height_map(position, radius, container, cell, margin=0.0):
+    """The bed's surface as a height map: the top of the highest grain (z + R) [m] in each square column of
+    side ``cell`` [m] (NaN outside the container, within ``margin`` of its walls, or where a column is empty).
+
+    Returns (x centres (n,), y centres (n,), heights (n, n) indexed [iy, ix]) [m] — the study's Fig. 9 top view.
+    """
+    half = 0.5 * (container.diameter if container.shape == "cylinder" else max(container.size))
+    n = max(1, int(math.ceil(2 * half / cell)))
+    mids = -half + cell * (np.arange(n) + 0.5)
+    ix = np.clip(np.floor((position[:, 0] + half) / cell).astype(int), 0, n - 1)
+    iy = np.clip(np.floor((position[:, 1] + half) / cell).astype(int), 0, n - 1)
+    tops = np.full(n * n, np.nan)
+    np.fmax.at(tops, iy * n + ix, position[:, 2] + radius)
+    gx, gy = np.meshgrid(mids, mids)
+    inside = inside_walls(np.column_stack([gx.ravel(), gy.ravel()]), container, margin + 0.5 * cell)
+    tops[~inside] = np.nan
+    return mids, mids.copy(), tops.reshape(n, n)
+
+
+def crater_depth(profile_r, profile_h, surface_height) -> float:
+    """Depth of the crater [m]: the undisturbed surface height minus the lowest point of the azimuthally
+    averaged profile (NaN for an empty profile)."""
+    h = np.asarray(profile_h, dtype=float)
+    return float(surface_height - np.nanmin(h)) if np.isfinite(h).any() else float("nan")
+
+
+def crater_profile(position, radius, container, *, cell, margin, bin_width, centre=(0.0, 0.0)):
+    """Azimuthally averaged surface profile about the impact axis: the mean column top (see
+    :func:`column_tops`) in annuli of ``bin_width`` [m]. Returns (annulus mid-radii, heights) [m]."""
+    centres, tops = column_tops(position, radius, container, cell, margin)
+    ok = np.isfinite(tops)
+    rho = np.hypot(centres[ok, 0] - centre[0], centres[ok, 1] - centre[1])
+    nbins = max(1, int(np.ceil(rho.max() / bin_width))) if rho.size else 0
+    idx = np.minimum((rho / bin_width).astype(int), nbins - 1)
+    heights = np.full(nbins, np.nan)
+    for b in range(nbins):
+        sel = idx == b
+        if sel.any():
+            heights[b] = tops[ok][sel].mean()
+    return (np.arange(nbins) + 0.5) * bin_width, heights
+
+
+def crater_diameter(profile_r, profile_h) -> float:
+    """Rim-to-rim crater diameter D_c [m]: twice the radius of the highest point of the azimuthally
+    averaged profile outside the crater's lowest point (NaN when the profile has no depression).
+
+    The rim's radius is the vertex of the parabola through the highest ring and its two neighbours (kept
+    within them), so D_c does not move in steps of the rings' width."""
+    h = np.asarray(profile_h, dtype=float)
+    r = np.asarray(profile_r, dtype=float)
+    ok = np.isfinite(h)
+    if ok.sum() < 3:
+        return float("nan")
+    r, h = r[ok], h[ok]
+    k_min = int(np.argmin(h[: max(1, len(h) // 2)]))
+    k_rim = k_min + int(np.argmax(h[k_min:]))
+    if k_rim == k_min or h[k_rim] <= h[k_min]:
+        return float("nan")
+    return float(2 * _peak_position(r, h, k_rim))
+
+
+def _peak_position(x, y, k) -> float:
+    """The abscissa of the vertex of the parabola through (x, y) at k − 1, k, k + 1, clipped to [x_{k−1}, x_{k+1}];
+    x[k] where k is at an end or the three points do not bend downwards."""
+    if k == 0 or k == len(x) - 1:
+        return float(x[k])
+    (x1, x2, x3), (y1, y2, y3) = x[k - 1: k + 2], y[k - 1: k + 2]
+    den = (x2 - x1) * (y2 - y3) - (x2 - x3) * (y2 - y1)
+    curvature = (y3 - y2) / (x3 - x2) - (y2 - y1) / (x2 - x1)
+    if den == 0 or curvature >= 0:
+        return float(x2)
+    vertex = x2 - 0.5 * ((x2 - x1) ** 2 * (y2 - y3) - (x2 - x3) ** 2 * (y2 - y1)) / den
+    return float(min(max(vertex, x1), x3))
