@@ -201,7 +201,7 @@ def phases(sim, repeat):
             saved = s.force_kernel, s.projectiles
             s.force_kernel = kernel
             s.projectiles = pj if projectiles_on else no_projectile
-            s._forces(update_history=True, measure=False)
+            s.evaluate_forces()
             s.force_kernel, s.projectiles = saved
         return run
 
@@ -217,7 +217,7 @@ def phases(sim, repeat):
         "all_forces": timed(with_kernel(s.force_kernel, True), dev, repeat),
         "rebuild": timed(lambda: c.refresh(st, s.error, overlapping_only=m.keep_separated), dev, max(2, repeat // 4)),
         "frame_to_host": timed(lambda: st.to_host(("x", "v", "w")), dev, 2),
-        "sample": timed(lambda: s._record_sample(0), dev, repeat),  # the projectile's sample, every step here
+        "sample": timed(lambda: s.sampler.record(0), dev, repeat),  # the projectile's sample, every step here
     }
     s.error.zero_()
     return out

@@ -17,14 +17,13 @@ import math
 import numpy as np
 import warp as wp
 
-from demwarp.kernels.forces import HELD_BITS
 from demwarp.kernels.grid import make_gather, make_grid_kernels
+from demwarp.kernels.types import make_types
+
+from .history_rows import MIN_CAPACITY, capacity_for, held_mask, mirrored_rows, owned_rows
 
 log = logging.getLogger(__name__)
 
-#: initial slots per grain; rows grow by this factor over the largest count when they overflow
-MIN_CAPACITY = 8
-GROWTH = 1.25
 #: grid cells at most: max(MIN_GRID_CELLS, GRID_CELLS_PER_GRAIN × grains) (the grid wraps, so this bounds its
 #: memory, 4 B a cell, not the domain); a domain of no more than 128³ cells gets all of them
 MIN_GRID_CELLS = 128**3
@@ -82,11 +81,6 @@ def column_slots(slot_layout: str, device) -> bool:
     return slot_layout == "column"
 
 
-def capacity_for(longest: int) -> int:
-    """Slots per row for a longest row of ``longest`` partners: :data:`GROWTH` times it, at least :data:`MIN_CAPACITY`."""
-    return max(MIN_CAPACITY, int(math.ceil(longest * GROWTH)))
-
-
 class Contacts:
     """Neighbour list and contact history of a scene.
 
@@ -112,6 +106,7 @@ class Contacts:
         self.scalar = state.scalar
         self.vec3 = state.vec3
         self.kernels = make_grid_kernels(self.scalar)
+        self.types = make_types(self.scalar)
         n = state.grain_count
         self.grain_count = n
         self.skin = model.skin
@@ -251,20 +246,24 @@ class Contacts:
         self._commit(state, error, overlapping_only)
 
     def _grid_box(self):
-        return [self.vec3(*self.origin), self.scalar(1.0 / self.cell), *self.dims]
+        """The grid's box as the kernels' struct (origin [m], 1/cell [1/m], cells per axis)."""
+        box = self.types.GridBox()
+        box.origin, box.inv_cell = self.vec3(*self.origin), self.scalar(1.0 / self.cell)
+        box.dim_x, box.dim_y, box.dim_z = self.dims
+        return box
 
     def _link_cells(self, state):
         """Sort the grains into the linked-cell grid (two kernels; see ``link_cells``)."""
         k = self.kernels
         wp.launch(k.clear_cells, dim=self.cell_head.shape[0], inputs=[], outputs=[self.cell_head], device=self.device)
-        wp.launch(k.link_cells, dim=self.grain_count, inputs=[state.x, *self._grid_box()],
+        wp.launch(k.link_cells, dim=self.grain_count, inputs=[state.x, self._grid_box()],
                   outputs=[self.cell_head, self.cell_next], device=self.device)
 
     def _fill(self, state):
         """The new rows into the scratch buffers (cells linked); the longest row's true length into count_max."""
         new_index, new_count = self.refresh_buffers()
         wp.launch(self.kernels.fill_neighbors, dim=self.grain_count,
-                  inputs=[self.cell_head, self.cell_next, *self._grid_box(), state.x, state.radius, state.grain_id,
+                  inputs=[self.cell_head, self.cell_next, self._grid_box(), state.x, state.radius, state.grain_id,
                           self.scalar(self.skin), int(self.half), self.capacity, *self.strides],
                   outputs=[new_index, new_count, self._count_max], device=self.device)
 
@@ -300,7 +299,7 @@ class Contacts:
         if n == 0 or old == 0:
             return
         for name, src in rows.items():
-            widen = make_gather(src.dtype)[2]
+            widen = make_gather(src.dtype).widen_rows
             wp.launch(widen, dim=(n, old), inputs=[src, *old_strides, *self.strides], outputs=[getattr(self, name)],
                       device=self.device)
 
@@ -311,7 +310,7 @@ class Contacts:
         values = wp.empty(2 * n, dtype=wp.int32, device=self.device)
         # linear cell keys over the domain box (clamped at its faces), so neighbours in space sit near in memory
         wp.launch(self.kernels.cell_keys, dim=n,
-                  inputs=[state.x, self.vec3(*self.origin), self.scalar(1.0 / self.cell), *self.dims],
+                  inputs=[state.x, self._grid_box()],
                   outputs=[keys, values], device=self.device)
         wp.utils.radix_sort_pairs(keys, values, n)
         return values[:n]
@@ -415,13 +414,33 @@ class Contacts:
                 ("nbr_index", "nbr_count", "spring_t", "spring_r", "wall_spring_t",
                  "wall_spring_r", "wall_held", "x_at_build", "_rebuilds")}
 
+    def memory(self) -> dict:
+        """Bytes of the device arrays held [B]: ``contacts`` (rows, springs, walls' springs, flags), ``scratch``
+        (the rebuild's filled rows, the reordering's buffers) and ``cell_grid`` (a head per cell, a link per grain)."""
 
-def held_mask(spring_t, spring_r) -> np.ndarray:
-    """The ``wall_held`` mask of (N, W, 3) wall springs: bit k of grain i set where either spring of wall k is
-    non-zero (walls from ``HELD_BITS`` on are read whatever the mask)."""
-    tracked = min(spring_t.shape[1], int(HELD_BITS))
-    nonzero = (np.any(spring_t != 0, axis=2) | np.any(spring_r != 0, axis=2))[:, :tracked]
-    return (nonzero.astype(np.int64) << np.arange(tracked, dtype=np.int64)).sum(axis=1).astype(np.int32)
+        def total(arrays):
+            return int(sum(a.capacity for a in arrays if a is not None and a.capacity))
+
+        return {"contacts": total(self.arrays().values()) + total([self.flag, self._count_max]),
+                "scratch": total(self._scratch.values()), "cell_grid": total([self.cell_head, self.cell_next])}
+
+    def layout_arrays(self) -> list:
+        """Every device array a step may touch (history, flags, the rebuild's scratch), for a captured block's
+        key: a graph replays addresses."""
+        return [*self.arrays().values(), self.flag, self._count_max, *self._scratch.values()]
+
+    def kernel_list(self) -> list:
+        """The kernels a step block may launch (loaded before a capture)."""
+        return list(vars(self.kernels).values())
+
+    def restore_rows(self, arrays: dict, capacity: int):
+        """Back to a restore point taken before the rows grew: take its ``arrays`` (by name of :meth:`arrays`) and
+        its ``capacity`` again."""
+        for name, array in arrays.items():
+            setattr(self, name, array)
+        if capacity != self.capacity:
+            self.capacity = capacity
+            self._scratch.clear()
 
 
 def permute_in_place(array, perm, width, scratch, strides=None):
@@ -429,7 +448,8 @@ def permute_in_place(array, perm, width, scratch, strides=None):
     (the array keeps its memory, so captured graphs stay valid). Slot k of row i is at ``i * strides[0] + k *
     strides[1]`` (default: rows side by side, ``(width, 1)``)."""
     n = perm.shape[0]
-    gather, gather_rows, _ = make_gather(array.dtype)
+    kernels = make_gather(array.dtype)
+    gather, gather_rows = kernels.gather, kernels.gather_rows
     buffer = scratch(array.dtype, array.shape[0])
     if width == 1:
         wp.launch(gather, dim=n, inputs=[array, perm], outputs=[buffer], device=array.device)
@@ -437,53 +457,3 @@ def permute_in_place(array, perm, width, scratch, strides=None):
         wp.launch(gather_rows, dim=(n, width), inputs=[array, perm, *(strides or (width, 1))], outputs=[buffer],
                   device=array.device)
     wp.copy(array, buffer)
-
-
-def owner_is_first(id_a, id_b):
-    """Whether a half list keeps the pair (id_a, id_b) in id_a's row (the host mirror of ``owns`` in
-    :mod:`demwarp.kernels.grid`): the smaller id's row when the sum is even, the larger's when odd."""
-    id_a, id_b = np.asarray(id_a), np.asarray(id_b)
-    return np.where((id_a + id_b) % 2 == 0, id_a < id_b, id_a > id_b)
-
-
-def _rows_from_pairs(n, owner, partner, springs, width=None):
-    """Rows (stable-id order, each sorted by partner id) from flat pair entries (owner, partner, springs)."""
-    order = np.lexsort((partner, owner))
-    owner, partner = owner[order], partner[order]
-    count = np.bincount(owner, minlength=n).astype(np.int32)
-    start = np.concatenate(([0], np.cumsum(count)[:-1]))
-    slot = np.arange(len(owner)) - start[owner]
-    width = max(int(count.max()) if n else 0, 1) if width is None else width
-    out = {"count": count, "partner": np.zeros((n, width), dtype=np.int32)}
-    out["partner"][owner, slot] = partner
-    for name, value in springs.items():
-        out[name] = np.zeros((n, width, 3), dtype=value.dtype)
-        out[name][owner, slot] = value[order]
-    return out
-
-
-def _pair_entries(rows):
-    """The used slots of history rows as flat arrays: owner id, partner id and the springs by name."""
-    count, partner = rows["count"], rows["partner"]
-    used = np.arange(partner.shape[1])[None, :] < count[:, None]
-    owner = np.nonzero(used)[0]
-    return owner, partner[used].astype(np.int64), {name: rows[name][used] for name in ("spring_t", "spring_r")}
-
-
-def mirrored_rows(rows):
-    """A half list's history rows as a full list: every pair also in its partner's row, with opposite springs
-    (physics.md §7.2)."""
-    n = rows["count"].shape[0]
-    owner, partner, springs = _pair_entries(rows)
-    both = {name: np.concatenate((v, -v)) for name, v in springs.items()}
-    return _rows_from_pairs(n, np.concatenate((owner, partner)), np.concatenate((partner, owner)), both)
-
-
-def owned_rows(rows):
-    """Full-list history rows cut to a half list's: each pair kept in its owner's row only (``owner_is_first``),
-    the rows as wide as :func:`capacity_for` the longest."""
-    n = rows["count"].shape[0]
-    owner, partner, springs = _pair_entries(rows)
-    mine = owner_is_first(owner, partner)
-    width = capacity_for(int(np.bincount(owner[mine], minlength=n).max()) if n else 0)
-    return _rows_from_pairs(n, owner[mine], partner[mine], {name: v[mine] for name, v in springs.items()}, width)

@@ -17,7 +17,6 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis
-from .config import dump_yaml, scene_to_dict
 from .errors import InstabilityError
 from .io import schema
 from .io.h5md import WriterH5MD
@@ -52,10 +51,6 @@ class Runner:
     """
 
     def __init__(self, sim, out_dir, *, quiet=False, resume=None):
-        if resume is None:
-            from .simulation import check_initial_overlaps
-
-            check_initial_overlaps(sim)  # bad input stops here, before any file is written
         self.sim = sim
         self.solver = sim.solver
         self.out_dir = Path(out_dir)
@@ -65,10 +60,7 @@ class Runner:
         self.observables_every = scene.output.observables_every
         dt = sim.model.time_step
         self.snapshot_steps = max(1, int(round(scene.output.snapshot_every / dt))) if scene.output.snapshot_every else 0
-        self.resolved = scene_to_dict(scene, time_step_seconds=dt, skin=sim.model.skin, device=sim.device,
-                                      pair_list="half" if sim.contacts.half else "full",
-                                      slot_layout=sim.contacts.layout)
-        self.scene_yaml = dump_yaml(self.resolved)
+        self.scene_yaml = sim.scene_yaml
         self.out_dir.mkdir(parents=True, exist_ok=True)
         self.results = {}
         self.stage_index = 0
@@ -149,15 +141,13 @@ class Runner:
 
     def write_projectile_samples(self):
         """Append the projectile samples the solver drained to ``/observables/projectile/*``."""
-        s = self.solver
-        if not s.samples:
+        samples = self.solver.take_samples()
+        if not samples:
             return
-        steps = [x[0] for x in s.samples]
-        times = [x[1] for x in s.samples]
-        data = np.stack([x[2] for x in s.samples])  # (S, P, 5, 3)
+        steps = [x[0] for x in samples]
+        times = [x[1] for x in samples]
+        data = np.stack([x[2] for x in samples])  # (S, P, 5, 3)
         self.writer.projectile_samples(steps, times, data[:, 0])
-        s.samples_written = s.samples[-1:]
-        s.samples = []
         self.writer.flush()
 
     def frame(self):

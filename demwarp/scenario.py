@@ -71,7 +71,7 @@ def run_scene(scene, *, device=None, out=None, quiet=False, resume=None):
         sim = restore_simulation(scene, data, device)
         out = resume
     else:
-        sim = Simulation.from_scene(scene, device=device)
+        sim = Simulation.from_scene(scene, device=device, check_overlaps=True)  # bad input stops before any file
     runner = Runner(sim, out or scene.output.directory, quiet=quiet, resume=data)
     _current_runner.append(runner)
     try:

@@ -1,13 +1,25 @@
-"""Builds the model, state, contacts and solver of a scene on one device."""
+"""One simulation on one device, and the one place that assembles it (:func:`assemble`).
+
+A :class:`Simulation` is a scene's model, state, contacts and solver. Every way to make one goes through
+:func:`assemble`: a scene's first one (:meth:`Simulation.from_scene`), the trimmed bed (:func:`remove_grains`)
+and a checkpoint's exact state (:func:`demwarp.io.checkpoint.restore_simulation`). It also resolves the scene's
+``auto`` settings on the device and writes the resolved scene once, and, for a fresh scene, checks the initial
+overlaps before anything is written.
+"""
 
 from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
 
+import numpy as np
+
 from .errors import ConfigError
 
 log = logging.getLogger(__name__)
+
+#: initial overlaps above this fraction of the smaller radius are refused as bad input
+INITIAL_OVERLAP_LIMIT = 0.1
 
 
 def init_warp():
@@ -36,8 +48,39 @@ def resolve_device(name: str) -> str:
 
 
 @dataclass
+class Grid:
+    """The box of the contacts' cell grid: ``origin`` [m] and ``extent`` [m], or the ``dims`` of an earlier grid
+    (kept through a trim and a resume: the reordering keys, so the memory order, follow it)."""
+
+    origin: np.ndarray
+    extent: np.ndarray | None = None
+    dims: tuple | None = None
+
+
+@dataclass
+class History:
+    """Contact history to install: ``rows`` in the layout of :meth:`demwarp.contacts.Contacts.history_rows`
+    (stable-id order). With ``x_at_build`` [m] and ``rebuilds`` the rows are the list itself, exactly as it was (a
+    resume); without, the list is rebuilt and every pair still listed finds its springs again (a trim)."""
+
+    rows: dict
+    x_at_build: np.ndarray | None = None
+    rebuilds: int | None = None
+
+
+@dataclass
+class ExactState:
+    """A state given exactly, in the run's precision: ``arrays`` by :class:`~demwarp.state.State` attribute name in
+    stable-id order, and ``memory_order`` (the stable id at each memory index)."""
+
+    arrays: dict
+    memory_order: np.ndarray
+
+
+@dataclass
 class Simulation:
-    """One scene, ready to run: ``model``, ``grains`` (host, initial), ``state``, ``contacts``, ``solver``."""
+    """One scene, ready to run: ``model``, ``grains`` (host, initial), ``state``, ``contacts``, ``solver``, and
+    ``resolved`` (the scene with every default and ``auto`` setting filled in: what ``scene.yaml`` holds)."""
 
     scene: object
     device: str
@@ -46,53 +89,47 @@ class Simulation:
     state: object
     contacts: object
     solver: object
+    resolved: dict
 
     @classmethod
-    def from_scene(cls, scene, device=None, grains=None):
-        """Build everything for ``scene`` on ``device`` (default: the scene's ``device`` key)."""
-        from .contacts import Contacts
+    def from_scene(cls, scene, device=None, grains=None, *, check_overlaps=False):
+        """Build everything for ``scene`` on ``device`` (default: the scene's ``device`` key); ``check_overlaps``
+        refuses initial grains that overlap beyond :data:`INITIAL_OVERLAP_LIMIT` (a run's first assembly)."""
         from .grains import load_grains
-        from .model import build_model
-        from .solver import Solver
-        from .state import State
 
-        dev = resolve_device(device or scene.device)
-        names = tuple(scene.materials)
         if grains is None:
-            grains = load_grains(scene, names)
+            grains = load_grains(scene, tuple(scene.materials))
         if grains.count == 0:
             raise ConfigError([(scene.line_of("grains"), "the scene has no grains")])
-        model = build_model(scene, grains)
-        density = [scene.materials[k].density for k in names]
-        state = State(grains, model, density, dev)
-        origin, extent = _domain_box(scene, grains, model)
-        contacts = Contacts(model, state, dev, origin=origin, extent=extent)
-        solver = Solver(model, state, contacts, dev, reorder_every=scene.solver.reorder_every,
-                        block_steps=scene.solver.block_steps)
-        log.info("%d grains on %s; %s; time step %.3g s (%.3f of the Rayleigh time)", grains.count, dev,
-                 model.variant, model.time_step, model.time_step / model.rayleigh_time)
-        return cls(scene, dev, grains, model, state, contacts, solver)
+        return assemble(scene, grains, device, check_overlaps=check_overlaps)
+
+    @property
+    def scene_yaml(self) -> str:
+        """The resolved scene as YAML text."""
+        from .config import dump_yaml
+
+        return dump_yaml(self.resolved)
 
     def device_memory(self) -> dict:
         """Bytes of the device arrays the run holds [B], by owner: ``state``, ``contacts`` (rows, springs, walls'
         springs, flags), ``scratch`` (the rebuild's filled rows and the reordering's buffers), ``projectiles``,
         ``restore_point`` (the last-good-state copy), ``cell_grid`` (the linked cells: a head per cell, a link per
-        grain) and ``total``; on CUDA also ``device_pool``, what the device's memory pool holds
-        (Warp's own buffers and allocation granularity included; other simulations of the process too)."""
+        grain) and ``total``; on CUDA also ``device_pool``, what the device's memory pool holds (Warp's own buffers
+        and allocation granularity included; other simulations of the process too)."""
         import warp as wp
-
-        s, c = self.solver, self.contacts
 
         def total(arrays):
             return int(sum(a.capacity for a in arrays if a is not None and a.capacity))
 
+        solver = self.solver.memory_arrays()
+        contacts = self.contacts.memory()
         out = {
             "state": total(getattr(self.state, k) for k in self.state.per_grain),
-            "contacts": total(c.arrays().values()) + total([c.flag, c._count_max]),
-            "scratch": total(c._scratch.values()),
-            "projectiles": total(s.projectiles.arrays().values()),
-            "restore_point": total(s._restore_buffers.values()),
-            "cell_grid": total([c.cell_head, c.cell_next]),
+            "contacts": contacts["contacts"],
+            "scratch": contacts["scratch"],
+            "projectiles": total(solver["projectiles"]),
+            "restore_point": total(solver["restore_point"]),
+            "cell_grid": contacts["cell_grid"],
         }
         out["total"] = sum(out.values())
         dev = wp.get_device(self.device)
@@ -101,10 +138,63 @@ class Simulation:
         return out
 
 
-def _domain_box(scene, grains, model):
-    """Origin and extent [m] of the region the grains live in (the container, else their bounding box)."""
-    import numpy as np
+def assemble(scene, grains, device, *, model=None, grid=None, history=None, clock=None, friction=(None, None),
+             exact=None, projectiles=None, check_overlaps=False) -> Simulation:
+    """The one assembly of a :class:`Simulation`: model, state, contacts, solver, in that order.
 
+    Args:
+        scene: the validated scene; grains: its :class:`~demwarp.grainset.GrainSet` (host, stable-id order);
+        device: a Warp device name (None: the scene's ``device``).
+        model: the model to keep (a trim keeps its time step and skin); None builds it from the scene and grains.
+        grid: the contacts' :class:`Grid`; None: the scene's domain box.
+        history: a :class:`History` to install; None: the list is built fresh at the first step.
+        clock: a :class:`~demwarp.solver.Clock` to start from (step, time origin, ...); None: step 0.
+        friction: the (μ, μ_r) overrides in force (None: the scene's).
+        exact: an :class:`ExactState` that replaces the state's arrays (a resume: bit for bit).
+        projectiles: (Projectiles, sample_every) to put in the scene.
+        check_overlaps: refuse initial overlaps beyond :data:`INITIAL_OVERLAP_LIMIT` (bad input: ConfigError).
+    """
+    from .contacts import Contacts
+    from .model import build_model
+    from .solver import Solver
+    from .state import State
+
+    dev = resolve_device(device or scene.device)
+    model = model if model is not None else build_model(scene, grains)
+    density = [scene.materials[k].density for k in model.material_names]
+    state = State(grains, model, density, dev)
+    if exact is not None:
+        state.load_exact(exact.arrays, exact.memory_order)
+    if grid is None:
+        origin, extent = domain_box(scene, grains, model)
+        grid = Grid(origin=origin, extent=extent)
+    contacts = Contacts(model, state, dev, origin=grid.origin, extent=grid.extent, dims=grid.dims)
+    if history is not None:
+        contacts.load_history(state, history.rows, overlapping_only=model.keep_separated,
+                              x_at_build=history.x_at_build, rebuilds=history.rebuilds)
+    pj, every = projectiles if projectiles is not None else (None, 1)
+    solver = Solver(model, state, contacts, dev, reorder_every=scene.solver.reorder_every,
+                    block_steps=scene.solver.block_steps, clock=clock, friction=friction, projectiles=pj,
+                    sample_every=every)
+    sim = Simulation(scene, dev, grains, model, state, contacts, solver, resolved=_resolved(scene, model, contacts,
+                                                                                            dev))
+    if check_overlaps:
+        check_initial_overlaps(sim)
+    log.info("%d grains on %s; %s; time step %.3g s (%.3f of the Rayleigh time)", grains.count, dev, model.variant,
+             model.time_step, model.time_step / model.rayleigh_time)
+    return sim
+
+
+def _resolved(scene, model, contacts, device) -> dict:
+    """The scene with the values the model and the device chose for ``auto`` and null settings."""
+    from .config import scene_to_dict
+
+    return scene_to_dict(scene, time_step_seconds=model.time_step, skin=model.skin, device=device,
+                         pair_list="half" if contacts.half else "full", slot_layout=contacts.layout)
+
+
+def domain_box(scene, grains, model):
+    """Origin and extent [m] of the region the grains live in (the container, else their bounding box)."""
     cell = 2 * model.radius_max + model.skin
     if grains.count:
         lo = grains.position.min(axis=0) - cell
@@ -126,65 +216,34 @@ def _domain_box(scene, grains, model):
 def remove_grains(sim: Simulation, remove) -> Simulation:
     """A new Simulation without the grains whose stable id is flagged in ``remove`` ((N,) bool).
 
-    The survivors keep their order (new stable ids are their ranks), velocities, spins and every
-    contact and wall history with other survivors; the model (time step, skin, tables) stays the
-    same, and so do the step count and the time. Forces are evaluated anew at the next advance
-    (without updating histories), as after LIGGGHTS' ``delete_atoms``.
+    The survivors keep their order (new stable ids are their ranks), velocities, spins and every contact and wall
+    history with other survivors; the model (time step, skin, tables), the grid, the clock and the friction in
+    force stay the same. Forces are evaluated anew at the next advance (without updating histories), as after
+    LIGGGHTS' ``delete_atoms``.
     """
-    import numpy as np
-
-    from .contacts import Contacts
     from .grainset import GrainSet
-    from .solver import Solver
-    from .state import State
+    from .history_rows import drop_grains
+    from .solver import Clock
 
-    remove = np.asarray(remove, dtype=bool)
-    keep = ~remove
-    old_st, old_c = sim.state, sim.contacts
-    h = old_st.to_host(("x", "v", "w"))
-    new_id = np.full(old_st.grain_count, -1, dtype=np.int64)
-    new_id[keep] = np.arange(int(keep.sum()))
+    keep = ~np.asarray(remove, dtype=bool)
+    old = sim.solver
+    h = sim.state.to_host(("x", "v", "w"))
     # radii and materials from the host set (full precision), motion from the device
     grains = GrainSet(position=h["x"][keep], radius=np.asarray(sim.grains.radius)[keep],
                       material=np.asarray(sim.grains.material)[keep].astype(np.int32),
                       velocity=h["v"][keep], angular_velocity=h["w"][keep])
-    density = [sim.scene.materials[k].density for k in sim.model.material_names]
-    state = State(grains, sim.model, density, sim.device)
-    contacts = Contacts(sim.model, state, sim.device, origin=old_c.origin, extent=None, dims=old_c.dims)
-
-    # history rows of the survivors, partners renumbered and removed partners dropped (each row's valid
-    # slots compacted to the front in their order, so rows stay sorted by partner id)
-    rows = {k: v[keep] for k, v in old_c.history_rows(old_st).items()}
-    slot = np.arange(rows["partner"].shape[1])[None, :]
-    mapped = np.where(slot < rows["count"][:, None], new_id[np.maximum(rows["partner"], 0)], -1)
-    valid = mapped >= 0
-    front = np.argsort(~valid, axis=1, kind="stable")
-    rows["count"] = valid.sum(axis=1)
-    rows["partner"] = np.where(np.take_along_axis(valid, front, 1), np.take_along_axis(mapped, front, 1), 0)
-    for name in ("spring_t", "spring_r"):
-        compact = np.take_along_axis(rows[name], front[:, :, None], 1)
-        rows[name] = np.where(np.take_along_axis(valid, front, 1)[:, :, None], compact, 0.0)
-    contacts.load_history(state, rows, overlapping_only=sim.model.keep_separated)
-    old = sim.solver
-    solver = Solver(sim.model, state, contacts, sim.device, reorder_every=old.reorder_every,
-                    block_steps=old.block_steps)
-    solver.step_count = old.step_count
-    solver.time_origin = old.time_origin
-    solver.tables.mu, solver.tables.mu_r = old.tables.mu, old.tables.mu_r
-    return Simulation(sim.scene, sim.device, grains, sim.model, state, contacts, solver)
-
-
-#: initial overlaps above this fraction of the smaller radius are refused as bad input
-INITIAL_OVERLAP_LIMIT = 0.1
+    rows = drop_grains(sim.contacts.history_rows(sim.state), keep)
+    clock = Clock(step=old.step_count, time_origin=old.time_origin)
+    return assemble(sim.scene, grains, sim.device, model=sim.model,
+                    grid=Grid(origin=sim.contacts.origin, dims=tuple(sim.contacts.dims)), history=History(rows),
+                    clock=clock, friction=old.control.overrides)
 
 
 def check_initial_overlaps(sim, limit=INITIAL_OVERLAP_LIMIT):
-    """Refuse a bed whose grains overlap each other (or a wall) by more than ``limit`` of the smaller radius at
-    the start: such overlaps hold elastic energy that would blow the bed apart. The largest overlap is measured on
-    the device; only when it is too large are the worst pair and the count found on the host (for the message).
+    """Refuse a bed whose grains overlap each other (or a wall) by more than ``limit`` of the smaller radius at the
+    start: such overlaps hold elastic energy that would blow the bed apart. The largest overlap is measured on the
+    device; only when it is too large are the worst pair and the count found on the host (for the message).
     demwarp does not push overlapping grains apart: the input has to be fixed."""
-    import numpy as np
-
     from .errors import InstabilityError
 
     s = sim.solver
@@ -193,7 +252,7 @@ def check_initial_overlaps(sim, limit=INITIAL_OVERLAP_LIMIT):
         ratio = float(s.max_overlap.numpy()[0])
     except InstabilityError:  # an overlap beyond solver.max_overlap_ratio already
         ratio = float("inf")
-    s.forces_valid = False  # the run's own first stage sets up again (with its friction)
+    s.invalidate_forces()  # the run's own first stage sets up again (with its friction)
     if ratio <= limit:
         return
     from scipy.spatial import cKDTree

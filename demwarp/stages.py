@@ -179,9 +179,10 @@ def stage_impact(runner, stage, index):
     state = {"touched": False, "rest_since": None}
 
     def at_rest(obs):
-        if not solver.samples_written:
+        last = solver.last_sample()
+        if last is None:
             return False
-        step, t, sample = solver.samples_written[-1]
+        step, t, sample = last
         if np.linalg.norm(sample[0, 3]) > 0:
             state["touched"] = True
         if not state["touched"]:

@@ -87,6 +87,15 @@ class State:
         self.material = wp.array(grains.material.astype(np.int32), dtype=wp.int32, device=device)
         self.grain_id = wp.array(np.arange(n, dtype=np.int32), dtype=wp.int32, device=device)
 
+    def load_exact(self, arrays: dict, memory_order):
+        """Take exact arrays (by attribute name, stable-id order, the run's precision) in the memory order
+        ``memory_order`` (the stable id at each memory index): a checkpoint's state, bit for bit."""
+        memory = np.asarray(memory_order)
+        for name, values in arrays.items():
+            dst = getattr(self, name)
+            dst.assign(wp.array(np.asarray(values)[memory], dtype=dst.dtype, device=self.device))
+        self.grain_id.assign(wp.array(memory.astype(np.int32), dtype=wp.int32, device=self.device))
+
     def order(self) -> np.ndarray:
         """For each stable id, the grain's current index: (N,) int."""
         ids = self.grain_id.numpy()

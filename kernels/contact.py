@@ -11,6 +11,8 @@ update) are plain integer arguments: they cost one branch, not a kernel variant.
 
 import warp as wp
 
+from .types import ContactSwitches
+
 # Rolling-resistance models (physics.md §4); mirrored by demwarp.model.RollingModel.
 ROLLING_NONE = wp.constant(0)
 ROLLING_EPSD2 = wp.constant(1)
@@ -55,10 +57,7 @@ def make_contact_law(scalar, rolling_model: int, friction: bool):
         spring_t: vec3,
         spring_r: vec3,
         dt: scalar,
-        update_history: int,
-        limit_force: int,
-        tangential_damping: int,
-        cap_total: int,
+        sw: ContactSwitches,
     ):
         """Hertz-Mindlin force and torque on grain i from one contact (physics.md §2.1, §3, §4).
 
@@ -74,9 +73,9 @@ def make_contact_law(scalar, rolling_model: int, friction: bool):
             lever_i: cr_i = R_i - δ/2 [m], lever arm of the torque on i (§3.4).
             spring_t: tangential spring ξ [m], grain i's view (§3.3).
             spring_r: EPSD2 rolling torque history M_hist [N m], grain i's view (§4.1).
-            dt: time step [s]; update_history: 0 in the setup call (§6.1).
-            limit_force: clamp F_n ≥ 0 (§2.2); tangential_damping: γ_t on (§3.2);
-            cap_total: 1 caps |F_t| ≤ μ|F_n| after the dashpot (`friction_cap: total`, §11).
+            dt: time step [s]; sw: the runtime switches (:class:`ContactSwitches`): update_history 0 in the setup
+            call (§6.1), limit_force clamps F_n ≥ 0 (§2.2), tangential_damping puts γ_t on (§3.2), cap_total caps
+            |F_t| ≤ μ|F_n| after the dashpot (`friction_cap: total`, §11).
 
         Returns:
             (force on i [N], torque on i [N m], new ξ, new M_hist, F_n [N]).
@@ -87,7 +86,7 @@ def make_contact_law(scalar, rolling_model: int, friction: bool):
         gamma_n = -damp_c * beta * wp.sqrt(s_n * m_eff)
         v_n = wp.dot(v_rel, n)  # negative on approach
         f_n = k_n * delta - gamma_n * v_n
-        if limit_force != 0:
+        if sw.limit_force != 0:
             f_n = wp.max(f_n, scalar(0.0))
         force = f_n * n
         torque = vec3(scalar(0.0))
@@ -99,7 +98,7 @@ def make_contact_law(scalar, rolling_model: int, friction: bool):
             v_t = v_rel - v_n * n
             v_rel_t = v_t - wp.cross(w_lever, n)
             xi = spring_t
-            if update_history != 0:
+            if sw.update_history != 0:
                 xi = xi + v_rel_t * dt
                 xi = xi - wp.dot(xi, n) * n  # projection only: the length is not restored (§3.3)
             f_t = -k_t * xi
@@ -113,14 +112,14 @@ def make_contact_law(scalar, rolling_model: int, friction: bool):
                     f_t = vec3(scalar(0.0))
                 xi = -f_t / k_t
             else:
-                if tangential_damping != 0:
+                if sw.tangential_damping != 0:
                     gamma_t = -damp_c * beta * wp.sqrt(k_t * m_eff)
                     f_t = f_t - gamma_t * v_rel_t  # sticking dashpot, uncapped in LIGGGHTS (§10.3)
-                    if cap_total != 0:
+                    if sw.cap_total != 0:
                         f_t_len2 = wp.length(f_t)
                         if f_t_len2 > f_cap:
                             f_t = f_t * (f_cap / f_t_len2)
-            if update_history != 0:
+            if sw.update_history != 0:
                 new_spring_t = xi
             force = force + f_t
             torque = -lever_i * wp.cross(n, f_t)
@@ -128,13 +127,13 @@ def make_contact_law(scalar, rolling_model: int, friction: bool):
             # EPSD2: elastic-plastic spring, k_r = k_t R*², |M| ≤ μ_r R*|F_n|, no dashpot (§4.1)
             w_rel_t = w_rel - wp.dot(w_rel, n) * n
             m_roll = spring_r
-            if update_history != 0:
+            if sw.update_history != 0:
                 m_roll = m_roll + (k_t * r_eff * r_eff * dt) * w_rel_t
             m_max = mu_r * r_eff * abs_f_n
             m_len = wp.length(m_roll)
             if m_len > m_max:
                 m_roll = m_roll * (m_max / m_len)
-            if update_history != 0:
+            if sw.update_history != 0:
                 new_spring_r = m_roll
             torque = torque - m_roll
         if wp.static(rolling == 2):

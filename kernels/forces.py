@@ -21,7 +21,7 @@ with atomics (deterministic on the CPU, order-dependent in the last bits on CUDA
 import warp as wp
 
 from .contact import make_contact_law
-from .types import ERROR_OVERLAP, make_types
+from .types import ERROR_OVERLAP, ContactSwitches, make_types
 from .walls import make_wall_geometry
 
 _kernels = {}
@@ -60,10 +60,7 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool 
         walls: types.Walls,
         tables: types.PairTables,
         dt: scalar,
-        update_history: int,
-        limit_force: int,
-        tangential_damping: int,
-        cap_total: int,
+        sw: ContactSwitches,
         wall_spring_t: wp.array(dtype=vec3),
         wall_spring_r: wp.array(dtype=vec3),
         held: int,
@@ -92,7 +89,7 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool 
             dw, n = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], xi, lo_i)
             delta = ri - dw
             if delta <= zero:
-                if update_history != 0 and kept:
+                if sw.update_history != 0 and kept:
                     wall_spring_t[s] = vec3(zero)
                     wall_spring_r[s] = vec3(zero)
                     held = held & ~bit
@@ -121,14 +118,11 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool 
                 old_t,
                 old_r,
                 dt,
-                update_history,
-                limit_force,
-                tangential_damping,
-                cap_total,
+                sw,
             )
             fi = fi + fc
             ti = ti + tc
-            if update_history != 0:
+            if sw.update_history != 0:
                 wall_spring_t[s] = st
                 wall_spring_r[s] = sr
                 held = held | bit
@@ -188,10 +182,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         spring_t: vec3,
         spring_r: vec3,
         dt: scalar,
-        update_history: int,
-        limit_force: int,
-        tangential_damping: int,
-        cap_total: int,
+        sw: ContactSwitches,
     ):
         """Contact of sphere i with sphere j (a grain or a projectile), d = x_i − x_j, overlap δ > 0:
         R* = R_i R_j/(R_i + R_j), m* = m_i m_j/(m_i + m_j), lever arms R − δ/2 (physics.md §1.3, §3.1).
@@ -205,7 +196,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         fc, tc, st, sr, fn = law(
             n, delta, ri * rj / (ri + rj), mi * mj / (mi + mj), tables.e[p], tables.g[p], tables.beta[p],
             tables.mu[p], tables.mu_r[p], vi - vj, lever_i * wi + lever_j * wj, wi - wj, lever_i, spring_t,
-            spring_r, dt, update_history, limit_force, tangential_damping, cap_total,
+            spring_r, dt, sw,
         )
         return n, lever_i, lever_j, fc, tc, st, sr
 
@@ -227,10 +218,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         tables: types.PairTables,
         gravity: vec3,
         dt: scalar,
-        update_history: int,
-        limit_force: int,
-        tangential_damping: int,
-        cap_total: int,
+        sw: ContactSwitches,
         keep_separated: int,
         overlap_limit: scalar,
         measure: int,
@@ -291,17 +279,17 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                 dist = wp.sqrt(dist_sq)
                 delta = reach - dist
             if delta <= zero:
-                if update_history != 0 and keep_separated == 0:
+                if sw.update_history != 0 and keep_separated == 0:
                     spring_t[s] = vec3(zero)
                     spring_r[s] = vec3(zero)
                 continue
             n, lever_i, lever_j, fc, tc, st, sr = sphere_pair(
                 d, dist, delta, ri, rj, mi, mass[j], vi, v[j], wi, w[j], mat_i * tables.count + material[j], tables,
-                spring_t[s], spring_r[s], dt, update_history, limit_force, tangential_damping, cap_total,
+                spring_t[s], spring_r[s], dt, sw,
             )
             fi = fi + fc
             ti = ti + tc
-            if update_history != 0:
+            if sw.update_history != 0:
                 spring_t[s] = st
                 spring_r[s] = sr
             worst = wp.max(worst, delta / wp.min(ri, rj))
@@ -319,8 +307,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         if wp.static(has_walls):
             held = wall_held[i]
             fw, tw, worst_w, touching_w, held_now = wall_sum(
-                i, xi, lo_i, vi, wi, ri, mi, mat_i, walls, tables, dt, update_history, limit_force,
-                tangential_damping, cap_total, wall_spring_t, wall_spring_r, held,
+                i, xi, lo_i, vi, wi, ri, mi, mat_i, walls, tables, dt, sw, wall_spring_t, wall_spring_r, held,
             )
             if held_now != held:
                 wall_held[i] = held_now
@@ -339,18 +326,18 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                 dist = wp.length(d)
                 delta = ri + rp - dist
                 if delta <= zero:
-                    if update_history != 0:
+                    if sw.update_history != 0:
                         proj_spring_t[s] = vec3(zero)
                         proj_spring_r[s] = vec3(zero)
                     continue
                 n, lever_i, lever_p, fc, tc, st, sr = sphere_pair(
                     d, dist, delta, ri, rp, mi, bodies.mass[k], vi, bodies.v[k], wi, bodies.w[k],
                     mat_i * tables.count + bodies.material[k], tables, proj_spring_t[s], proj_spring_r[s], dt,
-                    update_history, limit_force, tangential_damping, cap_total,
+                    sw,
                 )
                 fi = fi + fc
                 ti = ti + tc
-                if update_history != 0:
+                if sw.update_history != 0:
                     proj_spring_t[s] = st
                     proj_spring_r[s] = sr
                 # reaction on the projectile (physics.md §3.4, §4.0): −F; torque −cr_p (n × F_t) + M,

@@ -12,7 +12,7 @@ ulp of the true position, is what the contact kernels read; the residual only ma
 
 import warp as wp
 
-from .types import ERROR_NONFINITE, ERROR_SPEED
+from .types import ERROR_NONFINITE, ERROR_SPEED, Namespace
 
 _kernels = {}
 
@@ -24,7 +24,8 @@ NO_CONTRACTION = {"fuse_fp": False}
 
 
 def make_integrators(scalar, compensated: bool = False):
-    """Return ``(integrate_initial, integrate_final, integrate_between)`` kernels for one scalar type; with
+    """Return the namespace of ``integrate_initial``, ``integrate_final`` and ``integrate_between`` for one scalar
+    type; with
     ``compensated`` the drift keeps its rounding residual in ``x_lo`` (see the module's docstring), else ``x_lo``
     is not read (pass None)."""
     key = (scalar, bool(compensated))
@@ -149,5 +150,6 @@ def make_integrators(scalar, compensated: bool = False):
         if wp.dot(d, d) > limit_sq:
             flag[0] = 1
 
-    _kernels[key] = (integrate_initial, integrate_final, integrate_between)
+    _kernels[key] = Namespace(integrate_initial=integrate_initial, integrate_final=integrate_final,
+                              integrate_between=integrate_between)
     return _kernels[key]

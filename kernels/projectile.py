@@ -9,14 +9,14 @@ by the same velocity-Verlet kernels as the grains (``demwarp.kernels.integrate``
 import warp as wp
 
 from .forces import make_wall_sum
-from .types import make_types
+from .types import ContactSwitches, Namespace, make_types
 
 _kernels = {}
 
 
 def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensated: bool = False,
                             residual_contacts: bool = False):
-    """Return ``(projectile_walls_gravity, record_sample)`` for one scalar type and switches (``compensated``: the
+    """Return the namespace of ``walls_gravity`` and ``record_sample`` for one scalar type and switches (``compensated``: the
     positions carry a residual ``x_lo``, recorded as a sixth field of each sample, see ``integrate``;
     ``residual_contacts``: the wall distances take it in)."""
     key = (scalar, int(rolling_model), bool(friction), bool(compensated), bool(residual_contacts))
@@ -33,10 +33,7 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensa
         tables: types.PairTables,
         gravity: vec3,
         dt: scalar,
-        update_history: int,
-        limit_force: int,
-        tangential_damping: int,
-        cap_total: int,
+        sw: ContactSwitches,
         # outputs (f, t hold the grains' contact sum on entry and the total on exit)
         wall_spring_t: wp.array(dtype=vec3),
         wall_spring_r: wp.array(dtype=vec3),
@@ -53,7 +50,7 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensa
             lo = bodies.x_lo[k]
         fw, tw, _worst, _touching, _held = wall_sum(
             k, bodies.x[k], lo, bodies.v[k], bodies.w[k], bodies.radius[k], bodies.mass[k], bodies.material[k], walls,
-            tables, dt, update_history, limit_force, tangential_damping, cap_total, wall_spring_t, wall_spring_r,
+            tables, dt, sw, wall_spring_t, wall_spring_r,
             -1,  # (every wall's springs read: a few projectiles)
         )
         contact_f[k] = f[k]
@@ -85,5 +82,5 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensa
         if wp.static(compensated):
             samples[slot, k, 5] = x_lo[k]
 
-    _kernels[key] = (projectile_walls_gravity, record_sample)
+    _kernels[key] = Namespace(walls_gravity=projectile_walls_gravity, record_sample=record_sample)
     return _kernels[key]

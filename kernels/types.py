@@ -14,8 +14,28 @@ ERROR_SPEED = wp.constant(3)  # a grain faster than the solver's max_speed: an e
 _types = {}
 
 
+@wp.struct
+class ContactSwitches:
+    """The contact law's runtime switches (docs/physics.md, "Options"), one branch each instead of a kernel variant:
+    ``update_history`` (0 in the setup evaluation: springs read, not written), ``limit_force`` (clamp F_n ≥ 0),
+    ``tangential_damping`` (the sticking dashpot on) and ``cap_total`` (``friction_cap: total``)."""
+
+    update_history: int
+    limit_force: int
+    tangential_damping: int
+    cap_total: int
+
+
+class Namespace:
+    """The kernels (and funcs) a factory returns, by name."""
+
+    def __init__(self, **items):
+        self.__dict__.update(items)
+
+
 def make_types(scalar):
-    """Return a namespace with the ``PairTables``, ``Walls`` and ``Bodies`` structs for one scalar type."""
+    """Return a namespace with the ``PairTables``, ``Walls``, ``Bodies`` and ``GridBox`` structs for one scalar
+    type."""
     if scalar in _types:
         return _types[scalar]
     vec3 = wp.types.vector(3, scalar)
@@ -56,10 +76,16 @@ def make_types(scalar):
         material: wp.array(dtype=wp.int32)
         count: int
 
-    class _Types:
-        pass
+    @wp.struct
+    class GridBox:
+        """The linked-cell grid: its ``origin`` [m], 1/cell width [1/m] and cells per axis (the grid wraps)."""
 
-    t = _Types()
-    t.PairTables, t.Walls, t.Bodies = PairTables, Walls, Bodies
+        origin: vec3
+        inv_cell: scalar
+        dim_x: int
+        dim_y: int
+        dim_z: int
+
+    t = Namespace(PairTables=PairTables, Walls=Walls, Bodies=Bodies, GridBox=GridBox)
     _types[scalar] = t
     return t

@@ -7,7 +7,7 @@ from conftest import bed_simulation, random_bed
 
 def _pairs_from_list(sim):
     """The listed pairs (stable ids); a half list's are checked to sit in their owner's row and mirrored."""
-    from demwarp.contacts import owner_is_first
+    from demwarp.history_rows import owner_is_first
 
     c, st = sim.contacts, sim.state
     ids = st.grain_id.numpy()
@@ -204,7 +204,7 @@ def test_half_and_full_lists_give_the_same_dynamics(device, tmp_path):
 def test_half_rows_mirror_and_cut_exactly():
     """Host conversions of history rows: a half list mirrored into a full one holds every pair twice with exactly
     opposite springs, and cut back to its owners it is the half list again, bit for bit."""
-    from demwarp.contacts import mirrored_rows, owned_rows, owner_is_first
+    from demwarp.history_rows import mirrored_rows, owned_rows, owner_is_first
 
     rng = np.random.default_rng(3)
     n = 40
@@ -385,7 +385,7 @@ def test_wall_held_mask_changes_nothing(device, tmp_path):
     """The force kernel skips the wall springs of a grain whose ``wall_held`` bit is clear (they are zero): grains
     hitting and leaving the box's walls follow the same trajectory, with the same springs, bit for bit, as a run
     whose mask is set to "every wall held" before each step; a clear bit never hides a non-zero spring."""
-    from demwarp.contacts import held_mask
+    from demwarp.history_rows import held_mask
 
     g = random_bed(343, speed=0.8, seed=3)
     box = "{shape: box, size: [0.011, 0.011], material: steel}"

@@ -81,7 +81,7 @@ def write_checkpoint(path, sim, *, stage_index: int, stage_steps: int, scene_yam
         pj = s.projectiles
         if pj.count:
             q = f.create_group("projectiles")
-            q.attrs["sample_every"] = s.sample_every
+            q.attrs["sample_every"] = s.sampler.every
             for name in projectile_arrays(pj):
                 q.create_dataset(name, data=getattr(pj, name).numpy())
             q.create_dataset("spring_t", data=pj.spring_t.numpy().reshape(-1, pj.count, 3)[order])
@@ -121,50 +121,40 @@ def restore_simulation(scene, data, device):
     """A :class:`demwarp.simulation.Simulation` in the exact state of a checkpoint."""
     import warp as wp
 
-    from ..contacts import Contacts
     from ..grainset import GrainSet
     from ..model import build_model
-    from ..simulation import Simulation, resolve_device
-    from ..solver import Solver
-    from ..state import State
+    from ..projectile import Projectiles
+    from ..simulation import ExactState, Grid, History, assemble, resolve_device
+    from ..solver import Clock
+    from ..state import compensated, scalar_type
 
     dev = resolve_device(device or scene.device)
-    g = data["grains"]
+    g, a = data["grains"], data["attrs"]
     grains = GrainSet(position=g["x"].astype(np.float64), radius=g["radius_host"],
                       material=g["material"].astype(np.int32), velocity=g["v"].astype(np.float64),
                       angular_velocity=g["w"].astype(np.float64))
-    model = build_model(scene, grains, radius_max=float(data["attrs"]["radius_max"]))
-    density = [scene.materials[k].density for k in model.material_names]
-    state = State(grains, model, density, dev)
-    # exact values in the run's precision (the float64 GrainSet above only sized the arrays; masses
-    # recomputed from rounded radii would differ in the last bit)
-    memory = g["memory_order"]  # stable id at each memory index, as in the run that wrote the checkpoint
-    for name in grain_arrays(state):
-        dst = getattr(state, name)
-        dst.assign(wp.array(g[name][memory], dtype=dst.dtype, device=dev))
-    state.grain_id.assign(wp.array(memory.astype(np.int32), dtype=wp.int32, device=dev))
+    model = build_model(scene, grains, radius_max=float(a["radius_max"]))
+    # exact values in the run's precision (the float64 GrainSet above only sizes the arrays; masses recomputed
+    # from rounded radii would differ in the last bit), in the memory order of the run that wrote the checkpoint
+    memory = g["memory_order"]
+    exact = ExactState({name: g[name] for name in GRAIN_ARRAYS + ("x_lo",) if name in g}, memory)
     h, ha = data["contacts"], data["contacts_attrs"]
-    # the same grid box as the run that wrote it: the reordering keys (and so the memory order) follow it
-    contacts = Contacts(model, state, dev, origin=ha["grid_origin"], extent=None, dims=ha["grid_dims"])
-    contacts.load_history(state, h, x_at_build=h["x_at_build"], rebuilds=int(ha["rebuilds"]))
-    solver = Solver(model, state, contacts, dev, reorder_every=scene.solver.reorder_every,
-                    block_steps=scene.solver.block_steps)
+    projectiles = None
     if "projectiles" in data:
-        from ..projectile import Projectiles
-
-        q = data["projectiles"]
+        q, scalar, vec3 = data["projectiles"], scalar_type(model.precision), None
         p = len(q["radius"])
-        pj = Projectiles(q["x"], q["v"], q["w"], q["radius"], q["material"], np.zeros(p) + 1.0, state.grain_count,
-                         contacts.wall_count, state.scalar, dev, compensated=state.compensated)
+        pj = Projectiles(q["x"], q["v"], q["w"], q["radius"], q["material"], np.zeros(p) + 1.0, grains.count,
+                         len(model.walls), scalar, dev, compensated=compensated(model.precision))
         for name in projectile_arrays(pj):
             dst = getattr(pj, name)
             dst.assign(wp.array(q[name], dtype=dst.dtype, device=dev))
-        pj.spring_t = wp.array(q["spring_t"][memory].reshape(-1, 3), dtype=state.vec3, device=dev)
-        pj.spring_r = wp.array(q["spring_r"][memory].reshape(-1, 3), dtype=state.vec3, device=dev)
-        solver.add_projectiles(pj, sample_every=int(data["projectiles_attrs"]["sample_every"]))
-    a = data["attrs"]
-    solver.step_count = int(a["step"])
-    solver.rebuilds_at_reorder = int(ha["rebuilds_at_reorder"])
-    solver.time_origin = float(a["time_origin"])
-    solver.forces_valid = bool(a["forces_valid"])
-    return Simulation(scene, dev, grains, model, state, contacts, solver)
+        vec3 = pj.vec3
+        pj.spring_t = wp.array(q["spring_t"][memory].reshape(-1, 3), dtype=vec3, device=dev)
+        pj.spring_r = wp.array(q["spring_r"][memory].reshape(-1, 3), dtype=vec3, device=dev)
+        projectiles = (pj, int(data["projectiles_attrs"]["sample_every"]))
+    clock = Clock(step=int(a["step"]), time_origin=float(a["time_origin"]),
+                  rebuilds_at_reorder=int(ha["rebuilds_at_reorder"]), forces_valid=bool(a["forces_valid"]))
+    # the same grid box as the run that wrote it: the reordering keys (and so the memory order) follow it
+    return assemble(scene, grains, dev, model=model, grid=Grid(origin=ha["grid_origin"], dims=tuple(ha["grid_dims"])),
+                    history=History(h, x_at_build=h["x_at_build"], rebuilds=int(ha["rebuilds"])), clock=clock,
+                    exact=exact, projectiles=projectiles)

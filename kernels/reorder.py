@@ -1,0 +1,117 @@
+"""Spatial reordering of the grains: sort keys by cell, the permutation's inverse, and the gathers that move
+per-grain arrays and rows with it (a reordering keeps neighbours near in memory; ids and histories move along)."""
+
+import warp as wp
+
+from .cells import make_cell_kernels
+from .types import Namespace, make_types
+
+_kernels = {}
+
+
+def make_reorder_kernels(scalar):
+    """Return ``cell_keys``, ``invert_permutation`` and ``renumber_rows`` for one scalar type, as a namespace."""
+    if scalar in _kernels:
+        return _kernels[scalar]
+    vec3 = wp.types.vector(3, scalar)
+    types = make_types(scalar)
+    cell_index = make_cell_kernels(scalar).cell_index
+
+    @wp.kernel(module="unique", enable_backward=False)
+    def cell_keys(
+        x: wp.array(dtype=vec3),
+        box: types.GridBox,
+        # outputs
+        keys: wp.array(dtype=wp.int32),
+        values: wp.array(dtype=wp.int32),
+    ):
+        """Sort key of a grain for spatial reordering: its cell's linear index (z-major), clamped to the box."""
+        i = wp.tid()
+        c = (x[i] - box.origin) * box.inv_cell
+        cx = wp.clamp(int(wp.floor(c[0])), 0, box.dim_x - 1)
+        cy = wp.clamp(int(wp.floor(c[1])), 0, box.dim_y - 1)
+        cz = wp.clamp(int(wp.floor(c[2])), 0, box.dim_z - 1)
+        keys[i] = cell_index(cx, cy, cz, box.dim_x, box.dim_y)
+        values[i] = i
+
+    @wp.kernel(module="unique", enable_backward=False)
+    def invert_permutation(
+        perm: wp.array(dtype=wp.int32),
+        # outputs
+        inverse: wp.array(dtype=wp.int32),
+    ):
+        """inverse[perm[i]] = i: the new index of the grain that was at index perm[i]."""
+        i = wp.tid()
+        inverse[perm[i]] = i
+
+    @wp.kernel(module="unique", enable_backward=False)
+    def renumber_rows(
+        inverse: wp.array(dtype=wp.int32),
+        nbr_count: wp.array(dtype=wp.int32),
+        row_stride: int,
+        slot_stride: int,
+        # outputs
+        nbr_index: wp.array(dtype=wp.int32),
+    ):
+        """Each used slot's partner index into the new order (slots past a row's count are left alone)."""
+        i, k = wp.tid()
+        if k < nbr_count[i]:
+            s = i * row_stride + k * slot_stride
+            nbr_index[s] = inverse[nbr_index[s]]
+
+    _kernels[scalar] = Namespace(cell_keys=cell_keys, invert_permutation=invert_permutation,
+                                 renumber_rows=renumber_rows)
+    return _kernels[scalar]
+
+
+_gathers = {}
+
+
+def make_gather(dtype):
+    """Return the kernels that permute a per-grain array and per-grain rows by ``perm``, and the one that widens
+    rows, as a namespace (``gather``, ``gather_rows``, ``widen_rows``); slot k of row i is
+    ``i * row_stride + k * slot_stride``."""
+    if dtype in _gathers:
+        return _gathers[dtype]
+
+    @wp.kernel(module="unique", enable_backward=False)
+    def gather(
+        src: wp.array(dtype=dtype),
+        perm: wp.array(dtype=wp.int32),
+        # outputs
+        dst: wp.array(dtype=dtype),
+    ):
+        """dst[i] = src[perm[i]]: grain i of the new order is grain perm[i] of the old one."""
+        i = wp.tid()
+        dst[i] = src[perm[i]]
+
+    @wp.kernel(module="unique", enable_backward=False)
+    def gather_rows(
+        src: wp.array(dtype=dtype),
+        perm: wp.array(dtype=wp.int32),
+        row_stride: int,
+        slot_stride: int,
+        # outputs
+        dst: wp.array(dtype=dtype),
+    ):
+        """Row i of dst = row perm[i] of src (launched over (rows, slots))."""
+        i, k = wp.tid()
+        dst[i * row_stride + k * slot_stride] = src[perm[i] * row_stride + k * slot_stride]
+
+    @wp.kernel(module="unique", enable_backward=False)
+    def widen_rows(
+        src: wp.array(dtype=dtype),
+        row_stride: int,
+        slot_stride: int,
+        new_row_stride: int,
+        new_slot_stride: int,
+        # outputs
+        dst: wp.array(dtype=dtype),
+    ):
+        """Row i of src into the first slots of row i of dst, a list with more slots per row (launched over
+        (rows, the old slots))."""
+        i, k = wp.tid()
+        dst[i * new_row_stride + k * new_slot_stride] = src[i * row_stride + k * slot_stride]
+
+    _gathers[dtype] = Namespace(gather=gather, gather_rows=gather_rows, widen_rows=widen_rows)
+    return _gathers[dtype]
