@@ -1,4 +1,4 @@
-"""Persistent contacts: the Verlet neighbour list and the springs it carries (DESIGN §4, physics.md §7).
+"""Persistent contacts: the Verlet neighbour list and the springs it carries (docs/design.md §4, docs/physics.md §7).
 
 Row i of the list holds grain i's neighbours within R_i + R_j + skin, sorted by the partner's
 stable id, with the pair's tangential spring ξ and rolling history M seen from i. A full list has
@@ -195,7 +195,7 @@ class Contacts:
     @property
     def displacement_limit_sq(self):
         """(skin/2)² [m²] in the list's scalar: a grain that moved farther than skin/2 since the last build calls
-        for a rebuild (physics.md §7.1)."""
+        for a rebuild (docs/physics.md §7.1)."""
         return self.scalar((0.5 * self.skin) ** 2)
 
     def check_displacement(self, state):

@@ -64,7 +64,7 @@ def _pair_entries(rows):
 
 def mirrored_rows(rows):
     """A half list's history rows as a full list: every pair also in its partner's row, with opposite springs
-    (physics.md §7.2)."""
+    (docs/physics.md §7.2)."""
     n = rows["count"].shape[0]
     owner, partner, springs = _pair_entries(rows)
     both = {name: np.concatenate((v, -v)) for name, v in springs.items()}

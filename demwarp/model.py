@@ -1,6 +1,6 @@
 """The static model: materials, per-pair coefficient tables, walls, time step and kernel variant.
 
-A :class:`Model` never changes during a run (DESIGN §2). It is built from a validated scene and
+A :class:`Model` never changes during a run (docs/design.md §2). It is built from a validated scene and
 its grains by :func:`build_model`, which also performs the checks that need both (a material pair
 with no interaction, the time step against the Rayleigh time).
 """
@@ -19,17 +19,17 @@ from .errors import ConfigError
 log = logging.getLogger(__name__)
 
 #: Hard limit on Δt as a fraction of the smallest Rayleigh time. Above it the coupled tangential-
-#: rotational mode of a study-like collision (ω_t Δt ≈ 0.34 at Δt = 0.096 T_R, physics.md §8.3)
+#: rotational mode of a study-like collision (ω_t Δt ≈ 0.34 at Δt = 0.096 T_R, docs/physics.md §8.3)
 #: reaches ω_t Δt ≈ 1.8, close to velocity Verlet's limit of 2.
 RAYLEIGH_FRACTION_LIMIT = 0.5
-#: Above this fraction of the Rayleigh time the model warns (DESIGN §3).
+#: Above this fraction of the Rayleigh time the model warns (docs/design.md §3).
 RAYLEIGH_FRACTION_WARN = 0.1
-#: Fewer steps than this per Hertz contact time warns (DESIGN §3).
+#: Fewer steps than this per Hertz contact time warns (docs/design.md §3).
 MIN_STEPS_PER_CONTACT = 20
 
 
 class RollingModel(IntEnum):
-    """Rolling resistance (physics.md §4); values match ``demwarp.kernels.contact.ROLLING_*``."""
+    """Rolling resistance (docs/physics.md §4); values match ``demwarp.kernels.contact.ROLLING_*``."""
 
     NONE = 0
     EPSD2 = 1
@@ -37,7 +37,7 @@ class RollingModel(IntEnum):
 
 
 class WallKind(IntEnum):
-    """Analytic wall primitives (physics.md §5); values match ``demwarp.kernels.walls.WALL_*``."""
+    """Analytic wall primitives (docs/physics.md §5); values match ``demwarp.kernels.walls.WALL_*``."""
 
     PLANE = 0
     CYLINDER = 1
@@ -57,29 +57,29 @@ class Wall:
 
 
 def effective_modulus(e1, nu1, e2, nu2):
-    """E* [Pa]: 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ (physics.md §1.2)."""
+    """E* [Pa]: 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ (docs/physics.md §1.2)."""
     return 1.0 / ((1 - nu1 * nu1) / e1 + (1 - nu2 * nu2) / e2)
 
 
 def effective_shear_modulus(e1, nu1, e2, nu2):
-    """G* [Pa]: 1/G* = 2(2−ν₁)(1+ν₁)/E₁ + 2(2−ν₂)(1+ν₂)/E₂ (physics.md §1.2, the study's Eq. A8)."""
+    """G* [Pa]: 1/G* = 2(2−ν₁)(1+ν₁)/E₁ + 2(2−ν₂)(1+ν₂)/E₂ (docs/physics.md §1.2, the study's Eq. A8)."""
     return 1.0 / (2 * (2 - nu1) * (1 + nu1) / e1 + 2 * (2 - nu2) * (1 + nu2) / e2)
 
 
 def damping_beta(restitution):
-    """β = ln e/√(ln²e + π²) ≤ 0 (physics.md §1.2); 0 for e = 1."""
+    """β = ln e/√(ln²e + π²) ≤ 0 (docs/physics.md §1.2); 0 for e = 1."""
     le = math.log(restitution)
     return le / math.sqrt(le * le + math.pi * math.pi)
 
 
 def rayleigh_time(radius, density, youngs_modulus, poisson_ratio):
-    """Rayleigh time T_R = π r √(ρ/G)/(0.1631ν + 0.8766) [s], r the radius (physics.md §8.1)."""
+    """Rayleigh time T_R = π r √(ρ/G)/(0.1631ν + 0.8766) [s], r the radius (docs/physics.md §8.1)."""
     g = youngs_modulus / (2 * (1 + poisson_ratio))
     return math.pi * radius * math.sqrt(density / g) / (0.1631 * poisson_ratio + 0.8766)
 
 
 def hertz_time(m_eff, r_eff, e_eff, v):
-    """Elastic Hertz contact duration t_c = 2.87 (m*²/(R* E*² v))^{1/5} [s] (physics.md §8.2)."""
+    """Elastic Hertz contact duration t_c = 2.87 (m*²/(R* E*² v))^{1/5} [s] (docs/physics.md §8.2)."""
     return 2.87 * (m_eff * m_eff / (r_eff * e_eff * e_eff * v)) ** 0.2
 
 
@@ -100,7 +100,7 @@ class Model:
         rayleigh_time: smallest Rayleigh time over the grains [s].
         rolling_model: the rolling code compiled (NONE when every used μ_r is 0).
         friction: whether tangential code is compiled (False when every used μ is 0).
-        limit_force, tangential_damping, cap_total, keep_separated: runtime switches (physics.md §11).
+        limit_force, tangential_damping, cap_total, keep_separated: runtime switches (docs/physics.md §11).
         skin: Verlet skin [m]; radius_max: largest grain radius [m].
         max_overlap_ratio: δ/min(R) that stops the run as unstable; max_speed [m/s]: a faster body is an explosion.
         pair_list: ``solver.pair_list``: ``full``, ``half`` or ``auto`` (see :func:`demwarp.contacts.half_list`).
@@ -154,7 +154,7 @@ class Model:
 
 
 def container_walls(scene, material_names) -> tuple:
-    """The walls of ``scene.container`` (floor z = 0, axis x = y = 0; DESIGN §3)."""
+    """The walls of ``scene.container`` (floor z = 0, axis x = y = 0; docs/design.md §3)."""
     c = scene.container
     if c.shape == "none":
         return ()
@@ -175,36 +175,79 @@ def container_walls(scene, material_names) -> tuple:
 
 
 def build_model(scene, grains, *, radius_max=None) -> Model:
-    """Build the :class:`Model` of a validated scene and its grains (a :class:`demwarp.grains.GrainSet`).
+    """Build the :class:`Model` of a validated scene and its grains (a :class:`demwarp.grainset.GrainSet`).
 
     Raises ConfigError for a material pair that can touch but has no interaction, and for a time
     step above the stability limit; warns (logging) above 10 % of the Rayleigh time.
     """
     names = tuple(scene.materials)
-    m = len(names)
     mats = [scene.materials[k] for k in names]
-    pair_e = np.zeros((m, m))
-    pair_g = np.zeros((m, m))
-    pair_beta = np.zeros((m, m))
-    pair_mu = np.zeros((m, m))
-    pair_mu_r = np.zeros((m, m))
-    defined = np.zeros((m, m), dtype=bool)
+    tables = _pair_tables(scene, names, mats)
+    walls = container_walls(scene, names)
+    grain_mats = sorted(set(int(k) for k in grains.material)) if grains.count else []
+    used = _touching_pairs(scene, names, grains, grain_mats, walls, tables["defined"])
+    # a stage that overrides μ or μ_r (settle) needs the code for them too
+    overrides = [st for st in scene.stages if getattr(st, "kind", "") == "settle"]
+    friction = any(tables["mu"][a, b] > 0 for a, b in used) or any((st.friction or 0) > 0 for st in overrides)
+    rolling = RollingModel[scene.contact.rolling_model.upper()]
+    if not (any(tables["mu_r"][a, b] > 0 for a, b in used) or any((st.rolling_friction or 0) > 0 for st in overrides)):
+        rolling = RollingModel.NONE
+    dt, t_r = _time_step(scene, grains, grain_mats, mats)
+    _warn_hertz_resolution(grains, mats, tables["e"], dt)
+    if radius_max is None:  # (a resumed run passes the model's own, which a trim may have made stale)
+        radius_max = float(np.max(grains.radius)) if grains.count else 0.0
+    skin = scene.solver.skin if scene.solver.skin is not None else 0.5 * radius_max
+    return Model(
+        precision=scene.precision,
+        material_names=names,
+        pair_e=tables["e"], pair_g=tables["g"], pair_beta=tables["beta"], pair_mu=tables["mu"],
+        pair_mu_r=tables["mu_r"], pair_defined=tables["defined"],
+        walls=walls,
+        gravity=tuple(scene.gravity),
+        time_step=float(dt),
+        rayleigh_time=float(t_r),
+        rolling_model=rolling,
+        friction=bool(friction),
+        limit_force=scene.contact.limit_force,
+        tangential_damping=scene.contact.tangential_damping,
+        cap_total=scene.contact.friction_cap == "total",
+        keep_separated=scene.contact.pair_history == "keep_until_rebuild",
+        skin=float(skin),
+        radius_max=radius_max,
+        max_overlap_ratio=scene.solver.max_overlap_ratio,
+        max_speed=scene.solver.max_speed,
+        pair_list=scene.solver.pair_list,
+        slot_layout=scene.solver.slot_layout,
+        contact_positions=scene.solver.contact_positions,
+    )
+
+
+def _pair_tables(scene, names, mats) -> dict:
+    """(M, M) tables of every material pair: E* and G* [Pa] (mixing, docs/physics.md §1.2), and of the pairs the
+    scene's interactions give: β, μ, μ_r and ``defined``."""
+    m = len(names)
+    out = {k: np.zeros((m, m)) for k in ("e", "g", "beta", "mu", "mu_r")}
+    out["defined"] = np.zeros((m, m), dtype=bool)
     for a in range(m):
         for b in range(m):
             ma, mb = mats[a], mats[b]
-            pair_e[a, b] = effective_modulus(ma.youngs_modulus, ma.poisson_ratio, mb.youngs_modulus, mb.poisson_ratio)
-            pair_g[a, b] = effective_shear_modulus(ma.youngs_modulus, ma.poisson_ratio,
-                                                   mb.youngs_modulus, mb.poisson_ratio)
+            out["e"][a, b] = effective_modulus(ma.youngs_modulus, ma.poisson_ratio, mb.youngs_modulus,
+                                               mb.poisson_ratio)
+            out["g"][a, b] = effective_shear_modulus(ma.youngs_modulus, ma.poisson_ratio,
+                                                     mb.youngs_modulus, mb.poisson_ratio)
     for inter in scene.interactions:
         a, b = names.index(inter.between[0]), names.index(inter.between[1])
         for p, q in ((a, b), (b, a)):
-            pair_beta[p, q] = damping_beta(inter.restitution)
-            pair_mu[p, q] = inter.friction
-            pair_mu_r[p, q] = inter.rolling_friction
-            defined[p, q] = True
+            out["beta"][p, q] = damping_beta(inter.restitution)
+            out["mu"][p, q] = inter.friction
+            out["mu_r"][p, q] = inter.rolling_friction
+            out["defined"][p, q] = True
+    return out
 
-    walls = container_walls(scene, names)
-    grain_mats = sorted(set(int(k) for k in grains.material)) if grains.count else []
+
+def _touching_pairs(scene, names, grains, grain_mats, walls, defined) -> list:
+    """The material pairs that can touch (grains with grains, walls and the projectile; the projectile with the
+    walls), sorted; ConfigError naming those without an interaction."""
     per_material = {a: int(np.sum(grains.material == a)) for a in grain_mats}
     touching = set()
     for a in grain_mats:
@@ -227,16 +270,11 @@ def build_model(scene, grains, *, radius_max=None) -> Model:
         raise ConfigError([(scene.line_of("interactions"),
                             f"no interaction between {pairs}, which can touch "
                             f"(add - {{between: [{names[a]}, {names[b]}], restitution: …}})")])
+    return sorted(touching)
 
-    used = sorted(touching)
-    # a stage that overrides μ or μ_r (settle) needs the code for them too
-    overrides = [st for st in scene.stages if getattr(st, "kind", "") == "settle"]
-    friction = any(pair_mu[a, b] > 0 for a, b in used) or any((st.friction or 0) > 0 for st in overrides)
-    rolling = RollingModel[scene.contact.rolling_model.upper()]
-    if not (any(pair_mu_r[a, b] > 0 for a, b in used) or any((st.rolling_friction or 0) > 0 for st in overrides)):
-        rolling = RollingModel.NONE
 
-    # time step against the Rayleigh time of every grain material at its smallest radius
+def _time_step(scene, grains, grain_mats, mats):
+    """(Δt [s], the smallest Rayleigh time T_R [s] of the grains): the scene's step, checked against T_R."""
     t_r = math.inf
     for a in grain_mats:
         r_min = float(np.min(grains.radius[grains.material == a]))
@@ -257,34 +295,7 @@ def build_model(scene, grains, *, radius_max=None) -> Model:
         if frac > RAYLEIGH_FRACTION_WARN:
             log.warning("time_step %.3g s is %.1f %% of the Rayleigh time %.3g s (above %.0f %%)",
                         dt, 100 * frac, t_r, 100 * RAYLEIGH_FRACTION_WARN)
-    _warn_hertz_resolution(grains, mats, pair_e, dt)
-
-    if radius_max is None:  # (a resumed run passes the model's own, which a trim may have made stale)
-        radius_max = float(np.max(grains.radius)) if grains.count else 0.0
-    skin = scene.solver.skin if scene.solver.skin is not None else 0.5 * radius_max
-    return Model(
-        precision=scene.precision,
-        material_names=names,
-        pair_e=pair_e, pair_g=pair_g, pair_beta=pair_beta, pair_mu=pair_mu, pair_mu_r=pair_mu_r,
-        pair_defined=defined,
-        walls=walls,
-        gravity=tuple(scene.gravity),
-        time_step=float(dt),
-        rayleigh_time=float(t_r),
-        rolling_model=rolling,
-        friction=bool(friction),
-        limit_force=scene.contact.limit_force,
-        tangential_damping=scene.contact.tangential_damping,
-        cap_total=scene.contact.friction_cap == "total",
-        keep_separated=scene.contact.pair_history == "keep_until_rebuild",
-        skin=float(skin),
-        radius_max=radius_max,
-        max_overlap_ratio=scene.solver.max_overlap_ratio,
-        max_speed=scene.solver.max_speed,
-        pair_list=scene.solver.pair_list,
-        slot_layout=scene.solver.slot_layout,
-        contact_positions=scene.solver.contact_positions,
-    )
+    return dt, t_r
 
 
 def _warn_hertz_resolution(grains, mats, pair_e, dt):

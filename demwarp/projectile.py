@@ -1,4 +1,4 @@
-"""Large projectiles on the device (DESIGN §3): spheres 10-25 grain diameters wide, outside the grains' grid.
+"""Large projectiles on the device (docs/design.md §3): spheres 10-25 grain diameters wide, outside the grains' grid.
 
 :class:`Projectiles` holds their state and the per-grain springs of their contacts; the solver
 advances them with the grains (:meth:`demwarp.solver.Solver.add_projectiles`).

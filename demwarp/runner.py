@@ -3,7 +3,7 @@
 The :class:`Runner` advances the solver between sample points (observables every
 ``output.observables_every`` steps, grain snapshots every ``output.snapshot_every`` seconds),
 shows one progress bar per stage and logs a periodic line. Stages ask it to advance; they never
-call a kernel (DESIGN §2).
+call a kernel (docs/design.md §2).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The time-stepping loop: velocity Verlet with the Hertz-Mindlin forces (docs/physics.md, "Integration").
+"""The time-stepping loop: velocity Verlet with the Hertz-Mindlin forces (docs/physics.md §6).
 
 :class:`Solver` owns the kernel variants compiled for the model, the device copies of the model's tables and the
 error word. It advances the state in step blocks and reads the error word once per block; on trouble it goes
@@ -31,32 +31,14 @@ from demwarp.kernels.types import (
 
 from .contacts import permute_in_place
 from .control import Control
-from .errors import InstabilityError
+from .instability import instability
+from .observables import Observables
 from .projectile import Projectiles
 from .restore import RestorePoints
 from .sampling import ProjectileSampler
 from .step_graphs import StepGraphs
 
 log = logging.getLogger(__name__)
-
-
-@dataclass
-class Observables:
-    """Scalars sampled on the host: kinetic energies [J], contacts (pairs + wall contacts) and max overlap
-    δ/min(R) of the last step, max displacement since the last neighbour build [m], rebuilds so far."""
-
-    step: int
-    time: float
-    kinetic_translational: float
-    kinetic_rotational: float
-    contacts: int
-    max_overlap_ratio: float
-    max_displacement: float
-    rebuilds: int
-
-    @property
-    def kinetic_energy(self) -> float:
-        return self.kinetic_translational + self.kinetic_rotational
 
 
 @dataclass
@@ -84,10 +66,11 @@ class Solver:
         reruns: blocks run again because a row outgrew its slots.
     """
 
-    def __init__(self, model, state, contacts, device, *, reorder_every=20, block_steps=200, keep_last_good=True,
+    def __init__(self, model, state, contacts, device, *, reorder_every: int, block_steps: int, keep_last_good=True,
                  graph=None, clock=None, friction=(None, None), projectiles=None, sample_every=1):
-        """``clock``: where to start (default step 0, forces to evaluate); ``friction``: the (μ, μ_r) overrides in
-        force (None: the scene's); ``projectiles``: the scene's projectiles, sampled every ``sample_every`` steps."""
+        """``reorder_every`` and ``block_steps``: the scene's ``solver`` keys; ``clock``: where to start (default step
+        0, forces to evaluate); ``friction``: the (μ, μ_r) overrides in force (None: the scene's); ``projectiles``:
+        the scene's projectiles, sampled every ``sample_every`` steps."""
         self.model, self.state, self.contacts = model, state, contacts
         self.device = wp.get_device(device)
         self.reorder_every, self.block_steps = reorder_every, block_steps
@@ -502,24 +485,3 @@ class Solver:
     def memory_arrays(self) -> dict:
         """The device arrays the solver holds beside the state and contacts, by owner (for the census)."""
         return {"projectiles": list(self.projectiles.arrays().values()), "restore_point": self.restore_points.arrays()}
-
-
-def instability(err, model, bad_step: int, kept: str, capacity: int) -> InstabilityError:
-    """The error of an error word's raised bits: what went wrong by which step, what was kept, what to change."""
-    if err[ERROR_NONFINITE]:
-        return InstabilityError(
-            f"non-finite position or velocity by step {bad_step}: the integration blew up; {kept}; "
-            f"reduce time_step (now {model.time_step:.3g} s, Rayleigh time {model.rayleigh_time:.3g} s)")
-    if err[ERROR_OVERLAP]:
-        return InstabilityError(
-            f"an overlap above solver.max_overlap_ratio = {model.max_overlap_ratio:g} of a grain radius by step "
-            f"{bad_step}; {kept}; reduce time_step (now {model.time_step:.3g} s) or check for overlapping initial "
-            f"grains")
-    if err[ERROR_SPEED]:
-        return InstabilityError(
-            f"a grain or projectile moved faster than solver.max_speed = {model.max_speed:g} m/s by step {bad_step} "
-            f"(an explosion); {kept}; reduce time_step (now {model.time_step:.3g} s) or raise solver.max_speed if "
-            f"such speeds are real")
-    return InstabilityError(
-        f"a neighbour row outgrew its {capacity} slots by step {bad_step} and no restore point was kept to step "
-        f"again from; {kept}; run with keep_last_good on")

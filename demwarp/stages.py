@@ -1,4 +1,4 @@
-"""The stages of a scene (DESIGN §2): each a function of the runner, which owns model, state and solver.
+"""The stages of a scene (docs/design.md §2): each a function of the runner, which owns model, state and solver.
 
 Stages ask the runner to advance and read the state; they never launch a kernel. Each returns a
 :class:`demwarp.runner.StageRecord` (written to ``/stages/<nn>_<kind>``).
@@ -67,7 +67,7 @@ def stage_settle(runner, stage, index):
 
 
 def stage_trim(runner, stage, index):
-    """``trim``: delete every grain whose centre is above the flat-surface height (physics.md §12.3 reading:
+    """``trim``: delete every grain whose centre is above the flat-surface height (docs/physics.md §12.3 reading:
     the lowest height that gives a horizontal surface); records ``surface_height`` [m], the number removed,
     and the bulk and core packing fractions of the trimmed bed."""
     import time
@@ -135,7 +135,7 @@ def _surface_height(runner):
 def place_projectile(runner, spec):
     """A :class:`demwarp.projectile.Projectiles` of one sphere above the impact point ``spec.position`` (the axis by
     default), just clear of every grain, moving down at V_p = sqrt(2 g h) with the asked spin
-    (|ω| = (V_p/D_p) sqrt(10 K_ω/K_v), physics.md §12.1)."""
+    (|ω| = (V_p/D_p) sqrt(10 K_ω/K_v), docs/physics.md §12.1)."""
     from .projectile import Projectiles
 
     sim = runner.sim
@@ -166,7 +166,7 @@ def place_projectile(runner, spec):
 def stage_impact(runner, stage, index):
     """``impact``: the projectile starts just above the surface with the speed of a fall from h; the stage
     ends after ``duration`` or once the projectile, having touched, stayed slower than ``rest_speed`` for
-    ``rest_time``. Records the results of physics.md §12 (DESIGN §7 ``/results``)."""
+    ``rest_time``. Records the results of docs/physics.md §12 (docs/design.md §7 ``/results``)."""
     sim, solver = runner.sim, runner.solver
     spec = stage.projectile
     z_s = _surface_height(runner)

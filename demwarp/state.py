@@ -1,4 +1,4 @@
-"""The dynamic state of the grains on the device (DESIGN §2).
+"""The dynamic state of the grains on the device (docs/design.md §2).
 
 Arrays are in the current memory order, which the solver may change (spatial reordering);
 ``grain_id`` gives each grain's stable id, and :meth:`State.to_host` returns stable-id order.

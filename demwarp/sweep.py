@@ -1,4 +1,4 @@
-"""Parameter sweeps on Dask (DESIGN §10).
+"""Parameter sweeps on Dask (docs/design.md §10).
 
     python -m demwarp.sweep SWEEP.yaml [--scheduler local|serial|ADDRESS] [--workers N] [--out DIR]
                                        [--max-time SECONDS] [--skip-done TABLE.csv]

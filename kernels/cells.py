@@ -1,4 +1,4 @@
-"""The neighbour list of polydisperse grains: linked cells and the Verlet skin (docs/physics.md, "Neighbours").
+"""The neighbour list of polydisperse grains: linked cells and the Verlet skin (docs/physics.md §7).
 
 The list is full (a pair sits in both grains' rows) or half (a pair sits in one row only, as LIGGGHTS'
 list: the smaller stable id's when the ids' sum is even, the larger's when odd, which balances the
@@ -49,7 +49,7 @@ def make_cell_kernels(scalar):
     @wp.func
     def listed(i: int, j: int, id_i: int, id_j: int, half: int, xi: vec3, ri: scalar, x: wp.array(dtype=vec3),
                radius: wp.array(dtype=scalar), skin: scalar) -> bool:
-        """The listing criterion of physics.md §7.1: j ≠ i and |x_i − x_j| ≤ R_i + R_j + skin; a half list
+        """The listing criterion of docs/physics.md §7.1: j ≠ i and |x_i − x_j| ≤ R_i + R_j + skin; a half list
         (``half`` ≠ 0) keeps the pair only in the row of its owner (see ``owns``). The distance is computed only
         for the pairs the row may hold, and j's position and radius are read only then (Warp's ``and`` evaluates
         both sides)."""

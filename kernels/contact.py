@@ -1,11 +1,11 @@
-"""Hertz-Mindlin contact law with tangential history and rolling resistance (physics.md §2-4).
+"""Hertz-Mindlin contact law with tangential history and rolling resistance (docs/physics.md §2-4).
 
 One ``@wp.func`` evaluates one contact seen from grain *i*; grain-grain pairs and grain-wall
-contacts share it (a wall is a partner of infinite radius and mass, physics.md §1.3, §5).
+contacts share it (a wall is a partner of infinite radius and mass, docs/physics.md §1.3, §5).
 
 The law is built by :func:`make_contact_law` for one scalar type and one set of compile-time
 switches (rolling model, friction on/off), so that a scene compiles only the code it uses
-(DESIGN §4). Runtime switches (``limit_force``, ``tangential_damping``, ``friction_cap``, history
+(docs/design.md §4). Runtime switches (``limit_force``, ``tangential_damping``, ``friction_cap``, history
 update) are plain integer arguments: they cost one branch, not a kernel variant.
 """
 
@@ -13,7 +13,7 @@ import warp as wp
 
 from .types import ContactSwitches
 
-# Rolling-resistance models (physics.md §4); mirrored by demwarp.model.RollingModel.
+# Rolling-resistance models (docs/physics.md §4); mirrored by demwarp.model.RollingModel.
 ROLLING_NONE = wp.constant(0)
 ROLLING_EPSD2 = wp.constant(1)
 ROLLING_CDT = wp.constant(2)
@@ -34,7 +34,7 @@ def make_contact_law(scalar, rolling_model: int, friction: bool):
         return _laws[key]
     vec3 = wp.types.vector(3, scalar)
     rolling = int(rolling_model)
-    # 2*sqrt(5/6): the damping prefactor of LIGGGHTS' Hertz model (physics.md §2.1)
+    # 2*sqrt(5/6): the damping prefactor of LIGGGHTS' Hertz model (docs/physics.md §2.1)
     # (a closure float keeps full precision in float64; an expression inside scalar() would not)
     damp_c = scalar(1.8257418583505538)
     four_thirds = 4.0 / 3.0
@@ -59,7 +59,7 @@ def make_contact_law(scalar, rolling_model: int, friction: bool):
         dt: scalar,
         sw: ContactSwitches,
     ):
-        """Hertz-Mindlin force and torque on grain i from one contact (physics.md §2.1, §3, §4).
+        """Hertz-Mindlin force and torque on grain i from one contact (docs/physics.md §2.1, §3, §4).
 
         Args (SI):
             n: unit normal pointing from the partner (or the wall) to grain i.

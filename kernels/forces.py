@@ -1,4 +1,4 @@
-"""Force and torque on every grain: grain-grain contacts, walls and gravity (physics.md §2-6).
+"""Force and torque on every grain: grain-grain contacts, walls and gravity (docs/physics.md §2-6).
 
 Two variants of the pair loop (``solver.pair_list``):
 
@@ -6,13 +6,13 @@ Two variants of the pair loop (``solver.pair_list``):
   sums the force on itself, so no atomics are needed and the sum runs in the order of the partners'
   stable ids (the neighbour rows are sorted by id). The result is the same bit for bit after a
   neighbour rebuild or a reordering of the grains. Each row owns its view of the pair's springs; the
-  two views stay opposite (physics.md §7.2) because every operation on them is antisymmetric in i and j.
+  two views stay opposite (docs/physics.md §7.2) because every operation on them is antisymmetric in i and j.
 - scatter (half list: each pair in one row only, as LIGGGHTS' list; see demwarp.kernels.grid): each pair is
   evaluated once and its reaction added to the partner with atomics, half the work of a full list; the
   partner's sum then runs in memory order (reordering the grains changes its last bits). The force
   arrays must be zero before the launch.
 
-Order of the sum as LIGGGHTS (physics.md §6.2): pair forces, then walls (`post_force`), then the
+Order of the sum as LIGGGHTS (docs/physics.md §6.2): pair forces, then walls (`post_force`), then the
 projectiles' contacts, then gravity. A projectile (10-25 grain diameters) is not in the grains' cell
 list: each grain tests its distance to each projectile, and the reaction is summed on the projectile
 with atomics (deterministic on the CPU, order-dependent in the last bits on CUDA).
@@ -69,7 +69,7 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool 
         new ``held`` mask.
 
         Walls are partners of infinite radius and mass (R* = R_i, m* = m_i) with their own material; the
-        rolling ω_rel is ω_i (R_i − δ/2)/(R_i − δ) (physics.md §4.0, §5). Springs (row i of
+        rolling ω_rel is ω_i (R_i − δ/2)/(R_i − δ) (docs/physics.md §4.0, §5). Springs (row i of
         ``wall_spring_*``, one slot per wall) are zeroed on the first step without overlap. Bit k of ``held``
         (k < ``HELD_BITS``) clear means that wall k's springs are zero: they are then neither read nor zeroed
         again, so a sphere away from the walls moves no spring memory (walls from ``HELD_BITS`` on are always
@@ -136,7 +136,7 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool 
 
 def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: bool, projectiles: bool = False,
                             half: bool = False, compensated: bool = False):
-    """Return the grain force kernel specialised for one scene (DESIGN §4).
+    """Return the grain force kernel specialised for one scene (docs/design.md §4).
 
     Args:
         scalar: ``wp.float32`` or ``wp.float64``.
@@ -185,7 +185,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         sw: ContactSwitches,
     ):
         """Contact of sphere i with sphere j (a grain or a projectile), d = x_i − x_j, overlap δ > 0:
-        R* = R_i R_j/(R_i + R_j), m* = m_i m_j/(m_i + m_j), lever arms R − δ/2 (physics.md §1.3, §3.1).
+        R* = R_i R_j/(R_i + R_j), m* = m_i m_j/(m_i + m_j), lever arms R − δ/2 (docs/physics.md §1.3, §3.1).
 
         Returns (n, cr_i, cr_j, force on i, torque on i, new ξ, new M_hist) for pair-table entry ``p``.
         """
@@ -238,12 +238,12 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         contact_count: wp.array(dtype=wp.int32),
         error: wp.array(dtype=wp.int32),
     ):
-        """Total force F_i [N] and torque T_i [N m] on grain i (physics.md §2-5), and its springs.
+        """Total force F_i [N] and torque T_i [N m] on grain i (docs/physics.md §2-5), and its springs.
 
-        ``tables`` holds the pair coefficients (E*, G*, β, μ, μ_r; physics.md §1.2), ``walls`` the walls and
+        ``tables`` holds the pair coefficients (E*, G*, β, μ, μ_r; docs/physics.md §1.2), ``walls`` the walls and
         ``bodies`` the projectiles (see :mod:`demwarp.kernels.types`).
         Springs of pairs that no longer overlap are zeroed unless ``keep_separated`` (LIGGGHTS keeps
-        them until the next rebuild, physics.md §7.2); wall springs are zeroed at once (§5). ``wall_held[i]`` marks
+        them until the next rebuild, docs/physics.md §7.2); wall springs are zeroed at once (§5). ``wall_held[i]`` marks
         the walls whose springs grain i may hold non-zero (see ``wall_sum``; a set bit is always safe).
         With ``measure``, ``max_overlap_ratio`` gets max δ/min(R_i, R_j) and ``contact_count`` the number of
         touching pairs and wall contacts; error[ERROR_OVERLAP] is set above ``overlap_limit`` on every step.
@@ -294,7 +294,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                 spring_r[s] = sr
             worst = wp.max(worst, delta / wp.min(ri, rj))
             if wp.static(scatter):
-                # reaction on j (physics.md §3.4): −F, and torque −cr_j (n × F_t) + M where the torque on i is
+                # reaction on j (docs/physics.md §3.4): −F, and torque −cr_j (n × F_t) + M where the torque on i is
                 # −cr_i (n × F_t) − M; n × F_t = n × F, so T_j = −T_i − (cr_i + cr_j)(n × F)
                 wp.atomic_add(f, j, -fc)
                 if wp.static(has_friction):
@@ -340,7 +340,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                 if sw.update_history != 0:
                     proj_spring_t[s] = st
                     proj_spring_r[s] = sr
-                # reaction on the projectile (physics.md §3.4, §4.0): −F; torque −cr_p (n × F_t) + M,
+                # reaction on the projectile (docs/physics.md §3.4, §4.0): −F; torque −cr_p (n × F_t) + M,
                 # with F_t and the rolling torque M recovered from the force and torque on the grain
                 f_t = fc - wp.dot(fc, n) * n
                 m_roll = -tc - lever_i * wp.cross(n, f_t)

@@ -1,5 +1,5 @@
 """Contact history over a rebuild: each pair's springs carried from its old slot to its new one, in place
-(DEM-Engine's history mapping, done per grain; docs/physics.md, "Neighbours").
+(DEM-Engine's history mapping, done per grain; docs/physics.md §7).
 
 Both rows are sorted by the partner's stable id, so a pair's history is found again by merging the two rows.
 """
@@ -38,7 +38,7 @@ def make_history_kernels(scalar):
     def keeps_history(i: int, j: int, x: wp.array(dtype=vec3), radius: wp.array(dtype=scalar),
                       overlapping_only: int) -> int:
         """Whether a listed pair keeps its springs over a rebuild: always, or with ``overlapping_only`` (LIGGGHTS'
-        keep-until-rebuild emulation, physics.md §7.2) only while it overlaps."""
+        keep-until-rebuild emulation, docs/physics.md §7.2) only while it overlaps."""
         if overlapping_only != 0:
             d = x[i] - x[j]
             if wp.length(d) >= radius[i] + radius[j]:

@@ -1,4 +1,4 @@
-"""Velocity-Verlet integration of translation and rotation, as LIGGGHTS ``fix nve/sphere`` (physics.md §6.1).
+"""Velocity-Verlet integration of translation and rotation, as LIGGGHTS ``fix nve/sphere`` (docs/physics.md §6.1).
 
 Forces are evaluated between the two half kicks, so they see x(t+Δt) and the half-step
 velocities v(t+Δt/2), ω(t+Δt/2). Sphere orientation is not integrated.
@@ -65,7 +65,7 @@ def make_integrators(scalar, compensated: bool = False):
         v: wp.array(dtype=vec3),
         w: wp.array(dtype=vec3),
     ):
-        """``initial_integrate``: v += Δt/2 F/m; x += Δt v; ω += Δt/2 T/I, I = 0.4 m R² (physics.md §6.1)."""
+        """``initial_integrate``: v += Δt/2 F/m; x += Δt v; ω += Δt/2 T/I, I = 0.4 m R² (docs/physics.md §6.1)."""
         i = wp.tid()
         half = scalar(0.5) * dt
         vi = v[i] + (half * inv_mass[i]) * f[i]
@@ -92,7 +92,7 @@ def make_integrators(scalar, compensated: bool = False):
         w: wp.array(dtype=vec3),
         error: wp.array(dtype=wp.int32),
     ):
-        """``final_integrate``: v += Δt/2 F/m; ω += Δt/2 T/I (physics.md §6.1); flags a non-finite state.
+        """``final_integrate``: v += Δt/2 F/m; ω += Δt/2 T/I (docs/physics.md §6.1); flags a non-finite state.
 
         error[ERROR_NONFINITE] is set to 1 when a position, velocity or angular velocity is not finite, and
         error[ERROR_SPEED] when a speed exceeds sqrt(max_speed_sq) [m/s] (an explosion).

@@ -43,7 +43,7 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensa
         contact_t: wp.array(dtype=vec3),
     ):
         """Projectile k: keeps the grains' contact force [N] and torque [N m] (gravity excluded, the
-        ``/observables/projectile/force`` of DESIGN §7), then adds its wall contacts and gravity."""
+        ``/observables/projectile/force`` of docs/design.md §7), then adds its wall contacts and gravity."""
         k = wp.tid()
         lo = vec3(scalar(0.0))
         if wp.static(residual_contacts):

@@ -34,7 +34,7 @@ def make_reductions(scalar):
         # outputs
         out: wp.array(dtype=scalar),
     ):
-        """out[0] = max |x − x_ref| [m] (displacement since the last neighbour build, physics.md §7.1)."""
+        """out[0] = max |x − x_ref| [m] (displacement since the last neighbour build, docs/physics.md §7.1)."""
         i = wp.tid()
         wp.atomic_max(out, 0, wp.length(x[i] - x_ref[i]))
 

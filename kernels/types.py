@@ -16,7 +16,7 @@ _types = {}
 
 @wp.struct
 class ContactSwitches:
-    """The contact law's runtime switches (docs/physics.md, "Options"), one branch each instead of a kernel variant:
+    """The contact law's runtime switches (docs/physics.md §11), one branch each instead of a kernel variant:
     ``update_history`` (0 in the setup evaluation: springs read, not written), ``limit_force`` (clamp F_n ≥ 0),
     ``tangential_damping`` (the sticking dashpot on) and ``cap_total`` (``friction_cap: total``)."""
 
@@ -42,7 +42,7 @@ def make_types(scalar):
 
     @wp.struct
     class PairTables:
-        """Per material pair, flattened [count²]: E* [Pa], G* [Pa], β, μ, μ_r (physics.md §1.2)."""
+        """Per material pair, flattened [count²]: E* [Pa], G* [Pa], β, μ, μ_r (docs/physics.md §1.2)."""
 
         e: wp.array(dtype=scalar)
         g: wp.array(dtype=scalar)
@@ -53,7 +53,7 @@ def make_types(scalar):
 
     @wp.struct
     class Walls:
-        """Analytic walls (physics.md §5): kind (WALL_*), point [m], unit axis, radius [m], material."""
+        """Analytic walls (docs/physics.md §5): kind (WALL_*), point [m], unit axis, radius [m], material."""
 
         kind: wp.array(dtype=wp.int32)
         point: wp.array(dtype=vec3)

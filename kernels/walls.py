@@ -1,4 +1,4 @@
-"""Analytic walls of LIGGGHTS' ``fix wall/gran … primitive`` (physics.md §5): plane and cylinder.
+"""Analytic walls of LIGGGHTS' ``fix wall/gran … primitive`` (docs/physics.md §5): plane and cylinder.
 
 Both are two-sided as in LIGGGHTS: the overlap is δ = R_i − d with d the distance from the grain
 centre to the surface, whichever side the grain is on.
@@ -24,9 +24,9 @@ def make_wall_geometry(scalar, compensated: bool = False):
     def wall_distance(kind: int, point: vec3, axis: vec3, wall_radius: scalar, x: vec3, lo: vec3):
         """Distance d [m] from centre x (+ lo) to the wall surface and the unit normal from the surface to x.
 
-        kind WALL_PLANE: the plane through ``point`` with unit normal ``axis`` (zplane, physics.md §5).
+        kind WALL_PLANE: the plane through ``point`` with unit normal ``axis`` (zplane, docs/physics.md §5).
         kind WALL_CYLINDER: the cylinder of radius ``wall_radius`` about the line through ``point``
-        along the unit vector ``axis`` (zcylinder; its curvature is not in R*, physics.md §1.3).
+        along the unit vector ``axis`` (zcylinder; its curvature is not in R*, docs/physics.md §1.3).
         The residual ``lo`` (|lo| below half an ulp of x) enters to first order: along the normal.
         """
         if kind == WALL_PLANE:

@@ -1,4 +1,6 @@
-"""Shared fixtures: the Warp devices to test on, and helpers that run one collision and measure it."""
+"""Shared fixtures: the Warp devices to test on, and factory fixtures for small systems (HOOMD's habit): a
+validation scene (``scene``), a simulation of it (``build``), one collision measured step by step (``collide``), a
+random polydisperse bed (``random_bed``) and a simulation of grains in a small box (``bed_simulation``)."""
 
 from __future__ import annotations
 
@@ -32,7 +34,7 @@ def device(request):
     return request.param
 
 
-def scene(name, *overrides):
+def _scene(name, *overrides):
     """A validation scene of scenarios/validation/ with ``--set``-style overrides."""
     return load_scene(VALIDATION / name, overrides=list(overrides))
 
@@ -53,7 +55,7 @@ class Collision:
     sim: Simulation
 
 
-def collide(sim: Simulation, normal, *, max_steps=200000, wall=False):
+def _collide(sim: Simulation, normal, *, max_steps=200000, wall=False):
     """Advance until grain 0 has touched and left its partner (grain 1, or a plane with unit ``normal``).
 
     Overlap is measured geometrically each step; the force is F·n on grain 0 (gravity off).
@@ -96,7 +98,7 @@ def collide(sim: Simulation, normal, *, max_steps=200000, wall=False):
     raise AssertionError("the collision did not end within max_steps")
 
 
-def build(scene_obj, device):
+def _build(scene_obj, device):
     return Simulation.from_scene(scene_obj, device=device)
 
 
@@ -119,7 +121,7 @@ stages:
 """
 
 
-def random_bed(n, *, d_min=0.6e-3, d_max=1.4e-3, spacing=1.02, speed=0.5, seed=0, origin=(0.0, 0.0, 0.0)):
+def _random_bed(n, *, d_min=0.6e-3, d_max=1.4e-3, spacing=1.02, speed=0.5, seed=0, origin=(0.0, 0.0, 0.0)):
     """n polydisperse grains on a jittered cubic lattice (no overlaps) with random velocities and spins."""
     from demwarp.grains import GrainSet
 
@@ -136,7 +138,7 @@ def random_bed(n, *, d_min=0.6e-3, d_max=1.4e-3, spacing=1.02, speed=0.5, seed=0
     return GrainSet(x, r, np.zeros(n, dtype=np.int32), v, w)
 
 
-def bed_simulation(tmp_path, grains, device, *, precision="float64", gravity=-9.81, mu=0.5, mu_r=0.3,
+def _bed_simulation(tmp_path, grains, device, *, precision="float64", gravity=-9.81, mu=0.5, mu_r=0.3,
                    container="{shape: box, size: [0.02, 0.02], material: steel}", reorder_every=0, extra=()):
     """A Simulation of ``grains`` (written to a CSV, read back by the scene) in a small box."""
     from demwarp.config import load_scene_text
@@ -147,3 +149,34 @@ def bed_simulation(tmp_path, grains, device, *, precision="float64", gravity=-9.
                             reorder_every=reorder_every)
     sc = load_scene_text(text, overrides=list(extra), source=str(tmp_path / "scene.yaml"), base_dir=str(tmp_path))
     return Simulation.from_scene(sc, device=device)
+
+
+@pytest.fixture
+def scene():
+    """Factory: a validation scene of scenarios/validation/ with ``--set``-style overrides: ``scene(name, *sets)``."""
+    return _scene
+
+
+@pytest.fixture
+def build():
+    """Factory: the Simulation of a scene on a device: ``build(scene, device)``."""
+    return _build
+
+
+@pytest.fixture
+def collide():
+    """Factory: run one binary collision to its end and measure it (see :class:`Collision`)."""
+    return _collide
+
+
+@pytest.fixture
+def random_bed():
+    """Factory: n polydisperse grains on a jittered lattice with random velocities and spins."""
+    return _random_bed
+
+
+@pytest.fixture
+def bed_simulation():
+    """Factory: a Simulation of grains (written to a CSV, read back by a scene) in a small box:
+    ``bed_simulation(tmp_path, grains, device, precision=..., gravity=..., ...)``."""
+    return _bed_simulation

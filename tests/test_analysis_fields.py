@@ -1,5 +1,5 @@
 """Coarse-grained fields of demwarp.analysis on synthetic inputs with known answers: the surface height map,
-the crater depth, the granular temperature field and its vertical slice (physics.md §12.3)."""
+the crater depth, the granular temperature field and its vertical slice (docs/physics.md §12.3)."""
 
 import itertools
 

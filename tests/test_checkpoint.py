@@ -6,15 +6,17 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import h5py
 import numpy as np
+from test_stages import BED
 
-from conftest import ROOT
 from demwarp import runner as runner_module
 from demwarp.config import load_scene_text
 from demwarp.scenario import run_scene
-from test_stages import BED
+
+ROOT = Path(__file__).resolve().parents[1]
 
 SHORT = BED.replace("max_time: 0.4", "max_time: 0.1")
 

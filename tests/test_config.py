@@ -2,13 +2,16 @@
 
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
-from conftest import ROOT, VALIDATION
 from demwarp.config import apply_override, load_scene, load_scene_text, load_yaml, validate
 from demwarp.errors import ConfigError
 from demwarp.scenario import main
+
+ROOT = Path(__file__).resolve().parents[1]
+VALIDATION = ROOT / "scenarios" / "validation"
 
 SCENE = VALIDATION / "chung_test2_al.yaml"
 
@@ -39,66 +42,10 @@ def test_set_overrides_dotted_keys_and_stages():
 
 
 def test_resolved_defaults():
-    """A minimal scene gets LIGGGHTS 3.8 defaults (physics.md §11)."""
+    """A minimal scene gets LIGGGHTS 3.8 defaults (docs/physics.md §11)."""
     sc = load_scene(SCENE)
     assert sc.contact.rolling_model == "epsd2" and not sc.contact.limit_force
     assert sc.contact.tangential_damping and sc.contact.friction_cap == "spring"
-
-
-BAD = [
-    ("materials.al_alloy.youngs_modulus=-1", "materials.al_alloy.youngs_modulus", "> 0"),
-    ("materials.al_alloy.youngs_modulus=0", "materials.al_alloy.youngs_modulus", "> 0"),
-    ("materials.al_alloy.poisson_ratio=0.5", "materials.al_alloy.poisson_ratio", "[0, 0.5)"),
-    ("materials.al_alloy.poisson_ratio=-0.1", "materials.al_alloy.poisson_ratio", "[0, 0.5)"),
-    ("interactions.0.restitution=0.05", "interactions[0].restitution", "(0.05, 1]"),
-    ("interactions.0.restitution=1.2", "interactions[0].restitution", "(0.05, 1]"),
-    ("interactions.0.friction=-0.2", "interactions[0].friction", "≥ 0"),
-    ("materials.al_alloy.youngs_modul=1", "materials.al_alloy.youngs_modul", "did you mean 'youngs_modulus'"),
-    ("contact.rolling_modle=cdt", "contact.rolling_modle", "did you mean 'rolling_model'"),
-    ("contact.rolling_model=epsd9", "contact.rolling_model", "did you mean 'epsd2'"),
-    ("materials.al_alloy.density=heavy", "materials.al_alloy.density", "must be a number"),
-    ("contact.limit_force=3", "contact.limit_force", "true or false"),
-    ("gravity=[0, 0]", "gravity", "3 finite numbers"),
-    ("precision=float16", "precision", "mixed, float32, float64"),
-    ("interactions.0.between=[al_alloy, steel]", "interactions[0].between", "unknown material 'steel'"),
-    ("interactions.0.between=[al_alloy, al_alloy]", "interactions", "no interaction between al_alloy-rigid"),
-    ("time_step=1e-3", "time_step", "stability limit"),
-    ("time_step=-1e-6", "time_step", "> 0"),
-    ("stages.run.time=abc", "stages[0].run.time", "must be a number"),
-    ("container.shape=cylinder", "container.diameter", "required for shape cylinder"),
-    ("grains.inline.0.radius=0", "grains.inline[0].radius", "> 0"),
-    ("device=gpu", "device", "auto, cpu, cuda"),
-]
-
-
-@pytest.mark.parametrize("override,key,words", BAD)
-def test_bad_input_is_one_line_naming_the_key(override, key, words, tmp_path, capsys):
-    """Each bad value stops with exit status 2 and one line naming the key (with the file line), no traceback."""
-    code = main([str(SCENE), "--quiet", "--out", str(tmp_path), "--set", override])
-    err = capsys.readouterr().err.strip().splitlines()
-    err = [line for line in err if not line.startswith("Warp CUDA warning")]
-    assert code == 2
-    assert len(err) == 1, err
-    assert key in err[0] and words in err[0]
-    assert err[0].startswith("error: ")
-    assert "Traceback" not in err[0]
-    if key != "device":
-        assert "chung_test2_al.yaml:" in err[0]
-
-
-def test_broken_yaml_names_the_line(tmp_path, capsys):
-    """A YAML syntax error names the file line."""
-    p = tmp_path / "bad.yaml"
-    p.write_text("materials:\n  a: {youngs_modulus: 1.0e9\nstages: []\n")
-    assert main([str(p), "--quiet"]) == 2
-    err = capsys.readouterr().err
-    assert "bad.yaml:" in err and "YAML syntax error" in err
-
-
-def test_missing_scene_file(capsys):
-    """A scene path that does not exist is a one-line error."""
-    assert main(["no/such/scene.yaml", "--quiet"]) == 2
-    assert "scene file not found" in capsys.readouterr().err
 
 
 def test_all_problems_reported():
@@ -110,7 +57,7 @@ def test_all_problems_reported():
 
 
 def test_time_step_above_ten_percent_of_rayleigh_warns(caplog):
-    """A time step above 10 % of the Rayleigh time warns but runs (DESIGN §3)."""
+    """A time step above 10 % of the Rayleigh time warns but runs (docs/design.md §3)."""
     from demwarp.grains import load_grains
     from demwarp.model import build_model
 

@@ -3,8 +3,6 @@
 import numpy as np
 import pytest
 
-from conftest import bed_simulation, build, collide, random_bed, scene
-
 
 def _momenta(sim):
     h = sim.state.to_host(("x", "v", "w", "mass", "radius"))
@@ -16,7 +14,7 @@ def _momenta(sim):
 
 
 @pytest.mark.parametrize("pair_list", ["full", "half"])
-def test_momentum_conserved_in_many_grain_collision(device, tmp_path, pair_list):
+def test_momentum_conserved_in_many_grain_collision(bed_simulation, random_bed, device, tmp_path, pair_list):
     """Two clusters of 64 grains collide (no gravity, no walls, friction and EPSD2): momentum to 1e-12,
     angular momentum (orbital + spin) to 1e-9 of its scale, with either pair list (the half list's reaction
     torque is derived, not computed from the partner's view)."""
@@ -40,7 +38,7 @@ def test_momentum_conserved_in_many_grain_collision(device, tmp_path, pair_list)
     np.testing.assert_allclose(l1, l0, rtol=0, atol=1e-9 * l_scale)
 
 
-def test_float32_and_float64_agree(device, tmp_path):
+def test_float32_and_float64_agree(bed_simulation, random_bed, device, tmp_path):
     """The same bed in float32 and float64: positions within 1 µm (0.1 % of a grain) after 500 colliding steps."""
     g = random_bed(125, d_min=1.2e-3, spacing=1.0, speed=0.2, seed=3)
     runs = {}
@@ -52,13 +50,13 @@ def test_float32_and_float64_agree(device, tmp_path):
     assert err < 1e-6
 
 
-def test_float32_restitution(device):
+def test_float32_restitution(build, collide, scene, device):
     """Chung test 3 in float32: e_out = e_in ± 2e-3 as in float64."""
     c = collide(build(scene("chung_test3_restitution.yaml", "precision=float32"), device), (0, 0, 1), wall=True)
     assert -c.v_after[2] / c.v_before[2] == pytest.approx(0.6, abs=2e-3)
 
 
-def test_elastic_frictionless_collision_keeps_energy(device):
+def test_elastic_frictionless_collision_keeps_energy(build, collide, scene, device):
     """e = 1, μ = 0: kinetic energy after the head-on collision equals that before, to 1e-5."""
     sim = build(scene("chung_test1_glass.yaml", "interactions.0.friction=0.0"), device)
     c = collide(sim, (1, 0, 0))
@@ -68,8 +66,9 @@ def test_elastic_frictionless_collision_keeps_energy(device):
     assert e1 == pytest.approx(e0, rel=1e-5)
 
 
-def test_kernel_variant_follows_the_scene(device, tmp_path):
-    """Frictionless pairs compile no tangential code; μ_r = 0 everywhere compiles no rolling code (DESIGN §4)."""
+def test_kernel_variant_follows_the_scene(bed_simulation, random_bed, device, tmp_path):
+    """Frictionless pairs compile no tangential code; μ_r = 0 everywhere compiles no rolling code
+    (docs/design.md §4)."""
     from demwarp.model import RollingModel
 
     g = random_bed(8)

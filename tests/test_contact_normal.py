@@ -1,16 +1,15 @@
-"""Normal contact: mixing rules, elastic Hertz impacts and damped restitution (physics.md §1-2, §9.1-9.2)."""
+"""Normal contact: mixing rules, elastic Hertz impacts and damped restitution (docs/physics.md §1-2, §9.1-9.2)."""
 
 import math
 
 import numpy as np
 import pytest
 
-from conftest import build, collide, scene
 from demwarp.model import damping_beta, effective_modulus, effective_shear_modulus, hertz_time, rayleigh_time
 
 
 def test_mixing_matches_study_table():
-    """E*, G*, β, E*/G* and the grain masses of physics.md §1.4 to 1e-4."""
+    """E*, G*, β, E*/G* and the grain masses of docs/physics.md §1.4 to 1e-4."""
     sand, steel, wall = (1e8, 0.3), (2e10, 0.3), (2e11, 0.3)
     expect = {(sand, sand): (5.4945e7, 1.1312e7), (sand, steel): (1.0934e8, 2.2512e7),
               (sand, wall): (1.0984e8, 2.2613e7), (steel, wall): (1.9980e10, 4.1135e9)}
@@ -25,7 +24,7 @@ def test_mixing_matches_study_table():
 
 
 def test_time_step_numbers_match_study():
-    """Rayleigh times and Hertz contact times of physics.md §8.3 to 1e-3."""
+    """Rayleigh times and Hertz contact times of docs/physics.md §8.3 to 1e-3."""
     assert rayleigh_time(0.3e-3, 2600, 1e8, 0.3) == pytest.approx(8.37e-6, rel=1e-3)
     assert rayleigh_time(0.7e-3, 2600, 1e8, 0.3) == pytest.approx(1.954e-5, rel=1e-3)
     assert rayleigh_time(7.5e-3, 7865, 2e10, 0.3) == pytest.approx(2.574e-5, rel=1e-3)
@@ -39,7 +38,7 @@ def _elastic(m_eff, r_eff, e_eff, v):
 
 
 @pytest.mark.parametrize("material", ["glass", "limestone"])
-def test_chung1_elastic_spheres(device, material):
+def test_chung1_elastic_spheres(build, collide, scene, device, material):
     """Chung test 1: δ_max, F_max (0.5 %) and t_c (1 %) of two identical spheres at v_rel = 20 m/s."""
     props = {"glass": (4.8e10, 0.20, 2800, (274.1e-6, 10.70e3, 40.3e-6)),
              "limestone": (2.0e10, 0.25, 2500, (368.3e-6, 7.11e3, 54.2e-6))}
@@ -61,7 +60,7 @@ def test_chung1_elastic_spheres(device, material):
     ("al", (7.0e10, 0.30, 2699), (49.72e-6, 11.37e3, 732e-6)),
     ("mg", (4.0e10, 0.35, 1800), (52.12e-6, 7.23e3, 767e-6)),
 ])
-def test_chung2_sphere_on_rigid_plane(device, material, props, expect):
+def test_chung2_sphere_on_rigid_plane(build, collide, scene, device, material, props, expect):
     """Chung test 2: δ_max, F_max (0.5 %), t_c (1 %) of a sphere on a rigid plane at 0.2 m/s."""
     e, nu, rho = props
     sc = scene("chung_test2_al.yaml", f"materials.al_alloy.youngs_modulus={e}",
@@ -79,8 +78,9 @@ LIMIT_FORCE_ON = {0.1: 0.253, 0.2: 0.325, 0.3: 0.397, 0.4: 0.472, 0.5: 0.550, 0.
 
 @pytest.mark.parametrize("limit_force", [False, True])
 @pytest.mark.parametrize("e_in", [0.1, 0.2, 0.4, 0.6, 0.8, 0.9, 1.0])
-def test_chung3_restitution(device, e_in, limit_force):
-    """Chung test 3: v_out/v_in = e_in ± 2e-3 with limit_force off; the physics.md §2.4 table ± 0.005 with it on."""
+def test_chung3_restitution(build, collide, scene, device, e_in, limit_force):
+    """Chung test 3: v_out/v_in = e_in ± 2e-3 with limit_force off; the docs/physics.md §2.4 table ± 0.005 with it
+    on."""
     sc = scene("chung_test3_restitution.yaml", f"interactions.0.restitution={e_in}",
                f"contact.limit_force={'true' if limit_force else 'false'}")
     c = collide(build(sc, device), (0, 0, 1), wall=True)
@@ -91,7 +91,7 @@ def test_chung3_restitution(device, e_in, limit_force):
         assert e_out == pytest.approx(e_in, abs=2e-3)
 
 
-def test_chung3_cast_iron_and_elastic_scale(device):
+def test_chung3_cast_iron_and_elastic_scale(build, collide, scene, device):
     """Chung test 3, cast iron: e_out = 0.6 and, elastic, δ_max = 17.19 µm, F_max = 507 N, t_c = 12.98 µs."""
     iron = ["materials.al_oxide.youngs_modulus=1.0e11", "materials.al_oxide.poisson_ratio=0.25",
             "materials.al_oxide.density=7000", "materials.rigid.youngs_modulus=1.0e18"]
@@ -104,13 +104,13 @@ def test_chung3_cast_iron_and_elastic_scale(device):
     assert c.duration == pytest.approx(12.98e-6, rel=1e-2)
 
 
-def test_study_restitution_grain_projectile(device):
+def test_study_restitution_grain_projectile(build, collide, scene, device):
     """At Δt = 8e-7 s a 0.6 mm grain on the projectile at 4.4 m/s rebounds with e = 0.6009 ± 0.001 (§9.1)."""
     c = collide(build(scene("study_restitution.yaml"), device), (0, 0, 1))
     assert -c.v_after[2] / c.v_before[2] == pytest.approx(0.6009, abs=1e-3)
 
 
-def test_study_restitution_grain_pair(device):
+def test_study_restitution_grain_pair(build, collide, scene, device):
     """At Δt = 8e-7 s two 0.6 mm grains at 1 m/s rebound with e = 0.6025 ± 0.001 (§9.1)."""
     sc = scene("study_restitution.yaml", "grains.inline.0.position=[0.0, 0.0, 0.0006]",
                "grains.inline.0.velocity=[0.0, 0.0, -0.5]", "grains.inline.1.radius=0.0003",
@@ -119,7 +119,7 @@ def test_study_restitution_grain_pair(device):
     assert (c.v_after[2] - c.v_partner_after[2]) / -1.0 == pytest.approx(-0.6025, abs=1e-3)
 
 
-def test_tensile_phase_without_limit_force(device):
+def test_tensile_phase_without_limit_force(build, scene, device):
     """With limit_force off F_n turns attractive near the end of a damped contact (§2.4); with it on, never."""
     for limit, expect_negative in (("false", True), ("true", False)):
         sim = build(scene("study_restitution.yaml", f"contact.limit_force={limit}"), device)

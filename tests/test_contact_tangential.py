@@ -1,6 +1,6 @@
 """Tangential contact: oblique and spinning impacts, Chung & Ooi tests 4-8 and the study's regime (§9.3-9.4).
 
-Sign convention of the tables (physics.md §9.3): ω' > 0 is back-spin, so a sphere moving along +x
+Sign convention of the tables (docs/physics.md §9.3): ω' > 0 is back-spin, so a sphere moving along +x
 on a floor (n = +z) with forward spin ω_y > 0 has ω' = −ω_y; the contact point moves with
 V_ct = v_x − R ω_y.
 """
@@ -10,15 +10,13 @@ import math
 import numpy as np
 import pytest
 
-from conftest import build, collide, scene
-
-# (ri) values for LIGGGHTS semantics, Al oxide, Δt = 2e-8 (physics.md §9.3, test 4)
+# (ri) values for LIGGGHTS semantics, Al oxide, Δt = 2e-8 (docs/physics.md §9.3, test 4)
 TEST4 = {5: (0.950, -16.9, 4.2), 10: (0.701, -202, -0.5), 20: (0.622, -504, -6.8), 30: (0.685, -615, -3.5),
          35: (0.740, -581, 3.7), 45: (0.818, -502, 20.3), 60: (0.895, -355, 48.2), 85: (0.984, -62, 84.8)}
 
 
 @pytest.mark.parametrize("theta", sorted(TEST4))
-def test_chung4_oblique_impact(device, theta):
+def test_chung4_oblique_impact(build, collide, scene, device, theta):
     """Chung test 4: e_t ± 0.01, ω' ± 2 %, rebound angle φ' ± 0.5° against LIGGGHTS semantics (ri)."""
     v, r = 3.9, 0.0025
     vx, vz = v * math.sin(math.radians(theta)), v * math.cos(math.radians(theta))
@@ -42,7 +40,7 @@ TEST5_STEEL = {1: (0.65, -0.25), 2: (-0.30, -1.64), 3: (-1.02, -2.87), 4: (-1.41
 
 
 @pytest.mark.parametrize("psi1", sorted(TEST5_STEEL))
-def test_chung5_tangential_speed(device, psi1):
+def test_chung5_tangential_speed(build, collide, scene, device, psi1):
     """Chung test 5 (steel): Ψ₂ ± 0.05 and the spin Rω'/(μv_n) ± 1 % (or 0.01) against LIGGGHTS semantics (ri)."""
     mu, vn, r = 0.3, 5.0, 1e-5
     sc = scene("chung_test5_tangential.yaml", f"grains.inline.0.velocity=[{psi1 * mu * vn!r}, 0.0, -5.0]")
@@ -64,7 +62,7 @@ def _spin_impact(c, r, w0):
 
 
 @pytest.mark.parametrize("w0,beta_ri,ratio_ri", [(21.0, -0.766, 16.09), (10.0, -0.508, None)])
-def test_chung6_spinning_sphere(device, w0, beta_ri, ratio_ri):
+def test_chung6_spinning_sphere(build, collide, scene, device, w0, beta_ri, ratio_ri):
     """Chung test 6 (Al alloy): β_t ± 0.01 against LIGGGHTS semantics; the capped dashpot is nearer the rigid line."""
     sc = scene("chung_test6_spin.yaml", f"grains.inline.0.angular_velocity=[0.0, {w0}, 0.0]")
     beta, ratio = _spin_impact(collide(build(sc, device), (0, 0, 1), wall=True), 0.1, w0)
@@ -79,7 +77,7 @@ def test_chung6_spinning_sphere(device, w0, beta_ri, ratio_ri):
 
 
 @pytest.mark.parametrize("material", [(7.0e10, 0.33, 2700), (1.2e11, 0.35, 8900)])
-def test_chung7_opposite_spins(device, material):
+def test_chung7_opposite_spins(build, collide, scene, device, material):
     """Chung test 7 (Al alloy, copper): opposite spins give no slip: ω' = ω₀ ± 1e-3, |v_t'| ≤ 1e-3 Rω₀."""
     e, nu, rho = material
     sc = scene("chung_test7_opposite_spins.yaml", f"materials.al_alloy.youngs_modulus={e}",
@@ -92,7 +90,7 @@ def test_chung7_opposite_spins(device, material):
 
 
 @pytest.mark.parametrize("w0", [10.0, 21.0])
-def test_chung8_unequal_spheres(device, w0):
+def test_chung8_unequal_spheres(build, collide, scene, device, w0):
     """Chung test 8 (case B): β_t is the test-6 value (same law, sphere target) ± 0.01; the capped dashpot lies
     nearer the rigid-body line 3.5μ(1+e)v_n/(R₁ω₀) − 1, within 3 % of it well inside gross sliding."""
     beta_default = {10.0: -0.508, 21.0: -0.766}[w0]
@@ -112,7 +110,7 @@ STUDY = {30: (0.751, 0.750), 45: (0.714, 0.690), 60: (0.680, 0.660), 75: (0.777,
 
 
 @pytest.mark.parametrize("theta", sorted(STUDY))
-def test_study_regime_oblique(device, theta):
+def test_study_regime_oblique(build, collide, scene, device, theta):
     """Study regime (§9.4): e_t ± 0.005 for the uncapped (default) and capped dashpot, averaged over the
     phase of the contact start within a step (about 20 steps per contact)."""
     v, dt = 4.4, 8e-7

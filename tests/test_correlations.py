@@ -1,4 +1,4 @@
-"""The study's literature correlations against the worked values of physics.md §12.4 (relative 1e-3)."""
+"""The study's literature correlations against the worked values of docs/physics.md §12.4 (relative 1e-3)."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""Step blocks replayed as captured graphs give the eager launches' result bit for bit (DESIGN §4).
+"""Step blocks replayed as captured graphs give the eager launches' result bit for bit (docs/design.md §4).
 
 Warp captures graphs on the CPU too (recorded and replayed), so the CUDA path's logic — rebuilds
 under a conditional node, in-place reordering at block boundaries, rows that outgrow their slots
@@ -11,7 +11,6 @@ projectile that the grains slow down is compared on the CPU.
 
 import numpy as np
 import pytest
-from conftest import bed_simulation, random_bed
 
 from demwarp.projectile import Projectiles
 
@@ -30,9 +29,15 @@ def _assert_same(x, y, exact, name):
         np.testing.assert_allclose(y, x, rtol=0, atol=1e-9 * max(np.abs(x).max(), 1e-30), err_msg=name)
 
 
-def _impact(tmp_path, device, graph, squeeze=0.0, pair_list="auto", slot_layout="auto", block_steps=50,
-            reorder_every=3):
-    # a loose, fast cloud collapsing under gravity (and squeezed towards its centre [1/s]): the list is rebuilt often
+@pytest.fixture
+def impact(tmp_path, random_bed, bed_simulation):
+    """Factory: a loose, fast cloud collapsing under gravity (and squeezed towards its centre [1/s]) with a projectile
+    falling into it: the list is rebuilt often."""
+    return lambda *args, **kwargs: _impact(tmp_path, random_bed, bed_simulation, *args, **kwargs)
+
+
+def _impact(tmp_path, random_bed, bed_simulation, device, graph, squeeze=0.0, pair_list="auto", slot_layout="auto",
+            block_steps=50, reorder_every=3):
     g = random_bed(343, d_min=1.0e-3, d_max=1.4e-3, spacing=1.3, speed=0.4)
     g.velocity[:] -= squeeze * (g.position - g.position.mean(axis=0))
     sim = bed_simulation(tmp_path, g, device, reorder_every=reorder_every,
@@ -49,8 +54,8 @@ def _impact(tmp_path, device, graph, squeeze=0.0, pair_list="auto", slot_layout=
 
 
 @pytest.mark.parametrize("pair_list", ["full", "half"])
-def test_graph_replay_equals_eager_launches(device, tmp_path, pair_list):
-    eager, graph = (_impact(tmp_path, device, g, pair_list=pair_list) for g in (False, True))
+def test_graph_replay_equals_eager_launches(impact, device, pair_list):
+    eager, graph = (impact(device, g, pair_list=pair_list) for g in (False, True))
     for sim in (eager, graph):
         sim.solver.advance(1000)
         sim.solver.drain_samples()
@@ -71,11 +76,11 @@ def test_graph_replay_equals_eager_launches(device, tmp_path, pair_list):
 
 
 @pytest.mark.parametrize("pair_list", ["full", "half"])
-def test_rows_that_outgrow_their_slots_rerun_the_block(device, tmp_path, pair_list, monkeypatch):
+def test_rows_that_outgrow_their_slots_rerun_the_block(impact, device, pair_list, monkeypatch):
     """A neighbour row longer than the list's capacity is caught on the device; the block runs again with wider
     rows and the trajectory equals that of a run whose rows were wide from the start."""
     monkeypatch.setattr("demwarp.contacts.MIN_CAPACITY", 2)  # rows as tight as the first build allows
-    wide, narrow = (_impact(tmp_path, device, True, squeeze=150.0, pair_list=pair_list) for _ in range(2))
+    wide, narrow = (impact(device, True, squeeze=150.0, pair_list=pair_list) for _ in range(2))
     wide.solver.setup()
     wide.contacts.grow(64)
     narrow.solver.setup()
@@ -92,13 +97,13 @@ def test_rows_that_outgrow_their_slots_rerun_the_block(device, tmp_path, pair_li
 
 
 @pytest.mark.parametrize("pair_list", ["full", "half"])
-def test_slot_layouts_give_the_same_run(device, tmp_path, pair_list, monkeypatch):
+def test_slot_layouts_give_the_same_run(impact, device, pair_list, monkeypatch):
     """Row slots (a grain's row side by side) and column slots (slot k of every grain side by side) change the
     addresses only: with rebuilds, reorderings, rows outgrowing their slots and a history taken out and put back
     (a checkpoint's path), the runs are the same bit for bit (half list on CUDA: to the last bits, its partner
     sums use atomics)."""
     monkeypatch.setattr("demwarp.contacts.MIN_CAPACITY", 2)  # the rows grow on the way
-    runs = {layout: _impact(tmp_path, device, True, squeeze=150.0, pair_list=pair_list, slot_layout=layout)
+    runs = {layout: impact(device, True, squeeze=150.0, pair_list=pair_list, slot_layout=layout)
             for layout in ("row", "column")}
     assert runs["column"].contacts.column and not runs["row"].contacts.column
     assert runs["column"].contacts.strides == (1, runs["column"].state.grain_count)
@@ -125,11 +130,11 @@ def test_slot_layouts_give_the_same_run(device, tmp_path, pair_list, monkeypatch
         _assert_same(x, y, exact, k)
 
 
-def test_block_length_does_not_change_the_run(device, tmp_path):
+def test_block_length_does_not_change_the_run(impact, device):
     """Within a block, a step's second kick, the next step's first kick and drift and its neighbour check run as
     one kernel; a block of one step runs them as separate launches. Same arithmetic: the same run bit for bit
     (without reordering, which happens between blocks and so at other steps)."""
-    runs = {steps: _impact(tmp_path, device, True, pair_list="full", block_steps=steps, reorder_every=0)
+    runs = {steps: impact(device, True, pair_list="full", block_steps=steps, reorder_every=0)
             for steps in (1, 50)}
     for sim in runs.values():
         sim.solver.advance(400)
@@ -146,7 +151,7 @@ def test_block_length_does_not_change_the_run(device, tmp_path):
         assert np.array_equal(one.solver.projectiles.v.numpy(), fifty.solver.projectiles.v.numpy())
 
 
-def test_a_graph_that_will_not_launch_falls_back_to_eager_steps(tmp_path, monkeypatch, caplog):
+def test_a_graph_that_will_not_launch_falls_back_to_eager_steps(impact, monkeypatch, caplog):
     """A driver that refuses to instantiate a captured block (as an H100 refused Warp's hash-grid build inside a
     conditional node) costs the graphs, not the run: the block runs eagerly, with a warning, and the run is the
     eager run bit for bit."""
@@ -154,7 +159,7 @@ def test_a_graph_that_will_not_launch_falls_back_to_eager_steps(tmp_path, monkey
 
     import warp as wp
 
-    eager, graph = (_impact(tmp_path, "cpu", g, pair_list="full") for g in (False, True))
+    eager, graph = (impact("cpu", g, pair_list="full") for g in (False, True))
     eager.solver.advance(1000)
     refused = []
 

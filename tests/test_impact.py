@@ -1,13 +1,15 @@
 """The projectile: its contacts against brute force, momentum with the reactions, and the impact measures."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import bed_simulation, random_bed
 from demwarp import analysis
 from demwarp.projectile import Projectiles
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def _with_projectile(sim, x, v, w, radius=0.004, density=7865.0):
@@ -17,7 +19,7 @@ def _with_projectile(sim, x, v, w, radius=0.004, density=7865.0):
     return pj
 
 
-def test_projectile_contacts_equal_brute_force(device, tmp_path):
+def test_projectile_contacts_equal_brute_force(bed_simulation, random_bed, device, tmp_path):
     """The grains in contact with the projectile are exactly those a brute-force distance test finds."""
     g = random_bed(512, d_min=1.0e-3, d_max=1.4e-3, spacing=1.0, speed=0.0)
     sim = bed_simulation(tmp_path, g, device, gravity=0.0, container="{shape: none}",
@@ -35,7 +37,7 @@ def test_projectile_contacts_equal_brute_force(device, tmp_path):
     assert found == expected
 
 
-def test_momentum_conserved_with_projectile(device, tmp_path):
+def test_momentum_conserved_with_projectile(bed_simulation, random_bed, device, tmp_path):
     """A spinning projectile ploughs through free grains (no gravity, no walls): linear and angular
     momentum of grains + projectile are conserved (the reactions on the projectile are right)."""
     g = random_bed(216, d_min=1.2e-3, spacing=1.0, speed=0.0)
@@ -150,7 +152,6 @@ def test_flat_surface_has_no_crater():
 ])
 def test_bad_impact_parameters(override, key, tmp_path, capsys):
     """Bad projectile or impact parameters stop with one line naming the key."""
-    from conftest import ROOT
     from demwarp.scenario import main
 
     assert main([str(ROOT / "scenarios" / "impact.yaml"), "--quiet", "--out", str(tmp_path), "--set", override]) == 2

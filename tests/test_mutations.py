@@ -3,12 +3,14 @@ and exactly one line, ``error: …``, naming the key (with the file line) or the
 mutation that leaves the scene valid must run to the end (exit status 0)."""
 
 import copy
+from pathlib import Path
 
 import pytest
 import yaml
 
-from conftest import ROOT
 from demwarp.scenario import main
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def _base():
@@ -265,3 +267,67 @@ def test_explosion_stops_the_run(tmp_path, capsys):
     assert code == 3, err
     assert "max_speed" in err[-1] and "explosion" in err[-1]
     assert (tmp_path / "out" / "checkpoint.h5").exists()
+
+
+# --set overrides of shipped scenes (a validation case, and a generated bed's stages), by the command line
+SCENE = ROOT / "scenarios" / "validation" / "chung_test2_al.yaml"
+BED_SCENE = ROOT / "scenarios" / "bed_small.yaml"
+BAD_OVERRIDES = [
+    (SCENE, "materials.al_alloy.youngs_modulus=-1", "materials.al_alloy.youngs_modulus", "> 0"),
+    (SCENE, "materials.al_alloy.youngs_modulus=0", "materials.al_alloy.youngs_modulus", "> 0"),
+    (SCENE, "materials.al_alloy.poisson_ratio=0.5", "materials.al_alloy.poisson_ratio", "[0, 0.5)"),
+    (SCENE, "materials.al_alloy.poisson_ratio=-0.1", "materials.al_alloy.poisson_ratio", "[0, 0.5)"),
+    (SCENE, "interactions.0.restitution=0.05", "interactions[0].restitution", "(0.05, 1]"),
+    (SCENE, "interactions.0.restitution=1.2", "interactions[0].restitution", "(0.05, 1]"),
+    (SCENE, "interactions.0.friction=-0.2", "interactions[0].friction", "≥ 0"),
+    (SCENE, "materials.al_alloy.youngs_modul=1", "materials.al_alloy.youngs_modul", "did you mean 'youngs_modulus'"),
+    (SCENE, "contact.rolling_modle=cdt", "contact.rolling_modle", "did you mean 'rolling_model'"),
+    (SCENE, "contact.rolling_model=epsd9", "contact.rolling_model", "did you mean 'epsd2'"),
+    (SCENE, "materials.al_alloy.density=heavy", "materials.al_alloy.density", "must be a number"),
+    (SCENE, "contact.limit_force=3", "contact.limit_force", "true or false"),
+    (SCENE, "gravity=[0, 0]", "gravity", "3 finite numbers"),
+    (SCENE, "precision=float16", "precision", "mixed, float32, float64"),
+    (SCENE, "interactions.0.between=[al_alloy, steel]", "interactions[0].between", "unknown material 'steel'"),
+    (SCENE, "interactions.0.between=[al_alloy, al_alloy]", "interactions", "no interaction between al_alloy-rigid"),
+    (SCENE, "time_step=1e-3", "time_step", "stability limit"),
+    (SCENE, "time_step=-1e-6", "time_step", "> 0"),
+    (SCENE, "stages.run.time=abc", "stages[0].run.time", "must be a number"),
+    (SCENE, "container.shape=cylinder", "container.diameter", "required for shape cylinder"),
+    (SCENE, "grains.inline.0.radius=0", "grains.inline[0].radius", "> 0"),
+    (SCENE, "device=gpu", "device", "auto, cpu, cuda"),
+    (BED_SCENE, "stages.settle.max_time=-1", "stages[0].settle.max_time", "> 0"),
+    (BED_SCENE, "stages.settle.frictoin=0.1", "stages[0].settle.frictoin", "did you mean 'friction'"),
+    (BED_SCENE, "stages.relax.time=0", "stages[2].relax.time", "> 0"),
+    (BED_SCENE, "grains.weights=[1, 2]", "grains.weights", "one weight per diameter"),
+    (BED_SCENE, "grains.diameters=[0.001, -0.002, 0.003]", "grains.diameters", "> 0"),
+    (BED_SCENE, "container.shape=floor", "container.shape", "cylinder or box"),
+]
+
+
+@pytest.mark.parametrize("path,override,key,words", BAD_OVERRIDES,
+                         ids=[f"{p.stem}:{o.split('=')[0]}={o.split('=', 1)[1][:12]}" for p, o, _, _ in BAD_OVERRIDES])
+def test_bad_override_is_one_line_naming_the_key(path, override, key, words, tmp_path, capsys):
+    """Each bad value stops with exit status 2 and one line naming the key (with the file line), no traceback."""
+    code = main([str(path), "--quiet", "--out", str(tmp_path), "--set", override])
+    err = [line for line in capsys.readouterr().err.strip().splitlines() if not line.startswith("Warp CUDA warning")]
+    assert code == 2
+    assert len(err) == 1, err
+    assert key in err[0] and words in err[0], err[0]
+    assert err[0].startswith("error: ") and "Traceback" not in err[0]
+    if key != "device":
+        assert f"{path.name}:" in err[0]
+
+
+def test_broken_yaml_names_the_line(tmp_path, capsys):
+    """A YAML syntax error names the file line."""
+    p = tmp_path / "bad.yaml"
+    p.write_text("materials:\n  a: {youngs_modulus: 1.0e9\nstages: []\n")
+    assert main([str(p), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "bad.yaml:" in err and "YAML syntax error" in err
+
+
+def test_missing_scene_file(capsys):
+    """A scene path that does not exist is a one-line error."""
+    assert main(["no/such/scene.yaml", "--quiet"]) == 2
+    assert "scene file not found" in capsys.readouterr().err

@@ -1,8 +1,8 @@
-"""Neighbour search and contact history: brute-force equality, rebuild and reordering invariance (§7, DESIGN §4)."""
+"""Neighbour search and contact history: brute-force equality, rebuild and reordering invariance (docs/physics.md
+§7, docs/design.md §4)."""
 
 import numpy as np
 import pytest
-from conftest import bed_simulation, random_bed
 
 
 def _pairs_from_list(sim):
@@ -34,7 +34,7 @@ def _pairs_brute_force(grains, skin):
 
 @pytest.mark.parametrize("pair_list", ["full", "half"])
 @pytest.mark.parametrize("d_min,d_max", [(0.6e-3, 1.4e-3), (0.2e-3, 3.0e-3)])
-def test_neighbor_list_equals_brute_force(device, tmp_path, d_min, d_max, pair_list):
+def test_neighbor_list_equals_brute_force(bed_simulation, random_bed, device, tmp_path, d_min, d_max, pair_list):
     """The list holds exactly the pairs with |x_i − x_j| ≤ R_i + R_j + skin, in both rows (full) or in the owner's
     row only (half), for polydisperse sets."""
     g = random_bed(300, d_min=d_min, d_max=d_max, spacing=0.8)  # dense: many candidates, some overlaps
@@ -59,7 +59,8 @@ def test_neighbor_list_equals_brute_force(device, tmp_path, d_min, d_max, pair_l
 
 @pytest.mark.parametrize("cells", [8, 150])
 @pytest.mark.parametrize("pair_list", ["full", "half"])
-def test_a_wrapping_grid_lists_the_same_pairs(device, tmp_path, monkeypatch, cells, pair_list):
+def test_a_wrapping_grid_lists_the_same_pairs(bed_simulation, random_bed, device, tmp_path, monkeypatch, cells,
+                                              pair_list):
     """A grid of fewer cells than the domain (capped at ``cells``) folds far cells into one list; the list still
     equals the brute force's, with the walk's skipping (150 cells: every axis ≥ 3) and without (8: axes of 1-4)."""
     monkeypatch.setattr("demwarp.contacts.MIN_GRID_CELLS", cells)
@@ -90,7 +91,7 @@ def test_grid_cells_follow_the_domain_up_to_a_cap_per_grain():
 
 
 @pytest.mark.parametrize("precision", ["float32", "float64"])
-def test_pairs_just_inside_the_cutoff_are_listed(device, tmp_path, precision):
+def test_pairs_just_inside_the_cutoff_are_listed(bed_simulation, device, tmp_path, precision):
     """Pairs set at 0.99999 of their listing distance R_i + R_j + skin in random directions, the largest grains
     among them, across the cells' faces, edges and corners: the neighbour walk skips only cells no partner can
     be in, so every such pair is listed (and nothing else than the brute force's pairs)."""
@@ -122,7 +123,8 @@ def _final_positions(sim):
 
 
 @pytest.mark.parametrize("pair_list,precision", [("full", "float64"), ("half", "float64"), ("full", "mixed")])
-def test_rebuilds_and_reordering_do_not_change_the_trajectory(device, tmp_path, pair_list, precision):
+def test_rebuilds_and_reordering_do_not_change_the_trajectory(bed_simulation, random_bed, device, tmp_path, pair_list,
+                                                              precision):
     """Forced rebuilds and reorderings every 7 steps give the same trajectory as a plain run: bit-identical with a
     full list (gather sums in partner-id order); with a half list the partners' reactions add up in memory order,
     so a reordering changes the last bits only. In the mixed precision the positions' residuals move with their
@@ -149,7 +151,7 @@ def test_rebuilds_and_reordering_do_not_change_the_trajectory(device, tmp_path, 
 
 
 @pytest.mark.parametrize("keep_last_good", [True, False])
-def test_no_spring_sized_scratch_stays_allocated(device, tmp_path, keep_last_good):
+def test_no_spring_sized_scratch_stays_allocated(bed_simulation, random_bed, device, tmp_path, keep_last_good):
     """After rebuilds and reorderings the list holds no scratch the size of a spring array (the rebuild carries the
     springs in place, a reordering borrows the idle restore point's buffers or lets its own go), and the memory
     census adds up: the rows and springs take 28 B per slot (index and two vec3 springs, float32)."""
@@ -175,7 +177,7 @@ def test_no_spring_sized_scratch_stays_allocated(device, tmp_path, keep_last_goo
     assert wp.get_device(device).is_cuda == ("device_pool" in census)
 
 
-def test_half_and_full_lists_give_the_same_dynamics(device, tmp_path):
+def test_half_and_full_lists_give_the_same_dynamics(bed_simulation, random_bed, device, tmp_path):
     """The half list evaluates each pair once and adds its reaction to the partner: the same forces as the full
     list's two views (to rounding), the same trajectory over a collapsing, frictional bed with walls."""
     g = random_bed(216, d_min=1.2e-3, spacing=1.0, speed=0.5)
@@ -293,7 +295,7 @@ def test_remap_carries_springs_in_place(device, column):
 
 
 @pytest.mark.parametrize("pair_list", ["full", "half"])
-def test_history_survives_rebuild_and_reorder(device, tmp_path, pair_list):
+def test_history_survives_rebuild_and_reorder(bed_simulation, random_bed, device, tmp_path, pair_list):
     """A pair's tangential and rolling springs are found again, by stable ids, after a rebuild and a reordering."""
     g = random_bed(125, spacing=1.0, speed=0.3)
     sim = bed_simulation(tmp_path, g, device, extra=[f"solver.pair_list={pair_list}"])
@@ -320,14 +322,14 @@ def test_history_survives_rebuild_and_reorder(device, tmp_path, pair_list):
     assert before.keys() == after.keys()
     for key, (t, r) in before.items():
         assert np.array_equal(after[key][0], t) and np.array_equal(after[key][1], r)
-        if pair_list == "full":  # the partner's view is the opposite spring (physics.md §7.2)
+        if pair_list == "full":  # the partner's view is the opposite spring (docs/physics.md §7.2)
             back = after[(key[1], key[0])]
             np.testing.assert_allclose(back[0], -t, rtol=1e-9, atol=1e-18)
         else:  # one view per pair
             assert (key[1], key[0]) not in after
 
 
-def test_rebuild_is_triggered_by_half_skin_displacement(device, tmp_path):
+def test_rebuild_is_triggered_by_half_skin_displacement(bed_simulation, random_bed, device, tmp_path):
     """No rebuild while every grain moved less than skin/2; one as soon as a grain moved more."""
     g = random_bed(27, speed=0.0)
     sim = bed_simulation(tmp_path, g, device, gravity=0.0)
@@ -342,7 +344,7 @@ def test_rebuild_is_triggered_by_half_skin_displacement(device, tmp_path):
     assert sim.contacts.rebuilds == builds + 1
 
 
-def test_max_displacement_observable(device, tmp_path):
+def test_max_displacement_observable(bed_simulation, random_bed, device, tmp_path):
     """The max-displacement reduction reports the largest move since the last build."""
     g = random_bed(8, speed=0.0)
     sim = bed_simulation(tmp_path, g, device, gravity=0.0)
@@ -354,10 +356,9 @@ def test_max_displacement_observable(device, tmp_path):
 
 
 @pytest.mark.parametrize("mode", ["zero_at_separation", "keep_until_rebuild"])
-def test_pair_history_after_separation(device, mode):
+def test_pair_history_after_separation(build, scene, device, mode):
     """Default: a pair's spring is zeroed when it separates. keep_until_rebuild (LIGGGHTS' bookkeeping,
-    physics.md §7.2): the stale spring stays until the next rebuild, which drops it."""
-    from conftest import build, scene
+    docs/physics.md §7.2): the stale spring stays until the next rebuild, which drops it."""
 
     sc = scene("chung_test1_glass.yaml", "grains.inline.0.velocity=[10.0, 6.0, 0.0]", f"contact.pair_history={mode}",
                "solver.skin=0.02")
@@ -381,7 +382,7 @@ def test_pair_history_after_separation(device, mode):
     assert spring() == 0
 
 
-def test_wall_held_mask_changes_nothing(device, tmp_path):
+def test_wall_held_mask_changes_nothing(bed_simulation, random_bed, device, tmp_path):
     """The force kernel skips the wall springs of a grain whose ``wall_held`` bit is clear (they are zero): grains
     hitting and leaving the box's walls follow the same trajectory, with the same springs, bit for bit, as a run
     whose mask is set to "every wall held" before each step; a clear bit never hides a non-zero spring."""

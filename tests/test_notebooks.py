@@ -2,8 +2,11 @@
 sweep (scenarios/sweep_small.yaml on a local Dask cluster): one settled bed, impacts from it at three drop
 heights, a frictionless case, and spins about the vertical and a horizontal axis (the study's figure families)."""
 
+from pathlib import Path
+
 import pytest
-from conftest import ROOT
+
+ROOT = Path(__file__).resolve().parents[1]
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9]*.py"))
 jupytext = pytest.importorskip("jupytext")

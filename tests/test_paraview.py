@@ -1,14 +1,16 @@
 """ParaView output: VTK point clouds and the .pvd index read back intact; the XDMF sidecar read by VTK."""
 
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
 
-from conftest import ROOT
 from demwarp.analysis import granular_temperature
 from demwarp.scenario import main
+
+ROOT = Path(__file__).resolve().parents[1]
 
 pv = pytest.importorskip("pyvista")
 

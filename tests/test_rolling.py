@@ -1,11 +1,9 @@
-"""Rolling resistance on a plane: stopping distance and time, sliding start, static incline (physics.md §9.5)."""
+"""Rolling resistance on a plane: stopping distance and time, sliding start, static incline (docs/physics.md §9.5)."""
 
 import math
 
 import numpy as np
 import pytest
-
-from conftest import build, scene
 
 G = 9.81
 
@@ -24,7 +22,7 @@ def _roll_until_stop(sim, chunk=10, t_max=0.4):
 
 
 @pytest.mark.parametrize("model", ["epsd2", "cdt"])
-def test_pure_rolling_stops_at_closed_form(device, model):
+def test_pure_rolling_stops_at_closed_form(build, scene, device, model):
     """Pure rolling start: s = 7v₀²/(10μ_r g) = 3.568 mm and t = 7v₀/(5μ_r g) = 0.1427 s, to 0.1 % (t to a chunk)."""
     v0, mu_r = 0.05, 0.05
     s, t = _roll_until_stop(build(scene("rolling_on_plane.yaml", f"contact.rolling_model={model}"), device))
@@ -33,7 +31,7 @@ def test_pure_rolling_stops_at_closed_form(device, model):
 
 
 @pytest.mark.parametrize("model", ["epsd2", "cdt"])
-def test_sliding_start_then_rolling(device, model):
+def test_sliding_start_then_rolling(build, scene, device, model):
     """Sliding start (ω₀ = 0, μ = 0.5, μ_r = 0.05, v₀ = 0.1 m/s): 7.371 mm in 0.2039 s, to 0.1 %."""
     v0, mu, mu_r = 0.1, 0.5, 0.05
     t_s = v0 / (G * (3.5 * mu - 2.5 * mu_r))
@@ -48,7 +46,7 @@ def test_sliding_start_then_rolling(device, model):
 
 
 @pytest.mark.parametrize("ratio,holds", [(0.9, True), (1.1, False)])
-def test_epsd2_static_incline(device, ratio, holds):
+def test_epsd2_static_incline(build, scene, device, ratio, holds):
     """EPSD2 on a slope of tan α = 0.9 μ_r holds (drift < 1 µm in 0.1 s); at 1.1 μ_r the grain rolls away."""
     mu_r = 0.05
     alpha = math.atan(ratio * mu_r)
@@ -69,7 +67,7 @@ def test_epsd2_static_incline(device, ratio, holds):
         assert drift > 0.5 * 0.5 * a * 0.1**2
 
 
-def test_cdt_jitters_and_epsd2_rests(device):
+def test_cdt_jitters_and_epsd2_rests(build, scene, device):
     """After stopping, CDT's torque flips sign nearly every step (jitter, §4.2); EPSD2's spring does not, and the
     grain stays put (drift < 1 µm over 0.03 s)."""
     flips, drift = {}, {}

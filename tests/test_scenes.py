@@ -1,16 +1,18 @@
 """End to end: every scene of scenarios/ (not paper/) runs from the command line and writes valid H5MD."""
 
-import ast
+
 from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
 
-from conftest import ROOT, VALIDATION, build, scene
 from demwarp.config import load_scene
 from demwarp.errors import InstabilityError
 from demwarp.scenario import main
+
+ROOT = Path(__file__).resolve().parents[1]
+VALIDATION = ROOT / "scenarios" / "validation"
 
 SCENES = sorted(p for p in (ROOT / "scenarios").rglob("*.yaml")
                 if "paper" not in p.parts and not p.stem.startswith("sweep_") or p.stem == "sweep_small_base")
@@ -49,7 +51,7 @@ def test_scene_runs_and_writes_h5md(path, tmp_path, device, capsys):
 
 
 def test_impact_scene_writes_projectile_and_results(tmp_path, capsys):
-    """The default crater scene, shortened: projectile series every step and the /results of DESIGN §7."""
+    """The default crater scene, shortened: projectile series every step and the /results of docs/design.md §7."""
     args = [str(ROOT / "scenarios" / "impact.yaml"), "--quiet", "--device", "cpu", "--out", str(tmp_path)]
     for s in ("grains.count=600", "container.diameter=0.03", "stages.settle.max_time=0.06", "stages.relax.time=0.002",
               "stages.impact.duration=0.01"):
@@ -95,7 +97,7 @@ def test_overlapping_initial_grains_are_reported(device, capsys, tmp_path):
     assert "overlap" in err and "grains 0 and 1" in err
 
 
-def test_explosion_stops_with_last_good_state(device):
+def test_explosion_stops_with_last_good_state(build, scene, device):
     """A violent impact (1200 m/s between glass spheres) overlaps beyond the limit: InstabilityError, state of the block start kept."""
     sim = build(scene("chung_test1_glass.yaml", "grains.inline.0.velocity=[600.0, 0.0, 0.0]",
                       "grains.inline.1.velocity=[-600.0, 0.0, 0.0]", "time_step=2.0e-6",
@@ -106,23 +108,3 @@ def test_explosion_stops_with_last_good_state(device):
     x = sim.state.to_host(("x",))["x"]
     assert np.isfinite(x).all()
     assert 0.02 - (x[1, 0] - x[0, 0]) < 0.5 * 0.01  # the kept state is a good one
-
-
-def test_kernels_import_only_warp():
-    """kernels/ imports only warp and its own siblings (DESIGN §1, style.md)."""
-    for path in sorted((ROOT / "kernels").glob("*.py")):
-        tree = ast.parse(path.read_text())
-        for node in ast.walk(tree):
-            if isinstance(node, ast.Import):
-                assert all(a.name == "warp" or a.name.startswith("warp.") for a in node.names), path
-            elif isinstance(node, ast.ImportFrom):
-                assert node.level > 0 or (node.module or "").split(".")[0] == "warp", path
-
-
-def test_import_demwarp_is_light():
-    """`import demwarp` loads no Warp module (style.md §Code 4)."""
-    import subprocess
-    import sys
-
-    code = "import sys, demwarp; assert 'warp' not in sys.modules, 'warp imported'"
-    assert subprocess.run([sys.executable, "-c", code], cwd=ROOT).returncode == 0

@@ -1,12 +1,15 @@
 """Numerical stability (issue 6): an elastic, frictionless bed conserves energy; fast impacts stay stable at the
 recommended time step; the solver refuses a time step beyond its stability limit."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from conftest import bed_simulation, random_bed
 from demwarp import analysis
 from demwarp.projectile import Projectiles
+
+ROOT = Path(__file__).resolve().parents[1]
 
 ELASTIC = ["interactions.0.restitution=1.0", "interactions.1.restitution=1.0"]
 
@@ -24,7 +27,7 @@ def _total_energy(sim):
 
 
 @pytest.mark.parametrize("precision,tolerance", [("float64", 2e-5), ("float32", 2e-3)])
-def test_elastic_frictionless_bed_conserves_energy(device, tmp_path, precision, tolerance):
+def test_elastic_frictionless_bed_conserves_energy(bed_simulation, random_bed, device, tmp_path, precision, tolerance):
     """216 grains colliding on a floor without gravity, e = 1, μ = μ_r = 0: kinetic + Hertz elastic energy drifts
     less than ``tolerance`` (relative) over 20,000 steps (benchmarks/stability.py measures 10^5 steps)."""
     g = random_bed(216, d_min=1.0e-3, d_max=1.4e-3, spacing=1.0, speed=0.5)
@@ -42,7 +45,7 @@ def test_elastic_frictionless_bed_conserves_energy(device, tmp_path, precision, 
 
 
 @pytest.mark.parametrize("speed", [10.0, 20.0])
-def test_fast_impact_stays_stable(device, tmp_path, speed):
+def test_fast_impact_stays_stable(bed_simulation, random_bed, device, tmp_path, speed):
     """A steel sphere at 10 and 20 m/s into a bed of quartz-stiff grains (E = 70 GPa; the study's softened sand,
     E = 0.1 GPa, would overlap by a whole radius at these speeds, whatever the step) at the recommended step
     0.1 T_R: no instability, the largest overlap stays below 0.3 of a grain radius, the projectile slows down."""
@@ -65,7 +68,6 @@ def test_fast_impact_stays_stable(device, tmp_path, speed):
 
 
 def test_time_step_beyond_the_stability_limit_is_refused(tmp_path, capsys):
-    from conftest import ROOT
     from demwarp.scenario import main
 
     code = main([str(ROOT / "scenarios" / "validation" / "chung_test2_al.yaml"), "--quiet", "--out", str(tmp_path),

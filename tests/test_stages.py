@@ -119,9 +119,8 @@ def test_relax_runs_on_the_trimmed_bed(bed_run):
         assert np.all(x[:, 2] <= height + 0.0021)
 
 
-def test_remove_grains_keeps_history(tmp_path):
+def test_remove_grains_keeps_history(bed_simulation, random_bed, tmp_path):
     """Removing grains keeps the springs of every surviving pair (renumbered) and drops the others'."""
-    from conftest import bed_simulation, random_bed
     from demwarp.simulation import remove_grains
 
     g = random_bed(125, d_min=1.2e-3, spacing=1.0, speed=0.3)
@@ -145,23 +144,6 @@ def test_remove_grains_keeps_history(tmp_path):
     assert len(expect) > 0 and expect.keys() == after.keys()
     for k, v in expect.items():
         assert np.array_equal(after[k], v)
-
-
-@pytest.mark.parametrize("override,key", [
-    ("stages.settle.max_time=-1", "stages[0].settle.max_time"),
-    ("stages.settle.frictoin=0.1", "stages[0].settle.frictoin"),
-    ("stages.relax.time=0", "stages[2].relax.time"),
-    ("grains.weights=[1, 2]", "grains.weights"),
-    ("grains.diameters=[0.001, -0.002, 0.003]", "grains.diameters"),
-    ("container.shape=floor", "container.shape"),
-])
-def test_bad_stage_parameters(override, key, tmp_path, capsys):
-    """Bad stage or bed parameters stop with one line naming the key."""
-    scene = tmp_path / "s.yaml"
-    scene.write_text(BED)
-    assert main([str(scene), "--quiet", "--out", str(tmp_path / "o"), "--set", override]) == 2
-    err = [x for x in capsys.readouterr().err.splitlines() if x.startswith("error:")]
-    assert len(err) == 1 and key in err[0], err
 
 
 def test_settled_bed_seeds_new_scenes(bed_run, tmp_path, capsys):

@@ -3,11 +3,13 @@ checks the figure and claim code; the full-scale runs themselves are GPU work ou
 
 import csv
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import ROOT
+ROOT = Path(__file__).resolve().parents[1]
+
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
 import study_campaign  # noqa: E402

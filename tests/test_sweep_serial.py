@@ -3,10 +3,12 @@ an earlier sweep whose output is gone (``--skip-done``) — how the study's GPU 
 
 import csv
 import sys
+from pathlib import Path
 
 import yaml
 
-from conftest import ROOT
+ROOT = Path(__file__).resolve().parents[1]
+
 
 
 def _sweep(tmp_path, heights):

@@ -1,5 +1,5 @@
 """Bed measures: the container's area, the columns' tops, the flat-surface height, bulk and core packing
-fractions (docs/physics.md, "Observables"). Arrays in SI: positions (N, 3) [m], radii (N,) [m]."""
+fractions (docs/physics.md §12). Arrays in SI: positions (N, 3) [m], radii (N,) [m]."""
 
 from __future__ import annotations
 
@@ -56,7 +56,7 @@ def flat_surface_height(position, radius, container, cell, margin) -> float:
 
 
 def bulk_packing_fraction(radius, container, height) -> float:
-    """Bulk φ = V_grains / (A h_bed) (physics.md §12.3: the study's labels are this value)."""
+    """Bulk φ = V_grains / (A h_bed) (docs/physics.md §12.3: the study's labels are this value)."""
     return float(np.sum(4.0 / 3.0 * math.pi * radius**3) / (container_area(container) * height))
 
 

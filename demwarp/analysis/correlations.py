@@ -1,4 +1,4 @@
-"""Literature correlations as printed in the study (docs/physics.md, "Correlations"); ρ is the grain material
+"""Literature correlations as printed in the study (docs/physics.md §12.2); ρ is the grain material
 density."""
 
 from __future__ import annotations
@@ -46,5 +46,5 @@ def seguin_depth(rho_p, rho, d_p, big_h, a=0.37, beta=0.61, lam=0.40) -> float:
 
 
 def goldman_time(rho_p, rho, d_p, g=9.81) -> float:
-    """t_o = (ρ_p/ρ)^{1/4} [D_p/(2g)]^{1/2} [s] (Goldman & Umbanhowar; the reading of physics.md §12.3)."""
+    """t_o = (ρ_p/ρ)^{1/4} [D_p/(2g)]^{1/2} [s] (Goldman & Umbanhowar; the reading of docs/physics.md §12.3)."""
     return (rho_p / rho) ** 0.25 * math.sqrt(d_p / (2 * g))

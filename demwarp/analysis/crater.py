@@ -1,5 +1,5 @@
 """The crater: the surface height map (the study's Fig. 9), the azimuthal profile, its depth and diameter
-(docs/physics.md, "Observables")."""
+(docs/physics.md §12)."""
 
 from __future__ import annotations
 

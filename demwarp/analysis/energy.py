@@ -6,7 +6,7 @@ import numpy as np
 
 
 def effective_modulus(e1, nu1, e2, nu2) -> float:
-    """E* = [(1 − ν₁²)/E₁ + (1 − ν₂²)/E₂]⁻¹ [Pa] (physics.md §1.2)."""
+    """E* = [(1 − ν₁²)/E₁ + (1 − ν₂²)/E₂]⁻¹ [Pa] (docs/physics.md §1.2)."""
     return 1.0 / ((1 - nu1**2) / e1 + (1 - nu2**2) / e2)
 
 

@@ -1,5 +1,5 @@
 """The projectile's impact measures from its sampled trajectory: depth, rebound, the stopping times, the
-deceleration, the spin (docs/physics.md, "Observables")."""
+deceleration, the spin (docs/physics.md §12)."""
 
 from __future__ import annotations
 
@@ -44,7 +44,7 @@ def final_stop_time(time, velocity, fraction=STOP_FRACTION) -> float:
 
 def projectile_metrics(time, position, velocity, contact_force, *, surface_height, radius, mass, gravity,
                        rest_speed) -> dict:
-    """The projectile's impact measures of physics.md §12.1 from its sampled trajectory.
+    """The projectile's impact measures of docs/physics.md §12.1 from its sampled trajectory.
 
     Args:
         time: [s], (S,); position, velocity, contact_force: (S, 3) [m], [m/s], [N] (grains' force on it,
@@ -113,7 +113,7 @@ def revolution_angle(time, angular_velocity, axis) -> float:
 
 
 def vertical_deceleration(contact_force_z, mass, gravity) -> np.ndarray:
-    """a_y(t) = F_c,z/m_p − g [m/s²], positive upward (physics.md §12.1; the study's Eq. 2 with F_p/m_p)."""
+    """a_y(t) = F_c,z/m_p − g [m/s²], positive upward (docs/physics.md §12.1; the study's Eq. 2 with F_p/m_p)."""
     return np.asarray(contact_force_z, dtype=float) / mass - gravity
 
 

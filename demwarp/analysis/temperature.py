@@ -22,7 +22,7 @@ def _cell_fluctuations(position, velocity, cell, origin):
 
 def granular_temperature(position, velocity, cell) -> np.ndarray:
     """θ = (1/3)|u − ū|² per grain [m²/s²] (the study's Eq. 14), with ū the mean velocity of the grains in the
-    same cubic cell of side ``cell`` [m] (cells aligned on the origin; a local ensemble, physics.md §12.3)."""
+    same cubic cell of side ``cell`` [m] (cells aligned on the origin; a local ensemble, docs/physics.md §12.3)."""
     _, _, _, fluct_sq = _cell_fluctuations(position, velocity, cell, 0.0)
     return fluct_sq / 3.0
 

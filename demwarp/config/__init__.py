@@ -1,4 +1,4 @@
-"""Scene files: YAML → validated, frozen dataclasses (docs/design.md, "Configuration").
+"""Scene files: YAML → validated, frozen dataclasses (docs/design.md §6).
 
 Loading runs in two passes: the YAML is read with line numbers and the YAML 1.2 float rule (stock PyYAML reads
 ``1e-6`` as a string; :mod:`~demwarp.config.yaml12`), ``--set`` overrides are applied to the raw tree

@@ -16,7 +16,7 @@ PRECISIONS = ("mixed", "float32", "float64")
 
 @dataclass(frozen=True)
 class Material:
-    """A material: Young's modulus E [Pa], Poisson's ratio ν [-], density ρ [kg/m³] (physics.md §1.1)."""
+    """A material: Young's modulus E [Pa], Poisson's ratio ν [-], density ρ [kg/m³] (docs/physics.md §1.1)."""
 
     name: str
     youngs_modulus: float
@@ -36,7 +36,7 @@ class Interaction:
 
 @dataclass(frozen=True)
 class ContactOptions:
-    """The ``contact:`` switches of physics.md §11 (LIGGGHTS 3.8 defaults)."""
+    """The ``contact:`` switches of docs/physics.md §11 (LIGGGHTS 3.8 defaults)."""
 
     rolling_model: str = "epsd2"
     limit_force: bool = False
@@ -72,7 +72,7 @@ class GrainSource:
 
 @dataclass(frozen=True)
 class TimeStep:
-    """The time step: ``seconds`` [s], or ``rayleigh_fraction`` of the smallest Rayleigh time (physics.md §8.1)."""
+    """The time step: ``seconds`` [s], or ``rayleigh_fraction`` of the smallest Rayleigh time (docs/physics.md §8.1)."""
 
     seconds: float | None = None
     rayleigh_fraction: float | None = 0.1
@@ -148,7 +148,7 @@ class StageRelax:
 class ProjectileSpec:
     """The projectile of an ``impact``: ``material``, ``diameter`` [m], ``drop_height`` h [m] (its bottom above
     the surface at release; it starts just above the grains with V_p = sqrt(2 g h)), its spin: a vector
-    ``spin`` [rad/s], or ``spin_ratio`` K_ω/K_v about the unit ``spin_axis`` (physics.md §12.1), and the
+    ``spin`` [rad/s], or ``spin_ratio`` K_ω/K_v about the unit ``spin_axis`` (docs/physics.md §12.1), and the
     ``position`` (x, y) [m] of the impact point (default the container's axis; the crater is measured about it)."""
 
     material: str
@@ -190,7 +190,7 @@ class Output:
 
 @dataclass(frozen=True, kw_only=True)
 class Scene:
-    """A validated scene (DESIGN §6). ``base_dir`` resolves relative file names."""
+    """A validated scene (docs/design.md §6). ``base_dir`` resolves relative file names."""
 
     name: str = "scene"
     device: str = "auto"

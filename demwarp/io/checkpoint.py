@@ -1,4 +1,4 @@
-"""Checkpoints: the full state *and* contact history, written atomically (DESIGN §7).
+"""Checkpoints: the full state *and* contact history, written atomically (docs/design.md §7).
 
 ``checkpoint.h5`` holds, in stable-id order and in the run's own precision: positions, velocities,
 spins, the forces and torques of the last evaluation (so that a resumed run continues the

@@ -2,7 +2,7 @@
 
 The file is flushed after every frame and sample, so a run stopped at any moment leaves a
 readable file. Grain arrays are written in stable-id order, chunked by one frame of about 65536 grains
-(style.md): float series uncompressed (gzip saved ~20 % at ~35x the write time), integer arrays gzip.
+(docs/design.md §11): float series uncompressed (gzip saved ~20 % at ~35x the write time), integer arrays gzip.
 """
 
 from __future__ import annotations
@@ -130,7 +130,7 @@ class WriterH5MD:
         _append(obs[name], step, time, value)
 
     def results(self, results: dict):
-        """Write ``/results`` attributes (SI; DESIGN §7)."""
+        """Write ``/results`` attributes (SI; docs/design.md §7)."""
         g = self.file.require_group("results")
         for k, v in results.items():
             g.attrs[k] = v

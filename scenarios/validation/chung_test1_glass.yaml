@@ -1,5 +1,5 @@
-# Chung & Ooi (2011) test 1: elastic head-on impact of two identical glass spheres (physics.md §9.2).
-# Expected (closed form, physics.md §8.2): delta_max = 274.1 um, F_max = 10.70 kN, t_c = 40.3 us.
+# Chung & Ooi (2011) test 1: elastic head-on impact of two identical glass spheres (docs/physics.md §9.2).
+# Expected (closed form, docs/physics.md §8.2): delta_max = 274.1 um, F_max = 10.70 kN, t_c = 40.3 us.
 # Runs in about a second on one CPU core.
 name: chung-test1-glass
 precision: float64

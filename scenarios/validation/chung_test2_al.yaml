@@ -1,6 +1,6 @@
 # Chung & Ooi (2011) test 2: elastic normal impact of an aluminium-alloy sphere on a rigid plane
-# (physics.md §9.2). Expected (closed form): delta_max = 49.72 um, F_max = 11.37 kN, t_c = 732 us.
-# The plane is made rigid by a wall material 10^7 times stiffer (physics.md §9 "Rigid planes").
+# (docs/physics.md §9.2). Expected (closed form): delta_max = 49.72 um, F_max = 11.37 kN, t_c = 732 us.
+# The plane is made rigid by a wall material 10^7 times stiffer (docs/physics.md §9 "Rigid planes").
 # Runs in about a second on one CPU core.
 name: chung-test2-al
 precision: float64

@@ -1,6 +1,6 @@
-# Chung & Ooi (2011) test 3: normal impact on a rigid plane with restitution e_in (physics.md §9.2).
+# Chung & Ooi (2011) test 3: normal impact on a rigid plane with restitution e_in (docs/physics.md §9.2).
 # Expected: v_out/v_in = e_in within 2e-3 with limit_force off; with limit_force on, the table of
-# physics.md §2.4 (e_in 0.6 -> 0.632). Change e_in with --set interactions.0.restitution=0.2.
+# docs/physics.md §2.4 (e_in 0.6 -> 0.632). Change e_in with --set interactions.0.restitution=0.2.
 # Aluminium oxide sphere, R = 2.5 mm, 3.9 m/s; the decks' time step 1e-8 s. About 2 s on one CPU core.
 name: chung-test3-restitution
 precision: float64

@@ -1,5 +1,5 @@
 # Chung & Ooi (2011) test 4: oblique impact on a rigid plane at constant speed |v| = 3.9 m/s and
-# incident angle theta from the normal (here 45 deg; physics.md §9.3). e = 0.98, mu = 0.092.
+# incident angle theta from the normal (here 45 deg; docs/physics.md §9.3). e = 0.98, mu = 0.092.
 # Expected at 45 deg (LIGGGHTS semantics): e_t = 0.818, omega' = -502 rad/s, rebound angle +20.3 deg.
 # Change the angle by setting the velocity: --set "grains.inline.0.velocity=[vx, 0, -vz]".
 name: chung-test4-oblique

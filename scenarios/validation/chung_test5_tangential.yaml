@@ -1,5 +1,5 @@
 # Chung & Ooi (2011) test 5: impact on a rigid plane at constant normal speed v_n = 5 m/s and
-# tangential speed v_t (here v_t = 5 * mu * v_n: Psi_1 = 5; physics.md §9.3). e = 1, mu = 0.3.
+# tangential speed v_t (here v_t = 5 * mu * v_n: Psi_1 = 5; docs/physics.md §9.3). e = 1, mu = 0.3.
 # Expected for steel (LIGGGHTS semantics): Psi_2 = -1.44, R omega'/(mu v_n) = -4.60 at Psi_1 = 5;
 # gross sliding (Psi_1 >= 7): Psi_2 = Psi_1 - 7, spin -5 (-4.99 with the lever arm R - delta/2).
 name: chung-test5-tangential

@@ -1,5 +1,5 @@
 # Chung & Ooi (2011) test 6: a spinning aluminium-alloy sphere (omega_0 = 21 rad/s about y) hits a
-# rigid plane at v_n = 0.2 m/s, v_t = 0 (physics.md §9.3). e = 0.5, mu = 0.4; the decks' dt 5e-7 s.
+# rigid plane at v_n = 0.2 m/s, v_t = 0 (docs/physics.md §9.3). e = 0.5, mu = 0.4; the decks' dt 5e-7 s.
 # Expected (LIGGGHTS semantics): beta_t = -0.766 (rigid-body sliding limit -0.800) and
 # V'_ct/v'_n = 16.09; at omega_0 = 10 rad/s, beta_t = -0.508.
 name: chung-test6-spin

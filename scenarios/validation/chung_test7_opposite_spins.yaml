@@ -1,5 +1,5 @@
 # Chung & Ooi (2011) test 7: two identical aluminium-alloy spheres meet head-on at +-0.2 m/s with
-# opposite spins +-omega_0 about y (physics.md §9.3). cr_i w_i + cr_j w_j = 0: no relative slip, so
+# opposite spins +-omega_0 about y (docs/physics.md §9.3). cr_i w_i + cr_j w_j = 0: no relative slip, so
 # omega' = omega_0 and v_t' = 0. Rolling friction off (a rolling model sees w_i - w_j = 2 omega_0).
 name: chung-test7-opposite-spins
 precision: float64

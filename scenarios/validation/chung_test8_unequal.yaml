@@ -1,6 +1,6 @@
 # Chung & Ooi (2011) test 8, case B: a spinning aluminium-alloy sphere (R1 = 0.1 m, 0.2 m/s, omega_0
 # about y) hits a practically immovable sphere (R2 = 5 R1, density 1000x, equal moduli); R* = 0.0833 m
-# (physics.md §9.3). e = 0.5, mu = 0.4. Gross sliding above omega_0 = 4.2 rad/s:
+# (docs/physics.md §9.3). e = 0.5, mu = 0.4. Gross sliding above omega_0 = 4.2 rad/s:
 # beta_t = 3.5 mu (1+e) v_n / (R1 omega_0) - 1 (rigid-body line; LIGGGHTS' uncapped dashpot sits below it).
 name: chung-test8-unequal
 precision: float64

@@ -1,4 +1,4 @@
-# A sand grain rolling on a steel wall with rolling friction mu_r = 0.05 (physics.md §9.5).
+# A sand grain rolling on a steel wall with rolling friction mu_r = 0.05 (docs/physics.md §9.5).
 # Pure rolling start v0 = 0.05 m/s, omega0 = v0/R: stops after s = 7 v0^2/(10 mu_r g) = 3.568 mm
 # in t = 7 v0/(5 mu_r g) = 0.1427 s, for EPSD2 (default) and CDT (--set contact.rolling_model=cdt).
 # The closed form does not depend on R or E: a 10 mm grain allows a larger step. ~4 s on one CPU core.

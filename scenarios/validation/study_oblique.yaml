@@ -1,4 +1,4 @@
-# The study's regime (physics.md §9.4): a 0.6 mm sand grain hits the steel projectile, treated as rigid
+# The study's regime (docs/physics.md §9.4): a 0.6 mm sand grain hits the steel projectile, treated as rigid
 # (a plane of the projectile's material: E* = 1.0934e8 Pa, R* = R_grain), at |v| = 4.4 m/s, 45 deg from
 # the normal, dt = 8e-7 s. e = 0.6, mu = 0.5. Expected e_t: 0.714 (LIGGGHTS' uncapped dashpot), 0.690
 # with --set contact.friction_cap=total; e_n about 0.60. At about 20 steps per contact the result

@@ -1,4 +1,4 @@
-# Restitution actually obtained at the study's time step (physics.md §2.4, §9.1): a 0.6 mm sand grain
+# Restitution actually obtained at the study's time step (docs/physics.md §2.4, §9.1): a 0.6 mm sand grain
 # hits the 15 mm steel projectile (made immovable by a huge density; R* = 0.2885 mm) head-on at
 # 4.4 m/s, dt = 8e-7 s (about 22 steps per contact). Expected e = 0.6009 (limit_force off).
 name: study-restitution

@@ -1,0 +1,138 @@
+"""The architecture's rules (docs/design.md §1, §11), each a test: kernels import only Warp; `import demwarp` stays
+light; notebooks use only the public API; no import circle; no module reaches into another's private names; no
+file over 500 lines and no function over 80 in demwarp/."""
+
+import ast
+import collections
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+#: what users and notebooks import
+PUBLIC = {"demwarp", "demwarp.analysis", "demwarp.plot", "demwarp.results", "demwarp.config", "demwarp.grains",
+          "demwarp.scenario", "demwarp.sweep", "demwarp.errors"}
+
+
+def _modules() -> dict:
+    """Every module of the package by dotted name (kernels/ as demwarp.kernels)."""
+    mods = {}
+    for path in sorted((ROOT / "demwarp").rglob("*.py")):
+        parts = path.relative_to(ROOT).with_suffix("").parts
+        name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+        mods[name] = path
+    for path in sorted((ROOT / "kernels").glob("*.py")):
+        mods["demwarp.kernels" + ("" if path.stem == "__init__" else "." + path.stem)] = path
+    return mods
+
+
+def _imported(name, path, node, mods) -> list:
+    """The package modules an import statement of module ``name`` names."""
+    if isinstance(node, ast.Import):
+        targets = [a.name for a in node.names]
+    else:
+        if node.level:
+            base = name.split(".") if path.name == "__init__.py" else name.split(".")[:-1]
+            base = base[: len(base) - (node.level - 1)]
+            target = ".".join(base + ([node.module] if node.module else []))
+        else:
+            target = node.module or ""
+        subs = [f"{target}.{a.name}" for a in node.names if f"{target}.{a.name}" in mods]
+        targets = subs if subs and len(subs) == len(node.names) else [target, *subs]
+    out = []
+    for target in targets:
+        while target and target not in mods:
+            target = target.rpartition(".")[0]
+        if target and target != name:
+            out.append(target)
+    return out
+
+
+def test_kernels_import_only_warp():
+    """kernels/ imports only warp and its own siblings."""
+    for path in sorted((ROOT / "kernels").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                assert all(a.name == "warp" or a.name.startswith("warp.") for a in node.names), path
+            elif isinstance(node, ast.ImportFrom):
+                assert node.level > 0 or (node.module or "").split(".")[0] == "warp", path
+
+
+def test_import_demwarp_is_light():
+    """`import demwarp` loads no Warp module."""
+    code = "import sys, demwarp; assert 'warp' not in sys.modules, 'warp imported'"
+    assert subprocess.run([sys.executable, "-c", code], cwd=ROOT).returncode == 0
+
+
+def test_notebooks_use_only_the_public_api():
+    """The notebooks import demwarp's public modules only, and no private name."""
+    for path in sorted((ROOT / "notebooks").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("demwarp"):
+                assert node.module in PUBLIC, (path.name, node.module)
+                assert not any(a.name.startswith("_") for a in node.names), (path.name, node.module)
+            elif isinstance(node, ast.Import):
+                for a in node.names:
+                    assert not a.name.startswith("demwarp") or a.name in PUBLIC, (path.name, a.name)
+
+
+def test_no_import_circles():
+    """The package's import graph (every import, at module level or inside a function) has no circle."""
+    mods = _modules()
+    graph = collections.defaultdict(set)
+    for name, path in mods.items():
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.Import, ast.ImportFrom)):
+                graph[name].update(_imported(name, path, node, mods))
+    state, stack, circles = {}, [], []
+
+    def visit(u):
+        state[u] = 1
+        stack.append(u)
+        for v in sorted(graph[u]):
+            if state.get(v) == 1:
+                circles.append(" -> ".join(stack[stack.index(v):] + [v]))
+            elif not state.get(v):
+                visit(v)
+        stack.pop()
+        state[u] = 2
+
+    for name in mods:
+        if not state.get(name):
+            visit(name)
+    assert not circles, circles
+
+
+def test_no_reach_into_private_names():
+    """No module imports another's ``_name`` or reads or sets ``obj._name`` of an object other than its own
+    (``self``/``cls``)."""
+    found = []
+    for name, path in _modules().items():
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                found += [(name, a.name) for a in node.names if a.name.startswith("_") and not a.name.startswith("__")]
+            if isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__"):
+                owner = node.value
+                if not (isinstance(owner, ast.Name) and owner.id in ("self", "cls")):
+                    found.append((name, ast.unparse(node)))
+    assert not found, found
+
+
+@pytest.mark.parametrize("limit_file,limit_function", [(500, 80)])
+def test_modules_and_functions_stay_short(limit_file, limit_function):
+    """No file in demwarp/ over 500 lines, no function over 80."""
+    long_files, long_functions = [], []
+    for path in sorted((ROOT / "demwarp").rglob("*.py")):
+        text = path.read_text()
+        if len(text.splitlines()) > limit_file:
+            long_files.append((path.name, len(text.splitlines())))
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                length = node.end_lineno - node.lineno + 1
+                if length > limit_function:
+                    long_functions.append((path.name, node.name, length))
+    assert not long_files and not long_functions, (long_files, long_functions)
