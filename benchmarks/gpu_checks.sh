@@ -8,9 +8,11 @@
 #   bash benchmarks/gpu_checks.sh settle OUT       # the study's scene from its generated cloud: settle, trim,
 #                                                  # relax, impact; stopped by SIGTERM after 9 min (an exact
 #                                                  # checkpoint), run `settle` again on the same machine to go on
-#   bash benchmarks/gpu_checks.sh precision OUT    # issue 18: 10^6 grains in float32, mixed and float64 (half list,
-#                                                  # column slots), interleaved twice, in one run; the CUDA suite
-#   bash benchmarks/gpu_checks.sh late OUT         # issue 18: benchmarks/late_time.py (impacts to rest, settles)
+#   bash benchmarks/gpu_checks.sh precision OUT    # issue 18: 10^6 grains in float32, mixed, mixed-rounded and
+#                                                  # float64 (half list, column slots), interleaved, in one run;
+#                                                  # the CUDA suite
+#   bash benchmarks/gpu_checks.sh late OUT ARGS... # issue 18: benchmarks/late_time.py ARGS (impacts to rest,
+#                                                  # settles; e.g. --parts impact --realisations 6)
 #   bash benchmarks/gpu_checks.sh beds OUT ARGS... # issue 17: benchmarks/bed_packing.py ARGS (packing fraction
 #                                                  # against the settle friction)
 #   bash benchmarks/gpu_checks.sh study OUT SWEEP [SECONDS] # issue 17: a slot of a study sweep (default 540 s),
@@ -47,7 +49,7 @@ tests)
 precision)
   nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.max.sm --format=csv | tee "$out/gpu.txt"
   date -u | tee -a "$out/gpu.txt"
-  tp _precision 330 --sizes 1e6 --precision float32 mixed float64 float32 mixed
+  tp _precision 420 --sizes 1e6 --precision float32 mixed mixed-rounded float64 float32 mixed mixed-rounded
   (cd tests && timeout 240 python3 -m pytest -q -p no:cacheprovider -k cuda --durations=10 . 2>&1 | tail -30) \
     | tee "$out/tests_cuda.log"
   ;;
