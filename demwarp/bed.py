@@ -38,15 +38,14 @@ def lattice_sites(container, pitch, count, floor_gap):
     """Centres of a cubic lattice inside the container, layer by layer upwards from the floor, (count, 3)."""
     if container.shape == "cylinder":
         r_max = 0.5 * container.diameter - 0.5 * pitch
-        k = int(math.floor(r_max / pitch))
-        ij = np.array([(i, j) for j in range(-k, k + 1) for i in range(-k, k + 1)], dtype=float).reshape(-1, 2) * pitch
-        layer = ij[np.hypot(ij[:, 0], ij[:, 1]) <= r_max]  # (empty when not even one cell fits)
+        layer = _disc_sites(r_max, pitch, count)
     elif container.shape == "box":
         lx, ly = container.size
         nx, ny = int(math.floor(lx / pitch)), int(math.floor(ly / pitch))
         xs = (np.arange(nx) - (nx - 1) / 2) * pitch
-        ys = (np.arange(ny) - (ny - 1) / 2) * pitch
-        layer = np.array([(x, y) for y in ys for x in xs], dtype=float).reshape(-1, 2)
+        rows = min(ny, -(-count // max(nx, 1))) if nx else 0  # (a layer wider than the bed: only its first rows)
+        ys = (np.arange(rows) - (ny - 1) / 2) * pitch
+        layer = np.column_stack([np.tile(xs, rows), np.repeat(ys, nx)]) if rows else np.zeros((0, 2))
     else:
         raise ConfigError([("container.shape", f"bed generation needs a cylinder or a box, not {container.shape}")])
     if len(layer) == 0:
@@ -69,6 +68,23 @@ def _inside_cylinder(xy, radius, wall_radius):
     xy = xy.copy()
     xy[out] *= (limit[out] / rho[out])[:, None]
     return xy
+
+
+def _disc_sites(r_max, pitch, count):
+    """The lattice sites (x, y) [m] within ``r_max`` of the axis, row by row (y, then x, ascending), stopping after
+    the row that makes ``count`` (a container far wider than its bed needs only its first rows)."""
+    k = int(math.floor(r_max / pitch)) if r_max >= 0 else -1
+    rows, total = [], 0
+    for j in range(-k, k + 1):
+        y = j * pitch
+        i = np.arange(-k, k + 1)
+        keep = np.hypot(i * pitch, y) <= r_max
+        if keep.any():
+            rows.append(np.column_stack([i[keep] * pitch, np.full(int(keep.sum()), y)]).astype(float))
+            total += int(keep.sum())
+            if total >= count:
+                break
+    return np.concatenate(rows) if rows else np.zeros((0, 2))  # (empty when not even one cell fits)
 
 
 def generate_bed(count, diameters, weights, material_index, container, seed) -> GrainSet:

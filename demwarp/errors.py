@@ -22,10 +22,14 @@ class ConfigError(DemwarpError):
         self.problems = list(problems)
         super().__init__(self.format_line(self.problems[0]))
 
+    #: the longest line a problem prints [characters]
+    LINE_LIMIT = 500
+
     @staticmethod
     def format_line(problem):
         location, message = problem
-        return f"{location}: {message}" if location else message
+        line = f"{location}: {message}" if location else message
+        return line if len(line) <= ConfigError.LINE_LIMIT else line[: ConfigError.LINE_LIMIT - 3] + "..."
 
     def lines(self):
         """Every problem, one line each."""
@@ -42,3 +46,10 @@ class CapacityError(DemwarpError):
     """A device buffer could not hold what the scene needs."""
 
     exit_code = 4
+
+
+class OutputError(DemwarpError):
+    """The output could not be written (a full disk, a file-size limit): the run stopped cleanly, its last complete
+    checkpoint and the samples written before are kept."""
+
+    exit_code = 5

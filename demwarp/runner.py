@@ -20,6 +20,7 @@ from . import analysis
 from .errors import InstabilityError
 from .io import schema
 from .io.h5md import WriterH5MD
+from .io.run_dir import ensure_room
 
 log = logging.getLogger(__name__)
 
@@ -50,8 +51,9 @@ class Runner:
     end of the current step block) and when the solver finds numerical trouble (the last good state).
     """
 
-    def __init__(self, sim, out_dir, *, quiet=False, resume=None):
+    def __init__(self, sim, out_dir, *, quiet=False, resume=None, run_id=""):
         self.sim = sim
+        self.run_id = run_id
         self.solver = sim.solver
         self.out_dir = Path(out_dir)
         self.quiet = quiet
@@ -83,7 +85,7 @@ class Runner:
             import warp as wp
 
             self.writer = WriterH5MD(self.out_dir / "result.h5", self.scene_yaml,
-                                     device_name=wp.get_device(sim.device).name)
+                                     device_name=wp.get_device(sim.device).name, run_id=run_id)
             g = sim.grains
             self.writer.particles(schema.GRAINS, g.radius, g.material, range(g.count), sim.model.material_names,
                                  frame_dtype=_frame_dtype(sim))
@@ -119,7 +121,7 @@ class Runner:
         write_checkpoint(self.checkpoint_path, self.sim,
                          stage_index=self.stage_index if stage_index is None else stage_index,
                          stage_steps=self.stage_steps_done() if stage_steps is None else stage_steps,
-                         scene_yaml=self.scene_yaml)
+                         scene_yaml=self.scene_yaml, run_id=self.run_id)
         self._last_checkpoint = _time.perf_counter()
 
     def request_stop(self):
@@ -131,6 +133,7 @@ class Runner:
         """Write the scalar observables of the current step."""
         o = self.solver.observables()
         w = self.writer
+        ensure_room(self.out_dir, 4096.0, "the observables", file=self.out_dir / "result.h5")
         w.observable("kinetic_energy", o.step, o.time, o.kinetic_energy)
         w.observable("kinetic_energy_translational", o.step, o.time, o.kinetic_translational)
         w.observable("kinetic_energy_rotational", o.step, o.time, o.kinetic_rotational)
@@ -144,6 +147,7 @@ class Runner:
         samples = self.solver.take_samples()
         if not samples:
             return
+        ensure_room(self.out_dir, 300.0 * len(samples), "the projectile's samples", file=self.out_dir / "result.h5")
         steps = [x[0] for x in samples]
         times = [x[1] for x in samples]
         data = np.stack([x[2] for x in samples])  # (S, P, 5, 3)
@@ -156,6 +160,9 @@ class Runner:
         if self._last_frame_step == s.step_count:
             return
         h = self.sim.state.to_host(("x", "v", "w"))
+        frame_bytes = 9 * h["x"].shape[0] * np.dtype(_frame_dtype(self.sim)).itemsize
+        ensure_room(self.out_dir, frame_bytes * (3 if self.vtk is not None else 1), "a grain frame",
+                    file=self.out_dir / "result.h5")
         self.writer.frame(schema.GRAINS, s.step_count, s.time, h["x"], h["v"], h["w"])
         self._last_frame_step = s.step_count
         from .io.paraview import write_xdmf

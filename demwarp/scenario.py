@@ -1,5 +1,5 @@
-"""Command line: ``python -m demwarp.scenario SCENE.yaml [--device …] [--out DIR] [--set KEY=VALUE …]
-[--resume DIR] [--quiet]``.
+"""Command line: ``python -m demwarp.scenario SCENE.yaml [--device …] [--out DIR] [--overwrite] [--set KEY=VALUE …]
+[--quiet]``, or ``python -m demwarp.scenario --resume DIR [--device …] [--quiet]``.
 
 Runs the scene's stages and writes DIR/result.h5 (H5MD), DIR/scene.yaml (the fully resolved
 scene), DIR/checkpoint.h5 (at the end of each stage, every ``output.checkpoint_every`` seconds and
@@ -25,9 +25,11 @@ log = logging.getLogger("demwarp")
 
 def build_parser():
     p = argparse.ArgumentParser(prog="python -m demwarp.scenario", description="Run a demwarp scene file.")
-    p.add_argument("scene", help="scene file (YAML)")
+    p.add_argument("scene", nargs="?", help="scene file (YAML); not with --resume (the checkpoint holds the scene)")
     p.add_argument("--device", help="cpu, cuda or cuda:N (default: the scene's device key, auto)")
     p.add_argument("--out", help="output directory (default: the scene's output.directory)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace the run already in the output directory (its files, vtk/ included, are removed)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a key by its dotted path, e.g. --set stages.run.time=0.01 (repeatable)")
     p.add_argument("--resume", metavar="DIR", help="continue the run whose checkpoint.h5 is in DIR")
@@ -39,40 +41,67 @@ _current_runner = []
 
 
 def _on_signal(signum, frame):
-    """First SIGTERM/SIGINT: stop at the end of the step block (checkpoint); a second SIGINT: at once."""
+    """First SIGTERM/SIGINT: stop at the end of the step block (checkpoint); a second one: at once (exit 130, the
+    output written so far kept)."""
     if _current_runner and not _current_runner[-1].stop_requested:
         _current_runner[-1].request_stop()
         return
     raise KeyboardInterrupt()
 
 
-def run_scene(scene, *, device=None, out=None, quiet=False, resume=None):
-    """Run every stage of ``scene`` (or continue from the checkpoint in the folder ``resume``);
-    returns the :class:`demwarp.runner.Runner` (closed)."""
-    from .runner import Runner
-    from .simulation import Simulation
-    from .stages import STAGES
+def run_scene(scene, *, device=None, out=None, quiet=False, resume=None, overwrite=False):
+    """Run every stage of ``scene`` (or continue from the checkpoint in the folder ``resume``); returns the
+    :class:`demwarp.runner.Runner` (closed). The output folder is locked for the run (a second run there is refused);
+    a new run refuses a folder that holds another run unless ``overwrite``."""
+    from .io.run_dir import RunDirectory
 
     if device is not None and device != "auto":
         import re
 
         if not re.fullmatch(r"cpu|cuda(:\d+)?", device):
             raise ConfigError([("--device", f"must be cpu, cuda or cuda:N, got {device!r}")])
-    data = None
     if resume is not None:
-        from pathlib import Path
+        with RunDirectory(resume, mode="resume", option="--resume"):
+            return _resume(resume, device, quiet)
+    from .simulation import Simulation
 
-        from .io.checkpoint import checkpoint_scene, read_checkpoint, restore_simulation
+    sim = Simulation.from_scene(scene, device=device, check_overlaps=True)  # bad input stops before any file
+    with RunDirectory(out or scene.output_directory, mode="overwrite" if overwrite else "new") as folder:
+        from .io.run_dir import new_run_id
 
-        data = read_checkpoint(Path(resume) / "checkpoint.h5")
-        if not (Path(resume) / "result.h5").is_file():
-            raise ConfigError([("--resume", f"no result.h5 in {resume} to continue")])
-        scene = checkpoint_scene(data, str(Path(resume) / "checkpoint.h5"))
+        return _run(sim, folder.path, quiet, data=None, run_id=new_run_id())
+
+
+def _resume(folder, device, quiet):
+    """Continue the run in ``folder`` from its checkpoint (which must belong to its result file)."""
+    from pathlib import Path
+
+    from .io.checkpoint import checkpoint_scene, read_checkpoint, restore_simulation, result_run_id
+
+    folder = Path(folder)
+    data = read_checkpoint(folder / "checkpoint.h5")
+    if not (folder / "result.h5").is_file():
+        raise ConfigError([("--resume", f"no result.h5 in {folder} to continue")])
+    run_id = str(data["attrs"].get("run_id", ""))
+    if result_run_id(folder / "result.h5") != run_id:
+        raise ConfigError([("--resume", f"{folder}: checkpoint.h5 belongs to another run than result.h5 (run ids "
+                                        f"differ); the run cannot be continued from it")])
+    try:
+        scene = checkpoint_scene(data, str(folder / "checkpoint.h5"))
         sim = restore_simulation(scene, data, device)
-        out = resume
-    else:
-        sim = Simulation.from_scene(scene, device=device, check_overlaps=True)  # bad input stops before any file
-    runner = Runner(sim, out or scene.output.directory, quiet=quiet, resume=data)
+    except (KeyError, ValueError, TypeError, IndexError) as exc:
+        raise ConfigError([("--resume", f"{folder / 'checkpoint.h5'} is damaged (a part missing or of the wrong "
+                                        f"shape: {str(exc)[:120]}); the run cannot be continued from it")]) from None
+    return _run(sim, folder, quiet, data=data, run_id=run_id)
+
+
+def _run(sim, folder, quiet, *, data, run_id):
+    """The stages of ``sim``'s scene from where ``data`` (a checkpoint, or None) left off, written to ``folder``."""
+    from .runner import Runner
+    from .stages import STAGES
+
+    scene = sim.scene
+    runner = Runner(sim, folder, quiet=quiet, resume=data, run_id=run_id)
     _current_runner.append(runner)
     try:
         if data is None:
@@ -117,14 +146,20 @@ def summary_lines(runner):
 def main(argv=None) -> int:
     from .config import load_scene
 
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    usage = _usage_problem(args)
+    if usage:
+        print(f"error: {usage}", file=sys.stderr)
+        return 2
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO, format="%(levelname)s: %(message)s",
                         stream=sys.stderr)
     logging.getLogger("demwarp").setLevel(logging.WARNING if args.quiet else logging.INFO)
     previous = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
     try:
         scene = load_scene(args.scene, overrides=args.set) if args.resume is None else None
-        runner = run_scene(scene, device=args.device, out=args.out, quiet=args.quiet, resume=args.resume)
+        runner = run_scene(scene, device=args.device, out=args.out, quiet=args.quiet, resume=args.resume,
+                           overwrite=args.overwrite)
     except ConfigError as exc:
         for line in exc.lines():
             print(f"error: {line}", file=sys.stderr)
@@ -139,6 +174,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("error: interrupted; the output written so far is kept", file=sys.stderr)
         return 130
+    except (OSError, UnicodeError, OverflowError, RecursionError, MemoryError) as exc:
+        print(f"error: {_os_problem(exc)}", file=sys.stderr)
+        return 2
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
@@ -147,5 +185,51 @@ def main(argv=None) -> int:
     return 0
 
 
-if __name__ == "__main__":
+def _usage_problem(args) -> str:
+    """What is wrong with the command line's combination of arguments, or an empty string."""
+    if args.resume is None:
+        return "" if args.scene else "give a scene file (or --resume DIR to continue a run)"
+    given = [name for name, on in (("a scene file", args.scene), ("--set", args.set), ("--out", args.out),
+                                   ("--overwrite", args.overwrite)) if on]
+    if given:
+        return (f"--resume: {' and '.join(given)} cannot go with it: a run continues as it was, with the scene and "
+                f"the folder of its checkpoint")
+    return ""
+
+
+def _os_problem(exc) -> str:
+    """One line for an operating-system or encoding error (a path, a permission, a full disk, a bad byte)."""
+    from .io.run_dir import no_space
+
+    if isinstance(exc, OSError) and no_space(exc):
+        return f"no space left writing {exc.filename or 'the output'}: free some disk space; the last checkpoint " \
+               f"is kept"
+    if isinstance(exc, UnicodeError):
+        return f"a file is not UTF-8 text ({str(exc)[:200]})"
+    if isinstance(exc, RecursionError):
+        return "an input is nested too deeply to read"
+    if isinstance(exc, MemoryError):
+        return "out of host memory: the scene is too large for this machine"
+    if isinstance(exc, OverflowError):
+        return f"a number is too large ({str(exc)[:200]})"
+    where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
+    return f"cannot use{where}: {exc.strerror or exc}"
+
+
+def _exit_interrupted(signum, frame):
+    """A SIGTERM or SIGINT once the run has ended (its output written): exit 130 at once."""
+    import os
+
+    os._exit(130)
+
+
+def cli():
+    """The ``demwarp`` command and ``python -m demwarp.scenario``: :func:`main`, with a signal arriving as the
+    process ends (main has restored the handlers) still exiting 130, not -15."""
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(sig, _exit_interrupted)
     sys.exit(main())
+
+
+if __name__ == "__main__":
+    cli()

@@ -96,12 +96,18 @@ class Simulation:
         """Build everything for ``scene`` on ``device`` (default: the scene's ``device`` key); ``check_overlaps``
         refuses initial grains that overlap beyond :data:`INITIAL_OVERLAP_LIMIT` (a run's first assembly)."""
         from .grains import load_grains
+        from .input_checks import check_generated_bed, check_grains, check_resources
 
+        dev = resolve_device(device or scene.device)
         if grains is None:
+            check_generated_bed(scene, dev)  # (before a single grain is generated)
             grains = load_grains(scene, tuple(scene.materials))
         if grains.count == 0:
             raise ConfigError([(scene.line_of("grains"), "the scene has no grains")])
-        return assemble(scene, grains, device, check_overlaps=check_overlaps)
+        check_grains(scene, grains, scene.solver.max_speed)
+        d = 2.0 * grains.radius
+        check_resources(scene, dev, grains.count, float(d.mean()), float(d.max()))
+        return assemble(scene, grains, dev, check_overlaps=check_overlaps)
 
     @property
     def scene_yaml(self) -> str:
@@ -269,5 +275,8 @@ def check_initial_overlaps(sim, limit=INITIAL_OVERLAP_LIMIT):
             raise ConfigError([(where, f"{int(bad.sum())} pairs of initial grains overlap by more than {limit:g} of "
                                        f"the smaller radius (worst: grains {pairs[k, 0]} and {pairs[k, 1]}, "
                                        f"{ov[k]:.3g}); separate them in the input")])
-    raise ConfigError([(where, f"initial grains overlap the container's walls by up to {ratio:.3g} of their radius "
+    from .input_checks import wall_overlap
+
+    worst = wall_overlap(sim.scene.container, x, r)
+    raise ConfigError([(where, f"initial grains overlap the container's walls by up to {worst:.3g} of their radius "
                                f"(more than {limit:g}); move them inside")])

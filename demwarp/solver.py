@@ -31,7 +31,7 @@ from demwarp.kernels.types import (
 
 from .contacts import permute_in_place
 from .control import Control
-from .instability import instability
+from .instability import diagnose, instability
 from .observables import Observables
 from .projectile import Projectiles
 from .restore import RestorePoints
@@ -476,11 +476,12 @@ class Solver:
         if not err.any():
             return
         bad_step = self.clock.step
+        found = diagnose(self)  # (the bad state, before going back to the good one)
         if restore is not None:
             self._restore(restore)
         self.error.zero_()
         raise instability(err, self.model, bad_step, f"the state of step {self.clock.step} (t = {self.time:.6g} s) "
-                                                     f"was kept", self.contacts.capacity)
+                                                     f"was kept", self.contacts.capacity, found)
 
     def memory_arrays(self) -> dict:
         """The device arrays the solver holds beside the state and contacts, by owner (for the census)."""

@@ -6,7 +6,7 @@
 A sweep file names a base scene and the overrides to vary, in ``--set`` syntax::
 
     base: ../impact.yaml              # the base scene (relative to this file)
-    out: runs/sweep-morphology        # where the runs go (--out wins)
+    out: runs/sweep-morphology        # where the runs go, relative to this file (--out wins)
     device: auto                      # each run's --device (cuda: one Dask worker per GPU)
     impact_keys: [stages.impact, stages.relax]   # keys that do not change the bed (prefixes)
     set:                              # overrides of every run (before its own)
@@ -115,7 +115,8 @@ def load_sweep(path, out=None) -> Sweep:
     if not runs:
         runs = [{}]
     runs = [{**{k: _text(v) for k, v in common.items()}, **r} for r in runs]
-    out_dir = pathlib.Path(out) if out else pathlib.Path(str(raw.get("out", f"runs/sweep-{path.stem}")))
+    # (``out`` relative to the sweep file's folder, as every path of a scene or sweep file; --out to the current one)
+    out_dir = pathlib.Path(out) if out else path.parent / str(raw.get("out", f"runs/sweep-{path.stem}"))
     impact_keys = tuple(raw.get("impact_keys", ("stages.impact", "stages.relax")))
     return Sweep(source=path, base=base, out=out_dir, device=str(raw.get("device", "auto")),
                  impact_keys=impact_keys, runs=runs, workers=raw.get("workers"))
@@ -213,11 +214,12 @@ def run_job(job: dict, device: str, after=None, timeout=None) -> dict:
     scene_path.write_text(yaml.safe_dump(job["scene"], sort_keys=False))
     (out / "overrides.json").write_text(json.dumps(job["overrides"], indent=1))
     t = time.perf_counter()
-    cmd = [sys.executable, "-m", "demwarp.scenario", str(scene_path), "--quiet", "--out", str(out),
+    # (the sweep owns its run folders: a run that failed before is replaced, an interrupted one continued)
+    cmd = [sys.executable, "-m", "demwarp.scenario", str(scene_path), "--quiet", "--out", str(out), "--overwrite",
            "--device", _worker_device(device)]
     if (out / "checkpoint.h5").exists() and (out / "result.h5").exists():  # an interrupted run: continue it
-        cmd = [sys.executable, "-m", "demwarp.scenario", str(scene_path), "--quiet", "--resume", str(out),
-               "--device", _worker_device(device)]
+        cmd = [sys.executable, "-m", "demwarp.scenario", "--quiet", "--resume", str(out), "--device",
+               _worker_device(device)]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         stdout, stderr = proc.communicate(timeout=timeout)

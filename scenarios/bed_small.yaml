@@ -24,6 +24,6 @@ stages:
   - trim: {}
   - relax: {time: 0.01}
 output:
-  directory: runs/bed-small
+  directory: ../runs/bed-small
   observables_every: 500
   snapshot_every: 0.02

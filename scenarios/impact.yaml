@@ -37,7 +37,7 @@ stages:
       projectile: {material: steel, diameter: 0.01, drop_height: 0.1, spin: [0.0, 0.0, 0.0]}
       duration: 0.1
 output:
-  directory: runs/impact-small
+  directory: ../runs/impact-small
   observables_every: 500
   snapshot_every: 0.01
   projectile_every: 1

@@ -3,7 +3,7 @@
 # one and two spins (K_w/K_v = 1 about the vertical and a horizontal axis).
 # About 2 minutes on 2 CPU cores.  python -m demwarp.sweep scenarios/sweep_small.yaml
 base: sweep_small_base.yaml
-out: runs/sweep-small
+out: ../runs/sweep-small
 device: cpu
 impact_keys: [stages.impact, stages.relax, interactions]
 grid:

@@ -29,7 +29,7 @@ stages:
       projectile: {material: steel, diameter: 0.006, drop_height: 0.1, spin: [0.0, 0.0, 0.0]}
       duration: 0.012
 output:
-  directory: runs/sweep-small
+  directory: ../runs/sweep-small
   observables_every: 500
   snapshot_every: 0.004
   projectile_every: 2

@@ -132,7 +132,7 @@ def _random_bed(n, *, d_min=0.6e-3, d_max=1.4e-3, spacing=1.02, speed=0.5, seed=
     r = 0.5 * rng.uniform(d_min, d_max, n)
     jitter = rng.uniform(-1, 1, (n, 3)) * (0.5 * a - r[:, None]) * 0.9
     x = (idx - (side - 1) / 2) * a + jitter + np.asarray(origin)
-    x[:, 2] += (side / 2) * a
+    x[:, 2] += (side / 2) * a + 0.5 * d_max  # (clear of a floor at z = 0)
     v = rng.normal(0, speed, (n, 3))
     w = rng.normal(0, speed / (0.5 * d_max), (n, 3))
     return GrainSet(x, r, np.zeros(n, dtype=np.int32), v, w)

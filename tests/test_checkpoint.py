@@ -81,7 +81,7 @@ def test_sigterm_checkpoints_and_resumes(tmp_path):
         assert f["particles/grains/position/value"].shape[0] >= 1
     with h5py.File(out / "checkpoint.h5") as f:
         assert f.attrs["stage_index"] == 1 and f.attrs["stage_steps"] > 0
-    r = subprocess.run([sys.executable, "-m", "demwarp.scenario", str(scene), "--quiet", "--resume", str(out)],
+    r = subprocess.run([sys.executable, "-m", "demwarp.scenario", "--quiet", "--resume", str(out)],
                        cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
     with h5py.File(out / "result.h5") as f:
@@ -190,7 +190,7 @@ def test_sigterm_at_random_moments_resumes_to_the_straight_result(tmp_path):
             assert f["particles/grains/position/value"].shape[0] >= 1
         if p.returncode == 130:
             interrupted += 1
-            r = subprocess.run([sys.executable, "-m", "demwarp.scenario", str(scene), "--quiet", "--resume", str(out)],
+            r = subprocess.run([sys.executable, "-m", "demwarp.scenario", "--quiet", "--resume", str(out)],
                                cwd=ROOT, capture_output=True, text=True, timeout=600)
             assert r.returncode == 0, r.stderr
         for x, y in zip(reference, _final(out)):

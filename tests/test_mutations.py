@@ -257,10 +257,11 @@ def test_overlapping_initial_grains_are_refused(tmp_path, capsys):
 
 
 def test_explosion_stops_the_run(tmp_path, capsys):
-    """A grain flung faster than solver.max_speed stops the run (exit 3) with the last good state checkpointed."""
+    """A grain that grows faster than solver.max_speed stops the run (exit 3) with the last good state checkpointed
+    (falling from just below the limit: one that starts above it is bad input)."""
     scene = _base()
-    scene["grains"] = {"material": "sand", "inline": [{"position": [0.0, 0.0, 0.005], "radius": 0.001,
-                                                       "velocity": [0.0, 0.0, 30.0]}]}
+    scene["grains"] = {"material": "sand", "inline": [{"position": [0.0, 0.0, 0.5], "radius": 0.001,
+                                                       "velocity": [0.0, 0.0, -19.99]}]}
     scene["solver"] = {"max_speed": 20.0}
     scene["stages"] = [{"run": {"steps": 1000}}]
     code, err = _run(tmp_path, scene, capsys)

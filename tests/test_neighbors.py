@@ -109,7 +109,8 @@ def test_pairs_just_inside_the_cutoff_are_listed(bed_simulation, device, tmp_pat
     x, r = np.concatenate([a, b]), np.concatenate([r_a, r_b])
     n = len(r)
     g = GrainSet(x, r, np.zeros(n, dtype=np.int32), np.zeros((n, 3)), np.zeros((n, 3)))
-    sim = bed_simulation(tmp_path, g, device, precision=precision, gravity=0.0, extra=["solver.pair_list=full"])
+    sim = bed_simulation(tmp_path, g, device, precision=precision, gravity=0.0, container="{shape: none}",
+                         extra=["solver.pair_list=full"])  # (some pairs reach below z = 0: no floor here)
     assert sim.model.skin == pytest.approx(skin)
     assert min(sim.contacts.dims) >= 3  # every axis walks three cells: the skipping is in play
     sim.contacts.rebuild(sim.state)

@@ -101,7 +101,7 @@ def test_explosion_stops_with_last_good_state(build, scene, device):
     """A violent impact (1200 m/s between glass spheres) overlaps beyond the limit: InstabilityError, state of the block start kept."""
     sim = build(scene("chung_test1_glass.yaml", "grains.inline.0.velocity=[600.0, 0.0, 0.0]",
                       "grains.inline.1.velocity=[-600.0, 0.0, 0.0]", "time_step=2.0e-6",
-                      "solver.block_steps=3"), device)
+                      "solver.block_steps=3", "solver.max_speed=1000"), device)
     with pytest.raises(InstabilityError, match="max_overlap_ratio"):
         sim.solver.advance(60)
     assert sim.solver.step_count % 3 == 0

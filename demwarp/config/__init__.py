@@ -50,7 +50,13 @@ def load_scene(path, overrides=()) -> Scene:
     p = Path(path)
     if not p.is_file():
         raise ConfigError([(str(path), "scene file not found")])
-    raw = load_yaml(p.read_text(), str(path))
+    try:
+        text = p.read_bytes().decode("utf-8-sig")  # (a UTF-8 byte-order mark is accepted)
+    except UnicodeDecodeError as exc:
+        raise ConfigError([(str(path), f"not UTF-8 text (byte {exc.start}): a scene file is YAML text")]) from None
+    except OSError as exc:
+        raise ConfigError([(str(path), f"cannot read the scene file: {exc.strerror or exc}")]) from None
+    raw = load_yaml(text, str(path))
     if raw is None:
         raw = LineDict(line=1)
     for assignment in overrides:

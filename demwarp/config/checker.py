@@ -12,6 +12,18 @@ import math
 from .yaml12 import LineDict, LineList
 
 
+#: the longest value an error message echoes [characters]
+ECHO_LIMIT = 80
+#: numbers beyond this magnitude are refused as input (a float64 overflows near 1.8e308)
+NUMBER_LIMIT = 1e300
+
+
+def short(v) -> str:
+    """``repr(v)``, cut to :data:`ECHO_LIMIT` characters (a message never echoes a whole file)."""
+    text = repr(v)
+    return text if len(text) <= ECHO_LIMIT else text[: ECHO_LIMIT - 3] + "..."
+
+
 def kind_of(v) -> str:
     """A value's kind in words, for messages ("a mapping", "a list", "a string", ...)."""
     if v is None:
@@ -80,9 +92,14 @@ class Checker:
         v = d[key]
         if v is None and allow_none:
             return None
+        if integer and isinstance(v, float) and math.isfinite(v) and v.is_integer() and abs(v) <= NUMBER_LIMIT:
+            v = int(v)  # (1e6 grains is a whole number written as a float)
         if isinstance(v, bool) or not isinstance(v, (int, float)) or (integer and not isinstance(v, int)):
             want = "an integer" if integer else "a number"
-            self.fail(sub, line, f"must be {want}, got {kind_of(v)} {v!r}")
+            self.fail(sub, line, f"must be {want}, got {kind_of(v)} {short(v)}")
+            return default
+        if abs(v) > NUMBER_LIMIT:
+            self.fail(sub, line, f"is too large ({short(v)})")
             return default
         if not math.isfinite(v):
             self.fail(sub, line, f"must be finite, got {v}")
@@ -108,7 +125,7 @@ class Checker:
         if not isinstance(v, str) or v not in choices:
             hint = difflib.get_close_matches(str(v), list(choices), n=1)
             extra = f"; did you mean '{hint[0]}'?" if hint else ""
-            self.fail(sub, self.line(d, key, None), f"must be one of {', '.join(choices)}, got {v!r}{extra}")
+            self.fail(sub, self.line(d, key, None), f"must be one of {', '.join(choices)}, got {short(v)}{extra}")
             return default
         return v
 
@@ -118,7 +135,7 @@ class Checker:
             return default
         v = d[key]
         if not isinstance(v, bool):
-            self.fail(sub, self.line(d, key, None), f"must be true or false, got {v!r}")
+            self.fail(sub, self.line(d, key, None), f"must be true or false, got {short(v)}")
             return default
         return v
 
@@ -130,7 +147,7 @@ class Checker:
         if v is None:
             return default
         if not isinstance(v, str):
-            self.fail(sub, self.line(d, key, None), f"must be a string, got {kind_of(v)} {v!r}")
+            self.fail(sub, self.line(d, key, None), f"must be a string, got {kind_of(v)} {short(v)}")
             return default
         return v
 
@@ -141,10 +158,11 @@ class Checker:
         v = d[key]
         line = self.line(d, key, None)
         ok = isinstance(v, list) and len(v) == length and all(
-            isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c) for c in v
+            isinstance(c, (int, float)) and not isinstance(c, bool) and abs(c) <= NUMBER_LIMIT and math.isfinite(c)
+            for c in v
         )
         if not ok:
-            self.fail(sub, line, f"must be a list of {length} finite numbers, got {v!r}")
+            self.fail(sub, line, f"must be a list of {length} finite numbers, got {short(v)}")
             return default
         return tuple(float(c) for c in v)
 
@@ -159,10 +177,10 @@ class Checker:
             return default
         v = d[key]
         ok = isinstance(v, list) and v and all(
-            isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) and (x > 0 if strict else x >= 0)
-            for x in v)
+            isinstance(x, (int, float)) and not isinstance(x, bool) and abs(x) <= NUMBER_LIMIT and math.isfinite(x)
+            and (x > 0 if strict else x >= 0) for x in v)
         if not ok:
             self.fail(sub, self.line(d, key, None),
-                      f"must be a non-empty list of numbers {'> 0' if strict else '≥ 0'}, got {v!r}")
+                      f"must be a non-empty list of numbers {'> 0' if strict else '≥ 0'}, got {short(v)}")
             return None
         return tuple(float(x) for x in v)

@@ -178,7 +178,8 @@ class Output:
     snapshots (0: only the first and last), ``observables_every`` [steps] between scalar samples,
     ``checkpoint_every`` [s] of wall time between checkpoints (0: only at the end of each stage and on
     interruption), ``projectile_every`` [steps] between projectile samples, ``vtk``: VTK files for ParaView
-    beside the HDF5 (every snapshot). ``directory`` None: ``runs/<scene name>``."""
+    beside the HDF5 (every snapshot). ``directory`` None: ``runs/<scene name>``; relative to the scene file's folder,
+    as every path in a scene (``grains.file`` too)."""
 
     directory: str | None = None
     snapshot_every: float = 0.0
@@ -209,6 +210,14 @@ class Scene:
     base_dir: str = "."
     source: str = "<scene>"
     lines: dict = field(default_factory=dict, compare=False, repr=False)
+
+    @property
+    def output_directory(self):
+        """``output.directory`` as a path: relative to the scene file's folder, as every path of a scene is."""
+        from pathlib import Path
+
+        d = Path(self.output.directory)
+        return d if d.is_absolute() else Path(self.base_dir) / d
 
     def line_of(self, dotted: str):
         """The ``file:line: key`` location of a dotted key, for error messages of later checks."""

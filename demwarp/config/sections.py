@@ -11,7 +11,7 @@ import difflib
 import math
 import re
 
-from .checker import kind_of
+from .checker import kind_of, short
 from .scene import (
     PRECISIONS,
     STAGE_KINDS,
@@ -149,7 +149,7 @@ def _pair(c, d, path, line, names, seen, k):
     between = d.get("between")
     where = c.line(d, "between", line)
     if not (isinstance(between, list) and len(between) == 2 and all(isinstance(b, str) for b in between)):
-        c.fail(f"{path}.between", where, f"must be a list of two material names, got {between!r}")
+        c.fail(f"{path}.between", where, f"must be a list of two material names, got {short(between)}")
         return None
     for b in between:
         if not names.known(b):

@@ -111,7 +111,9 @@ def load_yaml(text: str, source: str = "<scene>"):
         where = f"{source}:{mark.line + 1}" if mark else source
         raise ConfigError([(where, f"YAML syntax error: {exc.problem or exc}")]) from None
     except yaml.YAMLError as exc:
-        raise ConfigError([(source, f"YAML error: {exc}")]) from None
+        raise ConfigError([(source, f"YAML error: {str(exc)[:200]}")]) from None
+    except RecursionError:
+        raise ConfigError([(source, "YAML nested too deeply to read")]) from None
 
 
 def parse_scalar(text: str):

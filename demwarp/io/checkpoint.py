@@ -40,12 +40,50 @@ def projectile_arrays(projectiles) -> tuple:
     return PROJECTILE_ARRAYS + (("x_lo",) if projectiles.x_lo is not None else ())
 
 
-def write_checkpoint(path, sim, *, stage_index: int, stage_steps: int, scene_yaml: str):
-    """Write ``sim``'s state and history to ``path`` atomically (``path``.tmp, then rename)."""
-    import warp
+def result_run_id(path) -> str:
+    """The run id of a result file (empty for one written before run ids)."""
+    try:
+        with h5py.File(path, "r") as f:
+            return str(f["parameters"].attrs.get("run_id", "")) if "parameters" in f else ""
+    except OSError as exc:
+        raise ConfigError([("--resume", f"cannot read {path}: {exc}")]) from None
+
+
+def write_checkpoint(path, sim, *, stage_index: int, stage_steps: int, scene_yaml: str, run_id: str = ""):
+    """Write ``sim``'s state and history to ``path`` atomically (``path``.tmp, then rename). With no room for it, or
+    when the write fails for lack of space, nothing is left but the last complete checkpoint (OutputError)."""
+    from .run_dir import ensure_room, no_space
 
     path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
+    ensure_room(path.parent, checkpoint_bytes(sim), "a checkpoint")
+    try:
+        _write(tmp, sim, stage_index=stage_index, stage_steps=stage_steps, scene_yaml=scene_yaml, run_id=run_id)
+    except BaseException as exc:  # (a failed or interrupted write leaves no .tmp behind)
+        tmp.unlink(missing_ok=True)
+        if not isinstance(exc, OSError):
+            raise
+        if no_space(exc):
+            from ..errors import OutputError
+
+            raise OutputError(f"no space left writing a checkpoint in {path.parent}: free some space and continue "
+                              f"with --resume {path.parent}; the last complete checkpoint is kept") from None
+        raise
+    os.replace(tmp, path)
+
+
+def checkpoint_bytes(sim) -> float:
+    """About the bytes of a checkpoint of ``sim`` [B]: the grain arrays and the history rows (a full list)."""
+    st, c = sim.state, sim.contacts
+    scalar = 8 if sim.model.precision == "float64" else 4
+    grains = sum(getattr(st, name).capacity for name in grain_arrays(st))
+    rows = 2 * c.capacity * st.grain_count * (4 + 2 * 3 * scalar)  # (a half list is written as a full one)
+    return float(grains + rows + c.x_at_build.capacity)
+
+
+def _write(tmp, sim, *, stage_index, stage_steps, scene_yaml, run_id):
+    import warp
+
     st, c, s = sim.state, sim.contacts, sim.solver
     order = st.order()
     with h5py.File(tmp, "w") as f:
@@ -53,6 +91,7 @@ def write_checkpoint(path, sim, *, stage_index: int, stage_steps: int, scene_yam
         f.attrs["demwarp_version"] = demwarp.__version__
         f.attrs["warp_version"] = warp.config.version
         f.attrs["scene_yaml"] = scene_yaml
+        f.attrs["run_id"] = run_id
         f.attrs["step"] = s.step_count
         f.attrs["time_origin"] = s.time_origin
         f.attrs["time"] = s.time
@@ -86,7 +125,6 @@ def write_checkpoint(path, sim, *, stage_index: int, stage_steps: int, scene_yam
                 q.create_dataset(name, data=getattr(pj, name).numpy())
             q.create_dataset("spring_t", data=pj.spring_t.numpy().reshape(-1, pj.count, 3)[order])
             q.create_dataset("spring_r", data=pj.spring_r.numpy().reshape(-1, pj.count, 3)[order])
-    os.replace(tmp, path)
 
 
 def read_checkpoint(path):
@@ -103,8 +141,12 @@ def read_checkpoint(path):
                 if group in f:
                     data[group] = {k: f[group][k][...] for k in f[group]}
                     data[group + "_attrs"] = dict(f[group].attrs)
-    except OSError as exc:
-        raise ConfigError([("--resume", f"cannot read {path}: {exc}")]) from None
+    except (OSError, KeyError, ValueError) as exc:
+        raise ConfigError([("--resume", f"cannot read {path}: {str(exc)[:160]}")]) from None
+    missing = [k for k in ("scene_yaml", "step", "time_origin", "stage_index", "stage_steps", "radius_max")
+               if k not in data["attrs"]] + [g for g in ("grains", "contacts") if g not in data]
+    if missing:
+        raise ConfigError([("--resume", f"{path} is damaged: {', '.join(missing)} missing")])
     return data
 
 

@@ -24,50 +24,97 @@ def material_index(name, material_names, where) -> int:
 def read_grain_h5(path, material_names, where) -> GrainSet:
     """The grains of a demwarp ``checkpoint.h5`` (its state) or ``result.h5`` (the last frame of
     ``/particles/grains``), so that one settled bed seeds many impacts. Materials are matched by name;
-    the contact history is not carried (the first force evaluation starts every spring at zero)."""
+    the contact history is not carried (the first force evaluation starts every spring at zero). A file that is
+    neither, or whose arrays are missing, of unequal lengths, not finite, with a radius ≤ 0 or a species without a
+    name, is bad input (ConfigError at ``where``)."""
     import h5py
 
     try:
         f = h5py.File(path, "r")
     except OSError as exc:
         raise ConfigError([(where, f"cannot read {path}: {exc}")]) from None
-    with f:
-        if "grains" in f and "x" in f["grains"]:  # a checkpoint
-            from ..config import load_yaml
-
-            g = f["grains"]
-            names = list(load_yaml(str(f.attrs["scene_yaml"]))["materials"])
-            x, v, w = (g[k][...].astype(np.float64) for k in ("x", "v", "w"))
-            radius = g["radius_host"][...] if "radius_host" in g else g["radius"][...].astype(np.float64)
-            species = g["material"][...]
-        elif schema.particles(schema.GRAINS, "position/value") in f:  # a result file
-            g = f[schema.particles(schema.GRAINS)]
-            if g["position/value"].shape[0] == 0:
-                raise ConfigError([(where, f"{path} holds no grain frame")])
-            x = g["position/value"][-1]
-            v = g["velocity/value"][-1]
-            w = g["angular_velocity/value"][-1]
-            radius = g["radius"][...]
-            species = g["species"][...]
-            names = [n.decode() if isinstance(n, bytes) else str(n) for n in g["species"].attrs["names"]]
-        else:
-            raise ConfigError([(where, f"{path} is neither a demwarp checkpoint nor a result file")])
+    try:
+        with f:
+            if "grains" in f and "x" in f["grains"]:  # a checkpoint
+                x, v, w, radius, species, names = _checkpoint_grains(f)
+            elif schema.particles(schema.GRAINS, "position/value") in f:  # a result file
+                x, v, w, radius, species, names = _result_grains(f, path, where)
+            else:
+                raise ConfigError([(where, f"{path} is neither a demwarp checkpoint nor a result file")])
+    except (KeyError, ValueError, TypeError, OSError) as exc:
+        raise ConfigError([(where, f"{path}: a demwarp file with a part missing or unreadable ({str(exc)[:120]})")]) \
+            from None
+    _check_arrays(path, where, x, v, w, radius, species, names)
     material = np.array([material_index(names[k], material_names, where) for k in species], dtype=np.int32)
-    return GrainSet(position=x, radius=np.asarray(radius, dtype=np.float64), material=material, velocity=v,
-                    angular_velocity=w)
+    return GrainSet(position=x, radius=radius, material=material, velocity=v, angular_velocity=w)
+
+
+def _checkpoint_grains(f):
+    from ..config import load_yaml
+
+    g = f["grains"]
+    names = list(load_yaml(str(f.attrs["scene_yaml"]))["materials"])
+    x, v, w = (g[k][...].astype(np.float64) for k in ("x", "v", "w"))
+    if "x_lo" in g:  # the mixed precision: the whole position
+        x = x + g["x_lo"][...].astype(np.float64)
+    radius = g["radius_host"][...] if "radius_host" in g else g["radius"][...]
+    return x, v, w, np.asarray(radius, dtype=np.float64), g["material"][...], names
+
+
+def _result_grains(f, path, where):
+    g = f[schema.particles(schema.GRAINS)]
+    if g["position/value"].shape[0] == 0:
+        raise ConfigError([(where, f"{path} holds no grain frame")])
+    frames = [g[f"{name}/value"] for name in schema.FRAME_FIELDS]
+    x, v, w = (a[a.shape[0] - 1].astype(np.float64) for a in frames)
+    names = [n.decode() if isinstance(n, bytes) else str(n) for n in g["species"].attrs["names"]]
+    return x, v, w, np.asarray(g["radius"][...], dtype=np.float64), g["species"][...], names
+
+
+def _check_arrays(path, where, x, v, w, radius, species, names):
+    """The arrays of an h5 grain file: one length, (N, 3) vectors, finite, radii > 0, species with a name."""
+    n = radius.shape[0] if radius.ndim == 1 else -1
+    for label, a, shape in (("position", x, (n, 3)), ("velocity", v, (n, 3)), ("angular velocity", w, (n, 3)),
+                            ("species", species, (n,))):
+        if n < 0 or a.shape != shape:
+            raise ConfigError([(where, f"{path}: the {label} array has shape {a.shape}, not {shape} (one per "
+                                       f"grain's radius)")])
+    for label, a in (("position", x), ("velocity", v), ("angular velocity", w), ("radius", radius)):
+        bad = ~np.isfinite(a)
+        if bad.any():
+            k = int(np.nonzero(bad.reshape(n, -1).any(axis=1))[0][0])
+            raise ConfigError([(where, f"{path}: grain {k} has a {label} that is not finite")])
+    if n and radius.min() <= 0:
+        raise ConfigError([(where, f"{path}: grain {int(np.argmin(radius))} has a radius ≤ 0 ({radius.min():g} m)")])
+    if n and (species.min() < 0 or species.max() >= len(names)):
+        raise ConfigError([(where, f"{path}: a grain's species ({int(species.max())}) has no material name "
+                                   f"(names: {', '.join(names)})")])
 
 
 def read_grain_csv(path, material_names, default_material, where) -> GrainSet:
     """Read a CSV with a header row naming columns x,y,z,radius[,material][,vx,vy,vz][,wx,wy,wz]."""
-    with open(path, newline="") as fh:
+    try:
+        return _read_csv(path, material_names, default_material, where)
+    except UnicodeDecodeError as exc:
+        raise ConfigError([(where, f"{path}: not UTF-8 text (byte {exc.start}): a grain CSV is text")]) from None
+    except csv.Error as exc:
+        raise ConfigError([(where, f"{path}: not a readable CSV ({str(exc)[:120]})")]) from None
+
+
+def _read_csv(path, material_names, default_material, where) -> GrainSet:
+    with open(path, newline="", encoding="utf-8-sig") as fh:  # (a UTF-8 byte-order mark is accepted)
         reader = csv.reader(fh)
         try:
             header = [h.strip() for h in next(reader)]
         except StopIteration:
             raise ConfigError([(where, f"{path}: empty file")]) from None
-        unknown = [h for h in header if h not in CSV_COLUMNS]
+        unknown = [h[:40] for h in header if h not in CSV_COLUMNS]
         if unknown:
-            raise ConfigError([(where, f"{path}:1: unknown column(s) {unknown}; allowed: {', '.join(CSV_COLUMNS)}")])
+            raise ConfigError([(where, f"{path}:1: unknown column(s) {unknown[:5]}; allowed: "
+                                       f"{', '.join(CSV_COLUMNS)}")])
+        twice = sorted({h for h in header if header.count(h) > 1})
+        if twice:
+            raise ConfigError([(where, f"{path}:1: column(s) {', '.join(twice)} given more than once")])
         for need in ("x", "y", "z", "radius"):
             if need not in header:
                 raise ConfigError([(where, f"{path}:1: column '{need}' is missing")])

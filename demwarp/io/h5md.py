@@ -52,7 +52,7 @@ def _append_many(series, steps, times, values):
 class WriterH5MD:
     """Writes ``result.h5``. Use as a context manager, or call :meth:`close`."""
 
-    def __init__(self, path, scene_yaml: str, *, author: str = "demwarp", device_name: str = ""):
+    def __init__(self, path, scene_yaml: str, *, author: str = "demwarp", device_name: str = "", run_id: str = ""):
         import warp
 
         self.file = h5py.File(path, "w")
@@ -64,7 +64,9 @@ class WriterH5MD:
         creator.attrs["version"] = demwarp.__version__
         creator.attrs["warp_version"] = warp.config.version
         creator.attrs["device"] = device_name  # the Warp device the run started on (e.g. NVIDIA H100 80GB HBM3)
-        self.file.create_group("parameters").attrs["scene_yaml"] = scene_yaml
+        parameters = self.file.create_group("parameters")
+        parameters.attrs["scene_yaml"] = scene_yaml
+        parameters.attrs["run_id"] = run_id  # (a checkpoint of this run carries the same id)
         self.file.create_group("particles")
         self.file.create_group("observables")
         self.file.create_group("stages")

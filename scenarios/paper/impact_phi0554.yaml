@@ -35,7 +35,7 @@ stages:
       projectile: {material: steel, diameter: 0.015, drop_height: 0.1, spin: [0.0, 0.0, 0.0]}
       duration: 0.15
 output:
-  directory: runs/paper-phi0554
+  directory: ../../runs/paper-phi0554
   observables_every: 1000
   snapshot_every: 0.01
   projectile_every: 1

@@ -37,7 +37,7 @@ stages:
       projectile: {material: steel, diameter: 0.015, drop_height: 0.1, spin: {ratio: 1.0, axis: [0.0, 0.0, 1.0]}}
       duration: 0.15
 output:
-  directory: runs/paper-spin
+  directory: ../../runs/paper-spin
   observables_every: 1000
   snapshot_every: 0.01
   projectile_every: 1

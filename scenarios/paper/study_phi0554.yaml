@@ -10,7 +10,7 @@
 #       --skip-done docs/study/runs.csv --out /tmp/study
 # (benchmarks/study_campaign.py packs a slot's table and trajectories and merges them into docs/study/).
 base: impact_phi0554.yaml
-out: runs/paper/study-phi0554
+out: ../../runs/paper/study-phi0554
 device: cuda
 impact_keys: [stages.impact, stages.relax, interactions]
 set:

@@ -4,7 +4,7 @@
 #   python -m demwarp.sweep scenarios/paper/study_phi0602.yaml --scheduler serial --max-time 540 \
 #       --skip-done docs/study/runs.csv --out /tmp/study
 base: impact_phi0554.yaml
-out: runs/paper/study-phi0602
+out: ../../runs/paper/study-phi0602
 device: cuda
 impact_keys: [stages.impact, stages.relax, interactions]
 set:

@@ -4,7 +4,7 @@
 #   python -m demwarp.sweep scenarios/paper/study_phi0629.yaml --scheduler serial --max-time 540 \
 #       --skip-done docs/study/runs.csv --out /tmp/study
 base: impact_phi0554.yaml
-out: runs/paper/study-phi0629
+out: ../../runs/paper/study-phi0629
 device: cuda
 impact_keys: [stages.impact, stages.relax, interactions]
 set:

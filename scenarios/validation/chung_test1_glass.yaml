@@ -17,6 +17,6 @@ grains:
 stages:
   - run: {time: 6.0e-5}
 output:
-  directory: runs/chung-test1-glass
+  directory: ../../runs/chung-test1-glass
   observables_every: 5
   snapshot_every: 2.0e-6

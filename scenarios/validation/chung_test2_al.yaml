@@ -19,5 +19,5 @@ grains:
 stages:
   - run: {time: 1.0e-3}
 output:
-  directory: runs/chung-test2-al
+  directory: ../../runs/chung-test2-al
   observables_every: 10

@@ -20,5 +20,5 @@ grains:
 stages:
   - run: {time: 2.0e-5}
 output:
-  directory: runs/chung-test3-restitution
+  directory: ../../runs/chung-test3-restitution
   observables_every: 50

@@ -19,5 +19,5 @@ grains:
 stages:
   - run: {time: 2.0e-5}
 output:
-  directory: runs/chung-test4-oblique
+  directory: ../../runs/chung-test4-oblique
   observables_every: 50

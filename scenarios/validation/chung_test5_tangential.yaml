@@ -19,5 +19,5 @@ grains:
 stages:
   - run: {time: 6.0e-8}
 output:
-  directory: runs/chung-test5-tangential
+  directory: ../../runs/chung-test5-tangential
   observables_every: 50

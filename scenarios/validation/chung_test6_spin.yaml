@@ -19,5 +19,5 @@ grains:
 stages:
   - run: {time: 2.0e-3}
 output:
-  directory: runs/chung-test6-spin
+  directory: ../../runs/chung-test6-spin
   observables_every: 50

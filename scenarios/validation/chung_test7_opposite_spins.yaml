@@ -17,5 +17,5 @@ grains:
 stages:
   - run: {time: 2.0e-3}
 output:
-  directory: runs/chung-test7-opposite-spins
+  directory: ../../runs/chung-test7-opposite-spins
   observables_every: 50

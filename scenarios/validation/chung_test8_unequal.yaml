@@ -18,5 +18,5 @@ grains:
 stages:
   - run: {time: 2.5e-3}
 output:
-  directory: runs/chung-test8-unequal
+  directory: ../../runs/chung-test8-unequal
   observables_every: 50

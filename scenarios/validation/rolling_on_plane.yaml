@@ -20,5 +20,5 @@ grains:
 stages:
   - run: {time: 0.16}
 output:
-  directory: runs/rolling-on-plane
+  directory: ../../runs/rolling-on-plane
   observables_every: 200

@@ -20,5 +20,5 @@ grains:
 stages:
   - run: {time: 6.0e-5}
 output:
-  directory: runs/study-oblique
+  directory: ../../runs/study-oblique
   observables_every: 25

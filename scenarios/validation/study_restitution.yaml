@@ -18,5 +18,5 @@ grains:
 stages:
   - run: {time: 5.0e-5}
 output:
-  directory: runs/study-restitution
+  directory: ../../runs/study-restitution
   observables_every: 10
