@@ -1,5 +1,6 @@
-"""Command line: ``python -m demwarp.scenario SCENE.yaml [--device …] [--out DIR] [--overwrite] [--set KEY=VALUE …]
-[--quiet]``, or ``python -m demwarp.scenario --resume DIR [--device …] [--quiet]``.
+"""Command line: ``demwarp SCENE.yaml [--device …] [--out DIR] [--overwrite] [--set KEY=VALUE …] [--quiet]``, or
+``demwarp --resume DIR [SCENE.yaml] [--device …] [--quiet]``; ``demwarp --version``. ``python -m demwarp.scenario``
+is the same command.
 
 Runs the scene's stages and writes DIR/result.h5 (H5MD), DIR/scene.yaml (the fully resolved
 scene), DIR/checkpoint.h5 (at the end of each stage, every ``output.checkpoint_every`` seconds and
@@ -23,9 +24,31 @@ from .runner import Interrupted
 log = logging.getLogger("demwarp")
 
 
+def program_name() -> str:
+    """How the user called us: ``demwarp`` (the console script) or ``python -m demwarp.scenario``."""
+    import os
+
+    return "demwarp" if os.path.basename(sys.argv[0] or "") == "demwarp" else "python -m demwarp.scenario"
+
+
+def version_line() -> str:
+    """``demwarp X.Y.Z (warp-lang A.B.C, Python D.E.F)``, without importing Warp."""
+    import platform
+    from importlib import metadata
+
+    from . import __version__
+
+    try:
+        warp = metadata.version("warp-lang")
+    except metadata.PackageNotFoundError:
+        warp = "not installed"
+    return f"demwarp {__version__} (warp-lang {warp}, Python {platform.python_version()})"
+
+
 def build_parser():
-    p = argparse.ArgumentParser(prog="python -m demwarp.scenario", description="Run a demwarp scene file.")
-    p.add_argument("scene", nargs="?", help="scene file (YAML); not with --resume (the checkpoint holds the scene)")
+    p = argparse.ArgumentParser(prog=program_name(), description="Run a demwarp scene file.")
+    p.add_argument("scene", nargs="?", help="scene file (YAML); with --resume only if it is the run's own scene "
+                                            "(the checkpoint holds the scene)")
     p.add_argument("--device", help="cpu, cuda or cuda:N (default: the scene's device key, auto)")
     p.add_argument("--out", help="output directory (default: the scene's output.directory)")
     p.add_argument("--overwrite", action="store_true",
@@ -34,6 +57,7 @@ def build_parser():
                    help="override a key by its dotted path, e.g. --set stages.run.time=0.01 (repeatable)")
     p.add_argument("--resume", metavar="DIR", help="continue the run whose checkpoint.h5 is in DIR")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no log lines")
+    p.add_argument("--version", action="version", version=version_line())
     return p
 
 
@@ -50,9 +74,10 @@ def _on_signal(signum, frame):
 
 
 def run_scene(scene, *, device=None, out=None, quiet=False, resume=None, overwrite=False):
-    """Run every stage of ``scene`` (or continue from the checkpoint in the folder ``resume``); returns the
-    :class:`demwarp.runner.Runner` (closed). The output folder is locked for the run (a second run there is refused);
-    a new run refuses a folder that holds another run unless ``overwrite``."""
+    """Run every stage of ``scene`` (or continue from the checkpoint in the folder ``resume``; ``scene``, if given
+    then, must be the run's own); returns the :class:`demwarp.runner.Runner` (closed). The output folder is locked
+    for the run (a second run there is refused); a new run refuses a folder that holds another run unless
+    ``overwrite``."""
     from .io.run_dir import RunDirectory
 
     if device is not None and device != "auto":
@@ -62,7 +87,7 @@ def run_scene(scene, *, device=None, out=None, quiet=False, resume=None, overwri
             raise ConfigError([("--device", f"must be cpu, cuda or cuda:N, got {device!r}")])
     if resume is not None:
         with RunDirectory(resume, mode="resume", option="--resume"):
-            return _resume(resume, device, quiet)
+            return _resume(resume, device, quiet, given=scene)
     from .simulation import Simulation
 
     sim = Simulation.from_scene(scene, device=device, check_overlaps=True)  # bad input stops before any file
@@ -72,8 +97,9 @@ def run_scene(scene, *, device=None, out=None, quiet=False, resume=None, overwri
         return _run(sim, folder.path, quiet, data=None, run_id=new_run_id())
 
 
-def _resume(folder, device, quiet):
-    """Continue the run in ``folder`` from its checkpoint (which must belong to its result file)."""
+def _resume(folder, device, quiet, given=None):
+    """Continue the run in ``folder`` from its checkpoint (which must belong to its result file; a ``given`` scene
+    must be the one stored in it)."""
     from pathlib import Path
 
     from .io.checkpoint import checkpoint_scene, read_checkpoint, restore_simulation, result_run_id
@@ -88,11 +114,48 @@ def _resume(folder, device, quiet):
                                         f"differ); the run cannot be continued from it")])
     try:
         scene = checkpoint_scene(data, str(folder / "checkpoint.h5"))
+        if given is not None:
+            _check_same_scene(given, scene, folder)
         sim = restore_simulation(scene, data, device)
     except (KeyError, ValueError, TypeError, IndexError) as exc:
         raise ConfigError([("--resume", f"{folder / 'checkpoint.h5'} is damaged (a part missing or of the wrong "
                                         f"shape: {str(exc)[:120]}); the run cannot be continued from it")]) from None
     return _run(sim, folder, quiet, data=data, run_id=run_id)
+
+
+#: keys of the resolved scene that the run derived (a scene file's ``auto`` becomes a number) or that name where it
+#: wrote: a scene given with --resume is not compared on them
+_RESOLVED_KEYS = {"time_step", "device", "solver.skin", "solver.pair_list", "solver.slot_layout", "output.directory"}
+
+
+def _check_same_scene(given, stored, folder):
+    """Refuse (ConfigError) a scene given with --resume that differs from the run's stored scene, naming the first
+    key that differs."""
+    from .config import scene_to_dict
+
+    def walk(a, b, path):
+        if path in _RESOLVED_KEYS:
+            return None
+        if isinstance(a, dict) and isinstance(b, dict):
+            for key in list(a) + [k for k in b if k not in a]:
+                found = walk(a.get(key), b.get(key), f"{path}.{key}" if path else str(key))
+                if found:
+                    return found
+            return None
+        if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+            for k, (x, y) in enumerate(zip(a, b)):
+                found = walk(x, y, f"{path}[{k}]")
+                if found:
+                    return found
+            return None
+        return None if a == b else (path, a, b)
+
+    found = walk(scene_to_dict(given), scene_to_dict(stored), "")
+    if found:
+        key, mine, theirs = found
+        raise ConfigError([(f"--resume: {key}", f"the scene file says {mine!r}, the run in {folder} was started with "
+                                                f"{theirs!r}; leave the scene file out to continue the run as it was, "
+                                                f"or start a new run")])
 
 
 def _run(sim, folder, quiet, *, data, run_id):
@@ -157,7 +220,7 @@ def main(argv=None) -> int:
     logging.getLogger("demwarp").setLevel(logging.WARNING if args.quiet else logging.INFO)
     previous = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGTERM, signal.SIGINT)}
     try:
-        scene = load_scene(args.scene, overrides=args.set) if args.resume is None else None
+        scene = load_scene(args.scene, overrides=args.set) if args.scene else None
         runner = run_scene(scene, device=args.device, out=args.out, quiet=args.quiet, resume=args.resume,
                            overwrite=args.overwrite)
     except ConfigError as exc:
@@ -168,8 +231,8 @@ def main(argv=None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return exc.exit_code
     except Interrupted as exc:
-        print(f"error: interrupted; checkpoint written, continue with --resume {exc.args[0] if exc.args else 'DIR'}",
-              file=sys.stderr)
+        print(f"error: interrupted; checkpoint written, continue with: {program_name()} --resume "
+              f"{exc.args[0] if exc.args else 'DIR'}", file=sys.stderr)
         return 130
     except KeyboardInterrupt:
         print("error: interrupted; the output written so far is kept", file=sys.stderr)
@@ -189,8 +252,7 @@ def _usage_problem(args) -> str:
     """What is wrong with the command line's combination of arguments, or an empty string."""
     if args.resume is None:
         return "" if args.scene else "give a scene file (or --resume DIR to continue a run)"
-    given = [name for name, on in (("a scene file", args.scene), ("--set", args.set), ("--out", args.out),
-                                   ("--overwrite", args.overwrite)) if on]
+    given = [name for name, on in (("--set", args.set), ("--out", args.out), ("--overwrite", args.overwrite)) if on]
     if given:
         return (f"--resume: {' and '.join(given)} cannot go with it: a run continues as it was, with the scene and "
                 f"the folder of its checkpoint")

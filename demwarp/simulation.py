@@ -22,22 +22,63 @@ log = logging.getLogger(__name__)
 INITIAL_OVERLAP_LIMIT = 0.1
 
 
+_warp_ready = []  # (one entry once Warp is initialised)
+
+#: the line Warp's native library prints to stderr on a machine without a CUDA driver (every CPU run)
+NO_DRIVER_WARNING = "Could not find or load the NVIDIA CUDA driver"
+
+
 def init_warp():
-    """Import and initialise Warp without its banner and module-load lines (they go to stdout otherwise)."""
+    """Import and initialise Warp without its banner and module-load lines (they go to stdout otherwise), and
+    without the native library's "could not find the CUDA driver" warning on a machine without one (every CPU run
+    printed it; ``device: auto`` says at the info level where the run goes instead)."""
     import warp as wp
 
     if wp.config.log_level < wp.LOG_WARNING:
         wp.config.log_level = wp.LOG_WARNING
-    wp.config.quiet = True
-    wp.init()
+    if not _warp_ready:
+        _init_filtering_stderr(wp)
+        _warp_ready.append(True)
     return wp
+
+
+def _init_filtering_stderr(wp):
+    """``wp.init()`` with file descriptor 2 caught (the native library writes there, below Python's sys.stderr),
+    every line but :data:`NO_DRIVER_WARNING` passed on."""
+    import os
+    import sys
+    import tempfile
+
+    try:
+        sys.stderr.flush()
+        saved = os.dup(2)
+    except (OSError, ValueError, AttributeError):  # no usable fd 2 (an embedded interpreter): initialise as is
+        wp.init()
+        return
+    with tempfile.TemporaryFile() as caught:
+        os.dup2(caught.fileno(), 2)
+        try:
+            wp.init()
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+        caught.seek(0)
+        text = caught.read().decode("utf-8", errors="replace")
+    for line in text.splitlines(keepends=True):
+        if NO_DRIVER_WARNING in line:
+            log.debug("Warp found no CUDA driver on this machine")
+        else:
+            sys.stderr.write(line)
 
 
 def resolve_device(name: str) -> str:
     """The Warp device of a scene's ``device`` (auto: the first CUDA device, else the CPU)."""
     wp = init_warp()
     if name == "auto":
-        return "cuda:0" if wp.get_cuda_device_count() > 0 else "cpu"
+        if wp.get_cuda_device_count() > 0:
+            return "cuda:0"
+        log.info("device auto: no CUDA device on this machine, the run goes on the CPU")
+        return "cpu"
     if name.startswith("cuda"):
         count = wp.get_cuda_device_count()
         index = int(name.split(":")[1]) if ":" in name else 0

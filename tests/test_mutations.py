@@ -182,8 +182,7 @@ def _run(tmp_path, scene, capsys, text=None):
     path = tmp_path / "scene.yaml"
     path.write_text(text if text is not None else yaml.safe_dump(scene, sort_keys=False))
     code = main([str(path), "--quiet", "--device", "cpu", "--out", str(tmp_path / "out")])
-    err = [line for line in capsys.readouterr().err.strip().splitlines()
-           if line and not line.startswith("Warp CUDA warning")]
+    err = [line for line in capsys.readouterr().err.strip().splitlines() if line]
     return code, err
 
 
@@ -310,7 +309,7 @@ BAD_OVERRIDES = [
 def test_bad_override_is_one_line_naming_the_key(path, override, key, words, tmp_path, capsys):
     """Each bad value stops with exit status 2 and one line naming the key (with the file line), no traceback."""
     code = main([str(path), "--quiet", "--out", str(tmp_path), "--set", override])
-    err = [line for line in capsys.readouterr().err.strip().splitlines() if not line.startswith("Warp CUDA warning")]
+    err = capsys.readouterr().err.strip().splitlines()
     assert code == 2
     assert len(err) == 1, err
     assert key in err[0] and words in err[0], err[0]

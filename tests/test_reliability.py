@@ -54,7 +54,7 @@ def _scene(tmp_path, name="two.yaml", *, steps=2000, e=1.0e7, v=-0.1, snap=0.005
 def _cli(args, capsys):
     """Run the command line in process: (exit status, the error lines)."""
     code = main([str(a) for a in args] + ["--quiet", "--device", "cpu"])
-    err = [line for line in capsys.readouterr().err.splitlines() if line and not line.startswith("Warp CUDA")]
+    err = [line for line in capsys.readouterr().err.splitlines() if line]
     return code, err
 
 
@@ -131,14 +131,26 @@ def test_a_foreign_checkpoint_is_refused(tmp_path, capsys):
     assert (tmp_path / "a" / "result.h5").read_bytes() == result
 
 
-@pytest.mark.parametrize("extra", [["SCENE"], ["--set", "seed=2"], ["--out", "elsewhere"], ["--overwrite"]])
+@pytest.mark.parametrize("extra", [["--set", "seed=2"], ["--out", "elsewhere"], ["--overwrite"]])
 def test_resume_takes_nothing_that_would_change_the_run(tmp_path, capsys, extra):
-    """A scene file, --set, --out or --overwrite beside --resume is refused (one line), not silently ignored."""
+    """--set, --out or --overwrite beside --resume is refused (one line), not silently ignored."""
     scene = _scene(tmp_path)
     assert _cli([scene, "--out", tmp_path / "run"], capsys)[0] == 0
-    args = [scene if a == "SCENE" else a for a in extra]
-    code, err = _cli([*args, "--resume", tmp_path / "run"], capsys)
+    code, err = _cli([*extra, "--resume", tmp_path / "run"], capsys)
     _one_error(code, err, 2, "--resume")
+
+
+def test_resume_takes_the_runs_own_scene_and_refuses_another(tmp_path, capsys):
+    """``--resume DIR SCENE``: the run's own scene file is accepted (exit 0); one that differs in a key is refused
+    with that key named, the run's files untouched."""
+    scene = _scene(tmp_path)
+    assert _cli([scene, "--out", tmp_path / "run"], capsys)[0] == 0
+    assert _cli(["--resume", tmp_path / "run", scene], capsys)[0] == 0
+    other = _scene(tmp_path, "other.yaml", steps=3000)
+    before = (tmp_path / "run" / "result.h5").read_bytes()
+    code, err = _cli(["--resume", tmp_path / "run", other], capsys)
+    _one_error(code, err, 2, "--resume: stages[0].run.steps", "3000")
+    assert (tmp_path / "run" / "result.h5").read_bytes() == before
 
 
 def test_symbolic_links_are_replaced_not_written_through(tmp_path, capsys):
