@@ -20,6 +20,9 @@ class GrainSet:
         material: index into the model's materials, (N,) int32.
         velocity: [m/s], (N, 3) float64.
         angular_velocity: [rad/s], (N, 3) float64.
+        ids: each grain's id, (N,) int64, increasing: ``0 … N−1`` for a new bed; a trim removes ids and renumbers
+            none, and a bed read from a demwarp file keeps the ids it had there (the H5MD ``id`` of every frame).
+            The arrays' order (the "stable-id order" of the solver) is the order of the ids.
     """
 
     position: np.ndarray
@@ -27,6 +30,13 @@ class GrainSet:
     material: np.ndarray
     velocity: np.ndarray
     angular_velocity: np.ndarray
+    ids: np.ndarray | None = None
+
+    def __post_init__(self):
+        n = int(np.shape(self.radius)[0])
+        self.ids = np.arange(n, dtype=np.int64) if self.ids is None else np.asarray(self.ids, dtype=np.int64)
+        if self.ids.shape != (n,):
+            raise ValueError(f"ids: {self.ids.shape[0]} ids for {n} grains")
 
     @property
     def count(self) -> int:

@@ -87,7 +87,7 @@ class Runner:
             self.writer = WriterH5MD(self.out_dir / "result.h5", self.scene_yaml,
                                      device_name=wp.get_device(sim.device).name, run_id=run_id)
             g = sim.grains
-            self.writer.particles(schema.GRAINS, g.radius, g.material, range(g.count), sim.model.material_names,
+            self.writer.particles(schema.GRAINS, g.radius, g.material, g.ids, sim.model.material_names,
                                  frame_dtype=_frame_dtype(sim))
         else:
             a = resume["attrs"]
@@ -175,7 +175,7 @@ class Runner:
                 body = {"position": pj.positions(), "velocity": pj.v.numpy(), "angular_velocity": pj.w.numpy(),
                         "radius": pj.radius.numpy()}
             theta = analysis.granular_temperature(h["x"], h["v"], 8 * self.sim.model.radius_max)
-            self.vtk.frame(s.time, h["x"], h["v"], h["w"], g.radius, g.material, np.arange(g.count), projectile=body,
+            self.vtk.frame(s.time, h["x"], h["v"], h["w"], g.radius, g.material, g.ids, projectile=body,
                            fields={"granular_temperature": theta})
 
     def start(self):
@@ -247,7 +247,7 @@ class Runner:
         self.sim = sim
         self.solver = sim.solver
         g = sim.grains
-        self.writer.particles(schema.GRAINS, g.radius, g.material, range(g.count), sim.model.material_names,
+        self.writer.particles(schema.GRAINS, g.radius, g.material, g.ids, sim.model.material_names,
                                  frame_dtype=_frame_dtype(sim))
         self._last_frame_step = None
         self.frame()

@@ -263,7 +263,8 @@ def domain_box(scene, grains, model):
 def remove_grains(sim: Simulation, remove) -> Simulation:
     """A new Simulation without the grains whose stable id is flagged in ``remove`` ((N,) bool).
 
-    The survivors keep their order (new stable ids are their ranks), velocities, spins and every contact and wall
+    The survivors keep their order (their ranks index the new arrays; their ids, :attr:`GrainSet.ids`, stay),
+    velocities, spins and every contact and wall
     history with other survivors; the model (time step, skin, tables), the grid, the clock and the friction in
     force stay the same. Forces are evaluated anew at the next advance (without updating histories), as after
     LIGGGHTS' ``delete_atoms``.
@@ -278,7 +279,7 @@ def remove_grains(sim: Simulation, remove) -> Simulation:
     # radii and materials from the host set (full precision), motion from the device
     grains = GrainSet(position=h["x"][keep], radius=np.asarray(sim.grains.radius)[keep],
                       material=np.asarray(sim.grains.material)[keep].astype(np.int32),
-                      velocity=h["v"][keep], angular_velocity=h["w"][keep])
+                      velocity=h["v"][keep], angular_velocity=h["w"][keep], ids=sim.grains.ids[keep])
     rows = drop_grains(sim.contacts.history_rows(sim.state), keep)
     clock = Clock(step=old.step_count, time_origin=old.time_origin)
     return assemble(sim.scene, grains, sim.device, model=sim.model,

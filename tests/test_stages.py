@@ -109,6 +109,20 @@ def test_trim_leaves_a_flat_surface(bed_run):
     assert 0.45 < trim["packing_fraction"] < 0.70
 
 
+def test_trim_keeps_the_grain_ids(bed_run):
+    """A grain keeps its id through the trim: the kept grains' ids are a subset of the settled ones, and each id's
+    position in the first frame after the trim is that grain's settled position (H5MD ``id``, not renumbered)."""
+    with h5py.File(bed_run / "result.h5") as f:
+        settled = f["particles/settled/position/value"][-1]
+        settled_ids = f["particles/settled/id"][...]
+        kept = f["particles/grains/position/value"][0]
+        kept_ids = f["particles/grains/id"][...]
+    assert len(np.unique(kept_ids)) == len(kept_ids) and np.isin(kept_ids, settled_ids).all()
+    assert not np.array_equal(kept_ids, np.arange(len(kept_ids)))  # (a renumbering would give 0 … n-1)
+    where = {int(i): k for k, i in enumerate(settled_ids)}
+    np.testing.assert_array_equal(kept, settled[[where[int(i)] for i in kept_ids]])
+
+
 def test_relax_runs_on_the_trimmed_bed(bed_run):
     """relax runs the trimmed bed with the scene's friction; the bed stays put (no grain above the surface + d)."""
     with h5py.File(bed_run / "result.h5") as f:

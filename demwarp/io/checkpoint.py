@@ -108,6 +108,7 @@ def _write(tmp, sim, *, stage_index, stage_steps, scene_yaml, run_id):
         g.create_dataset("memory_order", data=st.grain_id.numpy())
         # the host radii at full precision: the model (largest radius, bins of the analysis) is rebuilt from them
         g.create_dataset("radius_host", data=np.asarray(sim.grains.radius, dtype=np.float64))
+        g.create_dataset("ids", data=sim.grains.ids)  # the grains' ids (a trim removes some and renumbers none)
         h = f.create_group("contacts")
         h.attrs["capacity"] = c.capacity
         h.attrs["rebuilds"] = c.rebuilds
@@ -174,7 +175,7 @@ def restore_simulation(scene, data, device):
     g, a = data["grains"], data["attrs"]
     grains = GrainSet(position=g["x"].astype(np.float64), radius=g["radius_host"],
                       material=g["material"].astype(np.int32), velocity=g["v"].astype(np.float64),
-                      angular_velocity=g["w"].astype(np.float64))
+                      angular_velocity=g["w"].astype(np.float64), ids=g.get("ids"))
     model = build_model(scene, grains, radius_max=float(a["radius_max"]))
     # exact values in the run's precision (the float64 GrainSet above only sizes the arrays; masses recomputed
     # from rounded radii would differ in the last bit), in the memory order of the run that wrote the checkpoint

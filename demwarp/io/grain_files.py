@@ -37,16 +37,19 @@ def read_grain_h5(path, material_names, where) -> GrainSet:
         with f:
             if "grains" in f and "x" in f["grains"]:  # a checkpoint
                 x, v, w, radius, species, names = _checkpoint_grains(f)
+                ids = f["grains/ids"][...] if "ids" in f["grains"] else None
             elif schema.particles(schema.GRAINS, "position/value") in f:  # a result file
                 x, v, w, radius, species, names = _result_grains(f, path, where)
+                ids = f[schema.particles(schema.GRAINS, "id")][...]
             else:
                 raise ConfigError([(where, f"{path} is neither a demwarp checkpoint nor a result file")])
     except (KeyError, ValueError, TypeError, OSError) as exc:
         raise ConfigError([(where, f"{path}: a demwarp file with a part missing or unreadable ({str(exc)[:120]})")]) \
             from None
     _check_arrays(path, where, x, v, w, radius, species, names)
+    _check_ids(path, where, ids, radius.shape[0])
     material = np.array([material_index(names[k], material_names, where) for k in species], dtype=np.int32)
-    return GrainSet(position=x, radius=radius, material=material, velocity=v, angular_velocity=w)
+    return GrainSet(position=x, radius=radius, material=material, velocity=v, angular_velocity=w, ids=ids)
 
 
 def _checkpoint_grains(f):
@@ -89,6 +92,17 @@ def _check_arrays(path, where, x, v, w, radius, species, names):
     if n and (species.min() < 0 or species.max() >= len(names)):
         raise ConfigError([(where, f"{path}: a grain's species ({int(species.max())}) has no material name "
                                    f"(names: {', '.join(names)})")])
+
+
+def _check_ids(path, where, ids, n):
+    """The grains' ids of an h5 grain file (None: none stored, an older checkpoint): one per grain, ≥ 0, unique."""
+    if ids is None:
+        return
+    if ids.shape != (n,) or ids.dtype.kind not in "iu":
+        raise ConfigError([(where, f"{path}: the id array has shape {ids.shape} and type {ids.dtype}, not ({n},) "
+                                   f"integers")])
+    if n and (ids.min() < 0 or np.unique(ids).size != n):
+        raise ConfigError([(where, f"{path}: the grains' ids are not unique non-negative integers")])
 
 
 def read_grain_csv(path, material_names, default_material, where) -> GrainSet:

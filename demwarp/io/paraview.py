@@ -1,11 +1,13 @@
 """Output for ParaView: VTK point clouds with a ``series.pvd`` index, and an XDMF sidecar for ``result.h5``.
 
 - ``vtk/grains_NNNNN.vtp``: the grains as points with ``radius`` [m], ``velocity`` [m/s],
-  ``angular_velocity`` [rad/s], ``species``, ``id`` and ``granular_temperature`` [m²/s²]; written
-  through pyvista (VTK). ``vtk/projectile_NNNNN.vtp``: the projectile likewise. ``vtk/container.vtp``:
-  the walls as a surface. ``vtk/series.pvd`` lists every frame with its simulated time and is rewritten
-  after each frame, so a running simulation can be watched. Show grains as spheres with the
-  *Point Gaussian* representation, *Scale By* ``radius``, *Gaussian Radius* 1, shader *Sphere*.
+  ``angular_velocity`` [rad/s], ``species``, ``id`` (stable through the trim) and ``granular_temperature``
+  [m²/s²]; written through pyvista (VTK). ``vtk/projectile_NNNNN.vtp``: the projectile likewise
+  (``projectile_none.vtp``, no points, before the impact). ``vtk/container.vtp``: the walls as a surface.
+  ``vtk/series.pvd`` lists, at every time, the same three named blocks in the same order (grains,
+  projectile, container) and is rewritten after each frame, so a running simulation can be watched.
+  Show grains as spheres with the *Point Gaussian* representation, *Scale By* ``radius`` with
+  *Use Scale Function* off, *Gaussian Radius* 1, shader *Sphere* (``python -m demwarp.view`` does it).
 - ``result.xdmf``: an XDMF 2 temporal collection whose grids point into ``result.h5`` (HyperSlabs of the
   H5MD datasets, no copy), so ParaView opens the HDF5 directly as a time series.
 
@@ -43,8 +45,17 @@ def container_surface(container, height):
     return None
 
 
+#: the blocks of every time of ``series.pvd``, in order (ParaView names them from the ``name`` attribute)
+BLOCKS = ("grains", "projectile", "container")
+#: the projectile's file at the times without one (no points, the same arrays): the block numbering never shifts
+NO_PROJECTILE = "projectile_none.vtp"
+CONTAINER = "container.vtp"
+
+
 class WriterVTK:
-    """Writes the ``vtk/`` folder of a run (see the module docstring)."""
+    """Writes the ``vtk/`` folder of a run (see the module docstring). Every time of ``series.pvd`` lists the same
+    blocks, named, in the same order: grains (part 0), projectile (part 1; an empty point set before the impact)
+    and the container (part 2, one file shown at every time; absent for ``shape: none``)."""
 
     def __init__(self, out_dir, container, *, resume_time=None):
         """``resume_time``: continue an earlier run's series, keeping its frames up to that time [s]."""
@@ -53,19 +64,29 @@ class WriterVTK:
         self.dir = Path(out_dir) / "vtk"
         self.dir.mkdir(parents=True, exist_ok=True)
         self.container = container
-        self.entries = []
+        self.frames = []  # (time [s], grains file, projectile file or None)
         self.count = 0
         self._container_written = False
         if resume_time is not None and (self.dir / "series.pvd").exists():
-            import xml.etree.ElementTree as ET
+            self._read_series(resume_time)
 
-            for d in ET.parse(self.dir / "series.pvd").getroot().iter("DataSet"):
-                a = d.attrib
-                if a["file"] == "container.vtp":
-                    self._container_written = True
-                elif float(a["timestep"]) <= resume_time:
-                    self.entries.append((float(a["timestep"]), int(a["part"]), a["file"]))
-                    self.count = max(self.count, int(a["file"].rsplit("_", 1)[1].split(".")[0]) + 1)
+    def _read_series(self, resume_time):
+        """The frames of an earlier run's ``series.pvd`` up to ``resume_time`` [s]."""
+        import xml.etree.ElementTree as ET
+
+        by_time = {}
+        for d in ET.parse(self.dir / "series.pvd").getroot().iter("DataSet"):
+            a = d.attrib
+            if a["file"] == CONTAINER:
+                self._container_written = True
+                continue
+            t = float(a["timestep"])
+            if t > resume_time or a["file"] == NO_PROJECTILE:
+                continue
+            entry = by_time.setdefault(t, [None, None])
+            entry[0 if a["file"].startswith("grains_") else 1] = a["file"]
+            self.count = max(self.count, int(a["file"].rsplit("_", 1)[1].split(".")[0]) + 1)
+        self.frames = [(t, g, p) for t, (g, p) in sorted(by_time.items()) if g is not None]
 
     def frame(self, time, position, velocity, angular_velocity, radius, species, ids, projectile=None, fields=None):
         """Write one frame (grains in stable-id order; ``projectile`` a dict of (P, 3) arrays and radii; ``fields``
@@ -76,11 +97,11 @@ class WriterVTK:
             height = float(np.max(position[:, 2] + radius)) if len(radius) else 1.0
             surface = container_surface(self.container, 1.1 * height)
             if surface is not None:
-                surface.save(self.dir / "container.vtp")
+                surface.save(self.dir / CONTAINER)
             self._container_written = True
         k = self.count
         # a second frame at the same time (the trimmed bed after the settled one) replaces the first in the index
-        self.entries = [e for e in self.entries if e[0] != time]
+        self.frames = [f for f in self.frames if f[0] != time]
         cloud = pv.PolyData(np.asarray(position, dtype=np.float64))
         cloud.point_data["radius"] = np.asarray(radius, dtype=np.float64)
         cloud.point_data["velocity"] = np.asarray(velocity, dtype=np.float64)
@@ -91,29 +112,51 @@ class WriterVTK:
             cloud.point_data[key] = np.asarray(values)
         name = f"grains_{k:05d}.vtp"
         cloud.save(self.dir / name)
-        self.entries.append((time, 0, name))
+        pname = None
         if projectile is not None:
-            body = pv.PolyData(np.asarray(projectile["position"], dtype=np.float64))
-            for key in ("radius", "velocity", "angular_velocity"):
-                body.point_data[key] = np.asarray(projectile[key], dtype=np.float64)
             pname = f"projectile_{k:05d}.vtp"
-            body.save(self.dir / pname)
-            self.entries.append((time, 1, pname))
+            _projectile_points(projectile).save(self.dir / pname)
+        elif not (self.dir / NO_PROJECTILE).exists():
+            _projectile_points(None).save(self.dir / NO_PROJECTILE)
+        self.frames.append((time, name, pname))
         self.count += 1
         self._write_pvd()
 
     def _write_pvd(self):
         lines = ['<?xml version="1.0"?>', '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',
                  "  <Collection>"]
-        for time, part, name in self.entries:
-            lines.append(f'    <DataSet timestep="{time!r}" group="" part="{part}" file="{name}"/>')
-        if self._container_written and (self.dir / "container.vtp").exists():
-            t0 = self.entries[0][0] if self.entries else 0.0
-            lines.append(f'    <DataSet timestep="{t0!r}" group="" part="2" file="container.vtp"/>')
+        container = self._container_written and (self.dir / CONTAINER).exists()
+        for time, grains, projectile in self.frames:
+            files = [grains, projectile or NO_PROJECTILE] + ([CONTAINER] if container else [])
+            for part, (block, name) in enumerate(zip(BLOCKS, files)):
+                lines.append(f'    <DataSet timestep="{time!r}" group="" part="{part}" name="{block}" file="{name}"/>')
         lines += ["  </Collection>", "</VTKFile>", ""]
         tmp = self.dir / "series.pvd.tmp"
         tmp.write_text("\n".join(lines))
         tmp.replace(self.dir / "series.pvd")
+
+
+def _projectile_points(projectile):
+    """The projectile(s) as points with ``radius`` [m], ``velocity`` [m/s], ``angular_velocity`` [rad/s]; no points
+    for ``None``."""
+    import pyvista as pv
+
+    if projectile is None:  # (pyvista refuses empty arrays: VTK's own)
+        from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkPoints
+        from vtkmodules.vtkCommonDataModel import vtkPolyData
+
+        empty = vtkPolyData()
+        empty.SetPoints(vtkPoints())
+        for key, width in (("radius", 1), ("velocity", 3), ("angular_velocity", 3)):
+            array = vtkDoubleArray()
+            array.SetName(key)
+            array.SetNumberOfComponents(width)
+            empty.GetPointData().AddArray(array)
+        return pv.wrap(empty)
+    body = pv.PolyData(np.asarray(projectile["position"], dtype=np.float64).reshape(-1, 3))
+    for key in ("radius", "velocity", "angular_velocity"):
+        body.point_data[key] = np.asarray(projectile[key], dtype=np.float64)
+    return body
 
 
 def write_xdmf(h5file, xdmf_path, group=schema.GRAINS):
