@@ -36,7 +36,7 @@ def version_line() -> str:
     import platform
     from importlib import metadata
 
-    from . import __version__
+    from .version import __version__
 
     try:
         warp = metadata.version("warp-lang")

@@ -180,3 +180,46 @@ def bed_simulation():
     """Factory: a Simulation of grains (written to a CSV, read back by a scene) in a small box:
     ``bed_simulation(tmp_path, grains, device, precision=..., gravity=..., ...)``."""
     return _bed_simulation
+
+
+PIPELINE_SCENE = """
+name: readers-test
+precision: mixed
+seed: 5
+time_step: {rayleigh_fraction: 0.1}
+materials:
+  sand:  {youngs_modulus: 5.0e6, poisson_ratio: 0.3, density: 2600}
+  steel: {youngs_modulus: 2.0e10, poisson_ratio: 0.3, density: 7865}
+  wall:  {youngs_modulus: 2.0e11, poisson_ratio: 0.3, density: 7865}
+interactions:
+  - {between: [sand, sand],  restitution: 0.5, friction: 0.52, rolling_friction: 0.3}
+  - {between: [sand, steel], restitution: 0.5, friction: 0.5,  rolling_friction: 0.05}
+  - {between: [sand, wall],  restitution: 0.5, friction: 0.5,  rolling_friction: 0.05}
+  - {between: [steel, wall], restitution: 0.5, friction: 0.5,  rolling_friction: 0.05}
+container: {shape: cylinder, diameter: 0.02, material: wall}
+grains:
+  material: sand
+  count: 400
+  diameters: [0.0012, 0.0016, 0.0020]
+  weights: [1, 2, 1]
+stages:
+  - settle: {friction: 0.2, max_time: 0.3, kinetic_energy_per_grain: 2.0e-9, check_every: 0.01}
+  - trim: {}
+  - relax: {time: 0.003}
+  - impact:
+      projectile: {material: steel, diameter: 0.005, drop_height: 0.02}
+      duration: 0.01
+output: {observables_every: 200, snapshot_every: 0.004, vtk: true, author: Test Author}
+"""
+
+
+@pytest.fixture(scope="session")
+def pipeline_run(tmp_path_factory):
+    """The folder of one small run of the whole pipeline (settle → trim → relax → impact, ~400 grains, CPU, VTK
+    on): every output file a reader test opens."""
+    from demwarp.scenario import main
+
+    out = tmp_path_factory.mktemp("pipeline")
+    (out / "scene.in.yaml").write_text(PIPELINE_SCENE)
+    assert main([str(out / "scene.in.yaml"), "--quiet", "--device", "cpu", "--out", str(out / "run")]) == 0
+    return out / "run"

@@ -38,7 +38,7 @@ def test_scene_runs_and_writes_h5md(path, tmp_path, device, capsys):
         assert g["box"].attrs["dimension"] == 3
         pos = g["position/value"][...]
         assert pos.ndim == 3 and pos.shape[1:] == (len(g["radius"]), 3) and pos.shape[0] >= 2
-        assert g["position/value"].attrs["unit"] == "m" and g["velocity/value"].attrs["unit"] == "m s-1"
+        assert g["position/value"].attrs["unit"] == b"m" and g["velocity/value"].attrs["unit"] == b"m s-1"
         assert len(g["position/time"]) == pos.shape[0] == len(g["position/step"])
         for name in ("position", "velocity", "angular_velocity"):
             assert np.isfinite(g[f"{name}/value"][...]).all()
@@ -60,7 +60,7 @@ def test_impact_scene_writes_projectile_and_results(tmp_path, capsys):
     with h5py.File(tmp_path / "result.h5") as f:
         p = f["observables/projectile"]
         steps = p["position/step"][...]
-        assert np.all(np.diff(steps) == 1) and p["force/value"].attrs["unit"] == "N"
+        assert np.all(np.diff(steps) == 1) and p["force/value"].attrs["unit"] == b"N"
         assert np.abs(p["force/value"][...]).max() > 0  # it hit the bed
         r = dict(f["results"].attrs)
         for key in ("surface_height", "packing_fraction", "penetration_depth", "final_depth", "stopping_time",

@@ -12,8 +12,22 @@ def _cell_fluctuations(position, velocity, cell, origin):
     """Group grains by cell (side ``cell`` [m], grid corner ``origin``; any dimension) and return (cell indices
     (M, dim), each grain's cell (N,), grains per cell (M,), |u − ū_cell|² per grain (N,))."""
     key = np.floor((np.asarray(position, dtype=float) - origin) / cell).astype(np.int64)
-    cells, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-    inverse = inverse.reshape(-1)
+    if len(key) == 0:
+        return key, np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0)
+    # one integer per cell, in the C order of the cell indices (the rows' lexicographic order, as np.unique(axis=0)
+    # gives): counted on the dense grid where it is small (10^6 grains in 0.1 s instead of 3.8 s), else sorted
+    low = key.min(axis=0)
+    shape = tuple((key.max(axis=0) - low + 1).tolist())
+    flat = np.ravel_multi_index(tuple((key - low).T), shape)
+    if math.prod(shape) <= 4 * len(flat) + 1_000_000:
+        dense = np.bincount(flat, minlength=math.prod(shape))
+        unique = np.flatnonzero(dense)
+        counts = dense[unique]
+        inverse = (np.cumsum(dense > 0) - 1)[flat]
+    else:
+        unique, inverse, counts = np.unique(flat, return_inverse=True, return_counts=True)
+        inverse = inverse.reshape(-1)
+    cells = np.stack(np.unravel_index(unique, shape), axis=1) + low
     u = np.asarray(velocity, dtype=float)
     mean = np.stack([np.bincount(inverse, weights=u[:, k]) / counts for k in range(3)], axis=1)
     fluct = u - mean[inverse]

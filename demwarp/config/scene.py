@@ -178,7 +178,8 @@ class Output:
     snapshots (0: only the first and last), ``observables_every`` [steps] between scalar samples,
     ``checkpoint_every`` [s] of wall time between checkpoints (0: only at the end of each stage and on
     interruption), ``projectile_every`` [steps] between projectile samples, ``vtk``: VTK files for ParaView
-    beside the HDF5 (every snapshot). ``directory`` None: ``runs/<scene name>``; relative to the scene file's folder,
+    beside the HDF5 (every snapshot), ``author``: the name in ``result.h5``'s ``/h5md/author`` (None: the user's
+    name from the account, see :func:`demwarp.io.h5md.default_author`). ``directory`` None: ``runs/<scene name>``; relative to the scene file's folder,
     as every path in a scene (``grains.file`` too)."""
 
     directory: str | None = None
@@ -187,6 +188,7 @@ class Output:
     checkpoint_every: float = 600.0
     projectile_every: int = 1
     vtk: bool = True
+    author: str | None = None
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -391,4 +391,5 @@ def read_output(c, top, name: str) -> Output:
         checkpoint_every=c.number(od, "checkpoint_every", "output", d("checkpoint_every"), lo=0.0),
         projectile_every=c.number(od, "projectile_every", "output", d("projectile_every"), integer=True, lo=1),
         vtk=c.boolean(od, "vtk", "output", d("vtk")),
+        author=c.string(od, "author", "output", d("author")),
     )

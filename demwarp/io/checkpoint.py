@@ -17,9 +17,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-import demwarp
-
 from ..errors import ConfigError
+from ..version import __version__
 
 FORMAT = 1
 #: per-grain arrays stored exactly (everything of State but the stable id, which is the row)
@@ -88,7 +87,7 @@ def _write(tmp, sim, *, stage_index, stage_steps, scene_yaml, run_id):
     order = st.order()
     with h5py.File(tmp, "w") as f:
         f.attrs["format"] = FORMAT
-        f.attrs["demwarp_version"] = demwarp.__version__
+        f.attrs["demwarp_version"] = __version__
         f.attrs["warp_version"] = warp.config.version
         f.attrs["scene_yaml"] = scene_yaml
         f.attrs["run_id"] = run_id

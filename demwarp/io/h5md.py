@@ -7,15 +7,39 @@ readable file. Grain arrays are written in stable-id order, chunked by one frame
 
 from __future__ import annotations
 
+import os
+
 import h5py
 import numpy as np
 
-import demwarp
-
+from ..version import __version__
 from . import schema
 from .schema import UNITS
 
 CHUNK_GRAINS = 65536
+
+
+def default_author() -> str:
+    """The user's name for ``/h5md/author``: the account's full name (the GECOS field), else the login name."""
+    import getpass
+
+    try:
+        import pwd
+
+        gecos = pwd.getpwuid(os.getuid()).pw_gecos.split(",")[0].strip()
+        if gecos:
+            return gecos
+    except (ImportError, KeyError, AttributeError):  # (no pwd on Windows; an account without an entry)
+        pass
+    try:
+        return getpass.getuser()
+    except Exception:  # noqa: BLE001  (getpass raises whatever the platform's lookup raises)
+        return "unknown"
+
+
+def unit_attribute(unit: str) -> np.bytes_:
+    """A ``unit`` attribute as the H5MD units module writes it: a fixed-length ASCII string (e.g. ``m s-1``)."""
+    return np.bytes_(unit.encode("ascii"))
 
 
 def _series(group, name, shape_tail, dtype, unit=None):
@@ -26,10 +50,10 @@ def _series(group, name, shape_tail, dtype, unit=None):
         chunk = (1024,)
     v = g.create_dataset("value", shape=(0, *shape_tail), maxshape=(None, *shape_tail), dtype=dtype, chunks=chunk)
     if unit:
-        v.attrs["unit"] = unit
+        v.attrs["unit"] = unit_attribute(unit)
     g.create_dataset("step", shape=(0,), maxshape=(None,), dtype=np.int64, chunks=(1024,))
     t = g.create_dataset("time", shape=(0,), maxshape=(None,), dtype=np.float64, chunks=(1024,))
-    t.attrs["unit"] = "s"
+    t.attrs["unit"] = unit_attribute("s")
     return g
 
 
@@ -52,16 +76,19 @@ def _append_many(series, steps, times, values):
 class WriterH5MD:
     """Writes ``result.h5``. Use as a context manager, or call :meth:`close`."""
 
-    def __init__(self, path, scene_yaml: str, *, author: str = "demwarp", device_name: str = "", run_id: str = ""):
+    def __init__(self, path, scene_yaml: str, *, author: str | None = None, device_name: str = "", run_id: str = ""):
         import warp
 
         self.file = h5py.File(path, "w")
         h = self.file.create_group("h5md")
         h.attrs["version"] = np.array([1, 1], dtype=np.int32)
-        h.create_group("author").attrs["name"] = author
+        h.create_group("author").attrs["name"] = np.bytes_((author or default_author()).encode())  # (fixed-length, as H5MD's strings)
+        units = h.create_group("modules").create_group("units")  # the H5MD units module: SI unit strings
+        units.attrs["version"] = np.array([1, 0], dtype=np.int32)
+        units.attrs["system"] = np.bytes_(b"SI")
         creator = h.create_group("creator")
         creator.attrs["name"] = "demwarp"
-        creator.attrs["version"] = demwarp.__version__
+        creator.attrs["version"] = __version__
         creator.attrs["warp_version"] = warp.config.version
         creator.attrs["device"] = device_name  # the Warp device the run started on (e.g. NVIDIA H100 80GB HBM3)
         parameters = self.file.create_group("parameters")
@@ -83,7 +110,7 @@ class WriterH5MD:
         box.attrs["boundary"] = np.array([b"none", b"none", b"none"])
         chunk = (min(max(n, 1), CHUNK_GRAINS),)
         r = g.create_dataset("radius", data=np.asarray(radius, dtype=np.float64), chunks=chunk if n else None)
-        r.attrs["unit"] = "m"
+        r.attrs["unit"] = unit_attribute("m")
         s = g.create_dataset("species", data=np.asarray(species, dtype=np.int32), chunks=chunk if n else None,
                              compression="gzip" if n else None)
         s.attrs["names"] = np.array([x.encode() for x in species_names])
@@ -91,6 +118,7 @@ class WriterH5MD:
                          compression="gzip" if n else None)
         for name in schema.FRAME_FIELDS:
             _series(g, name, (n, 3), frame_dtype, UNITS[name])
+        _series(g, schema.TEMPERATURE, (n,), np.float32, UNITS[schema.TEMPERATURE])
         self.file.flush()
 
     @classmethod
@@ -115,11 +143,14 @@ class WriterH5MD:
         self.file["particles"].move(old, new)
         self.file.flush()
 
-    def frame(self, group: str, step: int, time: float, position, velocity, angular_velocity):
-        """Append one grain snapshot (arrays (N, 3) in stable-id order)."""
+    def frame(self, group: str, step: int, time: float, position, velocity, angular_velocity, temperature):
+        """Append one grain snapshot (arrays (N, 3), and the granular temperature (N,) [m²/s²], in stable-id
+        order)."""
         g = self.file["particles"][group]
         for name, a in zip(schema.FRAME_FIELDS, (position, velocity, angular_velocity), strict=True):
             _append(g[name], step, time, a)
+        if schema.TEMPERATURE in g:  # (absent in a file written before it, continued by --resume)
+            _append(g[schema.TEMPERATURE], step, time, np.asarray(temperature, dtype=np.float32))
         self.file.flush()
 
     def observable(self, name: str, step: int, time: float, value):

@@ -1,8 +1,11 @@
 """The layout of ``result.h5`` (H5MD 1.1), named once for its writer, its reader and the runner.
 
-    /h5md                       version, author, creator (demwarp and Warp versions, the device)
+    /h5md                       version, author (output.author), creator (demwarp and Warp versions, the device),
+                                modules/units (H5MD units module: every unit attribute a fixed-length ASCII
+                                SI string)
     /particles/<group>/         a bed's grains: box, radius, species (names attribute), id,
         position|velocity|angular_velocity/{value,step,time}    frames in stable-id order
+        granular_temperature/{value,step,time}                  θ per grain at each frame [m² s⁻²]
     /observables/<name>/{value,step,time}                       scalar samples (kinetic energies, contacts, ...)
     /observables/projectile/<field>/{value,step,time}           the projectile's samples
     /results                    the run's measures (attributes, SI)
@@ -18,12 +21,14 @@ GRAINS = "grains"
 SETTLED = "settled"
 #: the per-grain time series of a particle group
 FRAME_FIELDS = ("position", "velocity", "angular_velocity")
+#: the per-grain granular temperature series of a particle group ((frames, N), m² s⁻², the study's Eq. 14)
+TEMPERATURE = "granular_temperature"
 #: the projectile's sampled fields, in the order of the solver's sample records
 PROJECTILE = "projectile"
 PROJECTILE_FIELDS = ("position", "velocity", "angular_velocity", "force", "torque")
 #: the unit attribute of every series, by name (projectile fields as projectile/<field>)
 UNITS = {
-    "position": "m", "velocity": "m s-1", "angular_velocity": "rad s-1", "radius": "m", "time": "s",
+    "position": "m", "velocity": "m s-1", "angular_velocity": "rad s-1", "radius": "m", "time": "s", TEMPERATURE: "m2 s-2",
     "kinetic_energy": "J", "kinetic_energy_translational": "J", "kinetic_energy_rotational": "J",
     "max_overlap": "1", "contacts": "1",
     "projectile/position": "m", "projectile/velocity": "m s-1", "projectile/angular_velocity": "rad s-1",
