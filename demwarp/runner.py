@@ -25,6 +25,9 @@ from .io.run_dir import ensure_room
 log = logging.getLogger(__name__)
 
 LOG_EVERY_SECONDS = 30.0
+#: wall time [s] between rewrites of the XDMF sidecars while frames come (each rewrite lists every frame so far);
+#: they are complete after every checkpoint, at the end and on any stop
+SIDECAR_EVERY_SECONDS = 10.0
 
 
 @dataclass
@@ -71,6 +74,7 @@ class Runner:
         self.checkpoint_every = scene.output.checkpoint_every
         self._last_checkpoint = _time.perf_counter()
         self._last_frame_step = None
+        self._sidecar_due, self._sidecar_written = False, _time.perf_counter()
         self.vtk = None
         if scene.output.vtk:
             from .io.paraview import WriterVTK, pyvista_available
@@ -84,7 +88,7 @@ class Runner:
             (self.out_dir / "scene.yaml").write_text(self.scene_yaml)
             import warp as wp
 
-            self.writer = WriterH5MD(self.out_dir / "result.h5", self.scene_yaml,
+            self.writer = WriterH5MD(self.out_dir / "result.h5", self.scene_yaml, author=sim.scene.output.author,
                                      device_name=wp.get_device(sim.device).name, run_id=run_id)
             g = sim.grains
             self.writer.particles(schema.GRAINS, g.radius, g.material, g.ids, sim.model.material_names,
@@ -123,6 +127,7 @@ class Runner:
                          stage_steps=self.stage_steps_done() if stage_steps is None else stage_steps,
                          scene_yaml=self.scene_yaml, run_id=self.run_id)
         self._last_checkpoint = _time.perf_counter()
+        self.write_sidecars()
 
     def request_stop(self):
         """Ask the run to stop at the end of the current step block (checkpoint, then Interrupted)."""
@@ -160,23 +165,31 @@ class Runner:
         if self._last_frame_step == s.step_count:
             return
         h = self.sim.state.to_host(("x", "v", "w"))
-        frame_bytes = 9 * h["x"].shape[0] * np.dtype(_frame_dtype(self.sim)).itemsize
+        frame_bytes = (9 * np.dtype(_frame_dtype(self.sim)).itemsize + 4) * h["x"].shape[0]  # (+ θ, float32)
         ensure_room(self.out_dir, frame_bytes * (3 if self.vtk is not None else 1), "a grain frame",
                     file=self.out_dir / "result.h5")
-        self.writer.frame(schema.GRAINS, s.step_count, s.time, h["x"], h["v"], h["w"])
+        theta = analysis.granular_temperature(h["x"], h["v"], 8 * self.sim.model.radius_max)
+        self.writer.frame(schema.GRAINS, s.step_count, s.time, h["x"], h["v"], h["w"], theta)
         self._last_frame_step = s.step_count
-        from .io.paraview import write_xdmf
-
-        write_xdmf(self.writer.file, self.out_dir / "result.xdmf")
+        self._sidecar_due = True
+        if _time.perf_counter() - self._sidecar_written > SIDECAR_EVERY_SECONDS:
+            self.write_sidecars()
         if self.vtk is not None:
             g, pj = self.sim.grains, s.projectiles
             body = None
             if pj.count:
                 body = {"position": pj.positions(), "velocity": pj.v.numpy(), "angular_velocity": pj.w.numpy(),
                         "radius": pj.radius.numpy()}
-            theta = analysis.granular_temperature(h["x"], h["v"], 8 * self.sim.model.radius_max)
             self.vtk.frame(s.time, h["x"], h["v"], h["w"], g.radius, g.material, g.ids, projectile=body,
                            fields={"granular_temperature": theta})
+
+    def write_sidecars(self):
+        """Rewrite ``result.xdmf`` and ``result.xdmf2`` (every frame so far) if a frame came since the last time."""
+        if self._sidecar_due and self.writer.file.id.valid:
+            from .io.paraview import write_xdmf
+
+            write_xdmf(self.writer.file, self.out_dir / "result.xdmf")
+            self._sidecar_due, self._sidecar_written = False, _time.perf_counter()
 
     def start(self):
         """Set up the forces (if not yet) and write the initial sample and frame."""
@@ -264,9 +277,11 @@ class Runner:
         """Write the last frame and close the file."""
         if self.writer.file.id.valid:
             self.frame()
+            self.write_sidecars()
             self.writer.close()
 
     def close(self):
+        self.write_sidecars()
         self.writer.close()
 
 

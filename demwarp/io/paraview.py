@@ -87,6 +87,13 @@ class WriterVTK:
             entry[0 if a["file"].startswith("grains_") else 1] = a["file"]
             self.count = max(self.count, int(a["file"].rsplit("_", 1)[1].split(".")[0]) + 1)
         self.frames = [(t, g, p) for t, (g, p) in sorted(by_time.items()) if g is not None]
+        listed = {name for frame in self.frames for name in frame[1:]}
+        self._remove(*(p.name for p in self.dir.glob("*_[0-9]*.vtp") if p.name not in listed))  # (after the point)
+
+    def _remove(self, *files):
+        for name in files:
+            if name is not None:
+                (self.dir / name).unlink(missing_ok=True)
 
     def frame(self, time, position, velocity, angular_velocity, radius, species, ids, projectile=None, fields=None):
         """Write one frame (grains in stable-id order; ``projectile`` a dict of (P, 3) arrays and radii; ``fields``
@@ -100,7 +107,9 @@ class WriterVTK:
                 surface.save(self.dir / CONTAINER)
             self._container_written = True
         k = self.count
-        # a second frame at the same time (the trimmed bed after the settled one) replaces the first in the index
+        # a second frame at the same time (the trimmed bed after the settled one) replaces the first, files and all
+        for _, *files in [f for f in self.frames if f[0] == time]:
+            self._remove(*files)
         self.frames = [f for f in self.frames if f[0] != time]
         cloud = pv.PolyData(np.asarray(position, dtype=np.float64))
         cloud.point_data["radius"] = np.asarray(radius, dtype=np.float64)
@@ -159,47 +168,77 @@ def _projectile_points(projectile):
     return body
 
 
-def write_xdmf(h5file, xdmf_path, group=schema.GRAINS):
-    """Write an XDMF 2 sidecar for ``/particles/<group>`` of an open H5MD file (Polyvertex grids, HyperSlabs
-    into the datasets; the sidecar sits beside the HDF5 file and names it relatively)."""
-    g = h5file[f"particles/{group}"]
-    times = g["position/time"][...]
-    n = g["position/value"].shape[1]
-    frames = g["position/value"].shape[0]
+def write_xdmf(h5file, xdmf_path):
+    """Write the XDMF sidecars of an open H5MD file: ``xdmf_path`` in XDMF 3 (ParaView's Xdmf3 readers, the ones
+    it picks for ``.xdmf``) and the same path with the suffix ``.xdmf2`` in XDMF 2 (ParaView's legacy *XDMF
+    Reader*, VTK's ``vtkXdmfReader``, VisIt). Both are one temporal collection over every bed of the run
+    (``settled``, then ``grains``; at a time both have, the trimmed bed), each frame a Polyvertex grid whose
+    arrays point into the HDF5 file (hyperslabs of the H5MD datasets, no copy): velocity, angular_velocity,
+    radius, species, id and granular_temperature. The sidecars name the HDF5 file relatively. (The datasets'
+    shapes are read once per bed, not per frame: a run rewrites the sidecars after every frame.)"""
     src = Path(h5file.filename).name
-    precision = {name: g[f"{name}/value"].dtype.itemsize for name in ("position", "velocity", "angular_velocity")}
+    beds = {group: _xdmf_bed(h5file[schema.particles(group)], src)
+            for group in (schema.SETTLED, schema.GRAINS) if group in h5file["particles"]}
+    by_time = {}
+    for group, bed in beds.items():
+        for k, t in enumerate(bed["times"]):
+            by_time[float(t)] = (group, k)
+    frames = [(group, k, t) for t, (group, k) in sorted(by_time.items())]
+    for version, path in ((3, Path(xdmf_path)), (2, Path(xdmf_path).with_suffix(".xdmf2"))):
+        grids = "".join(_xdmf_grid(beds[group], group, k, t, version) for group, k, t in frames)
+        text = (f'<?xml version="1.0" ?>\n<Xdmf Version="{version}.0"><Domain>'
+                '<Grid Name="grains" GridType="Collection" CollectionType="Temporal">' + grids
+                + "</Grid></Domain></Xdmf>\n")
+        tmp = Path(str(path) + ".tmp")
+        tmp.write_text(text)
+        tmp.replace(path)
 
-    def slab(name, k, width):
-        dims = f"1 {n} {width}" if width else f"1 {n}"
-        start = f"{k} 0 0" if width else f"{k} 0"
-        stride = "1 1 1" if width else "1 1"
-        count = f"1 {n} {width}" if width else f"1 {n}"
-        full = f"{frames} {n} {width}" if width else f"{frames} {n}"
-        return (f'<DataItem ItemType="HyperSlab" Dimensions="{dims}" Type="HyperSlab">'
-                f'<DataItem Dimensions="3 {3 if width else 2}" Format="XML">{start} {stride} {count}</DataItem>'
-                f'<DataItem Dimensions="{full}" NumberType="Float" Precision="{precision[name]}" Format="HDF">'
-                f"{src}:/particles/{group}/{name}/value</DataItem></DataItem>")
 
-    grids = []
-    for k, t in enumerate(times):
-        grids.append(
-            f'<Grid Name="{group}_{k}" GridType="Uniform"><Time Value="{float(t)!r}"/>'
-            f'<Topology TopologyType="Polyvertex" NumberOfElements="{n}"/>'
-            f'<Geometry GeometryType="XYZ">{slab("position", k, 3)}</Geometry>'
-            f'<Attribute Name="velocity" AttributeType="Vector" Center="Node">{slab("velocity", k, 3)}</Attribute>'
-            f'<Attribute Name="angular_velocity" AttributeType="Vector" Center="Node">'
-            f'{slab("angular_velocity", k, 3)}</Attribute>'
-            f'<Attribute Name="radius" AttributeType="Scalar" Center="Node"><DataItem Dimensions="{n}" '
-            f'NumberType="Float" Precision="8" Format="HDF">{src}:/particles/{group}/radius</DataItem></Attribute>'
-            f'<Attribute Name="species" AttributeType="Scalar" Center="Node"><DataItem Dimensions="{n}" '
-            f'NumberType="Int" Precision="4" Format="HDF">{src}:/particles/{group}/species</DataItem></Attribute>'
-            "</Grid>")
-    text = ('<?xml version="1.0" ?>\n<Xdmf Version="2.0"><Domain>'
-            f'<Grid Name="{group}" GridType="Collection" CollectionType="Temporal">' + "".join(grids)
-            + "</Grid></Domain></Xdmf>\n")
-    tmp = Path(str(xdmf_path) + ".tmp")
-    tmp.write_text(text)
-    tmp.replace(xdmf_path)
+#: the arrays of a sidecar's grid: (name, XDMF attribute type, a time series?)
+_XDMF_ARRAYS = (("velocity", "Vector", True), ("angular_velocity", "Vector", True), ("radius", "Scalar", False),
+                ("species", "Scalar", False), ("id", "Scalar", False), (schema.TEMPERATURE, "Scalar", True))
+
+
+def _xdmf_bed(h5group, src):
+    """What the sidecars need of one particle group: its frame times and, per array, (path, shape, number type,
+    bytes per number)."""
+    arrays = {}
+    for name, _, series in (("position", "", True), *_XDMF_ARRAYS):
+        key = f"{name}/value" if series else name
+        if key in h5group:
+            d = h5group[key]
+            arrays[name] = (f"{src}:{d.name}", d.shape, "Int" if d.dtype.kind in "iu" else "Float", d.dtype.itemsize)
+    return {"n": h5group["radius"].shape[0], "times": h5group["position/time"][...], "arrays": arrays}
+
+
+def _xdmf_item(array, k, version):
+    """The DataItem of frame ``k`` of a series (or of a per-grain array, ``k`` None) in XDMF ``version``."""
+    path, shape, kind, size = array
+    leaf = f'NumberType="{kind}" Precision="{size}" Format="HDF"'
+    if k is None:
+        return f'<DataItem Dimensions="{shape[0]}" {leaf}>{path}</DataItem>'
+    tail = shape[1:]
+    full, count = " ".join(map(str, shape)), " ".join(map(str, (1, *tail)))
+    start, stride = " ".join(map(str, (k,) + (0,) * len(tail))), " ".join(["1"] * len(shape))
+    if version == 3:  # Xdmf3's hyperslab of a heavy dataset: path|start:stride:count:dimensions
+        return f'<DataItem Dimensions="{" ".join(map(str, tail))}" {leaf}>{path}|{start}:{stride}:{count}:{full}' \
+               "</DataItem>"
+    return (f'<DataItem ItemType="HyperSlab" Dimensions="{count}" Type="HyperSlab">'
+            f'<DataItem Dimensions="3 {len(shape)}" Format="XML">{start} {stride} {count}</DataItem>'
+            f'<DataItem Dimensions="{full}" {leaf}>{path}</DataItem></DataItem>')
+
+
+def _xdmf_grid(bed, group, k, time, version):
+    arrays = bed["arrays"]
+    attributes = "".join(
+        f'<Attribute Name="{name}" AttributeType="{kind}" Center="Node">'
+        f"{_xdmf_item(arrays[name], k if series else None, version)}</Attribute>"
+        for name, kind, series in _XDMF_ARRAYS
+        if name in arrays and (not series or arrays[name][1][0] > k))  # (θ: absent before a resume added it)
+    return (f'<Grid Name="{group}_{k}" GridType="Uniform"><Time Value="{time!r}"/>'
+            f'<Topology TopologyType="Polyvertex" NumberOfElements="{bed["n"]}"/>'
+            f'<Geometry GeometryType="XYZ">{_xdmf_item(arrays["position"], k, version)}</Geometry>'
+            f"{attributes}</Grid>")
 
 
 def pyvista_available() -> bool:

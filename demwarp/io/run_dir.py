@@ -19,7 +19,7 @@ from pathlib import Path
 from ..errors import ConfigError
 
 #: the files a run writes in its folder (and ``vtk/``)
-RUN_FILES = ("result.h5", "checkpoint.h5", "checkpoint.h5.tmp", "scene.yaml", "result.xdmf")
+RUN_FILES = ("result.h5", "checkpoint.h5", "checkpoint.h5.tmp", "scene.yaml", "result.xdmf", "result.xdmf2")
 LOCK = ".demwarp.lock"
 
 
