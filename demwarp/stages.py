@@ -91,13 +91,9 @@ def stage_trim(runner, stage, index):
     g = runner.sim.grains
     info = {"surface_height": height, "removed": int(remove.sum()), "grain_count": g.count,
             "packing_fraction": analysis.bulk_packing_fraction(g.radius, scene.container, height)}
-    try:
-        info["packing_fraction_core"] = analysis.core_packing_fraction(g.position, g.radius, scene.container, height,
-                                                                       margin=2 * d_max)
-    except ValueError:
-        pass
-    runner.results.update({k: info[k] for k in ("surface_height", "packing_fraction", "packing_fraction_core")
-                           if k in info})
+    info["packing_fraction_core"] = analysis.core_packing_fraction(g.position, g.radius, scene.container, height,
+                                                                   margin=2 * d_max)  # (NaN for a thin bed)
+    runner.results.update({k: info[k] for k in ("surface_height", "packing_fraction", "packing_fraction_core")})
     runner.writer.results(runner.results)
     log.info("trim: surface at %.5g m, %d grains removed, %d left, packing fraction %.4f", height, info["removed"],
              g.count, info["packing_fraction"])
@@ -122,11 +118,8 @@ def _surface_height(runner):
     z_s = analysis.flat_surface_height(h["x"], h["radius"], sim.scene.container, 2 * d_max, d_max)
     measures = {"surface_height": z_s,
                 "packing_fraction": analysis.bulk_packing_fraction(h["radius"], sim.scene.container, z_s)}
-    try:
-        measures["packing_fraction_core"] = analysis.core_packing_fraction(h["x"], h["radius"], sim.scene.container,
-                                                                           z_s, margin=2 * d_max)
-    except ValueError:
-        pass
+    measures["packing_fraction_core"] = analysis.core_packing_fraction(h["x"], h["radius"], sim.scene.container,
+                                                                       z_s, margin=2 * d_max)  # (NaN: a thin bed)
     runner.results.update(measures)
     runner.writer.results(runner.results)
     return z_s

@@ -13,22 +13,19 @@
 #
 # Crater diameter $D_c$ and penetration depth δ against the total drop height $H = h + δ$, one series per
 # packing fraction, beside the correlations of Uehara et al. (Eqs. 7-8) and Seguin et al. (Eq. 11); then the
-# collapse δ φ^{9/2}. Reads every `*/result.h5` under `DEMWARP_RESULTS` (default `../runs/paper`, the full-scale
-# runs); the measures come from `/results` (computed by `demwarp.analysis`). Under `DEMWARP_SMOKE=1` it runs
-# on the tiny runs the test suite makes and writes its figures to `DEMWARP_FIGURES`.
+# collapse δ φ^{9/2}. Reads every `result.h5` under `DEMWARP_RESULTS` (default `runs/paper`, the full-scale
+# runs; relative to where Jupyter was started); the measures come from `/results` (computed by
+# `demwarp.analysis`). Figures go to `DEMWARP_RESULTS/figures` (or `DEMWARP_FIGURES`).
 
 # %%
-import os
 import pathlib
 
 import numpy as np
 
-from demwarp import analysis, plot, results
+from demwarp import analysis, plot, results, workspace
 
-SMOKE = os.environ.get("DEMWARP_SMOKE") == "1"
-RESULTS = pathlib.Path(os.environ.get("DEMWARP_RESULTS", "../runs/paper"))
-FIGURES = pathlib.Path(os.environ.get("DEMWARP_FIGURES", "../docs/figures"))
-FIGURES.mkdir(parents=True, exist_ok=True)
+RESULTS = workspace.results_dir("runs/paper")  # $DEMWARP_RESULTS, from where Jupyter was started
+FIGURES = workspace.figures_dir(RESULTS)  # $DEMWARP_FIGURES, else RESULTS/figures
 rows = results.table(RESULTS)
 print(f"{len(rows)} finished runs under {RESULTS}")
 
@@ -36,7 +33,7 @@ print(f"{len(rows)} finished runs under {RESULTS}")
 # Impacts without spin, with the grains' friction on (the study's Figs. 2-3 runs).
 
 # %%
-morph = [r for r in rows if r.get("spin", 0.0) == 0.0 and r.get("friction_sand_sand", 0.0) > 0
+morph = [r for r in rows if r.get("spin", 0.0) == 0.0 and r["friction_grains"] > 0
          and np.isfinite(r.get("crater_diameter", np.nan))]
 assert morph, "no frictional, spin-free impact with a crater among the runs"
 with results.open_result(pathlib.Path(morph[0]["run"])) as first:

@@ -13,18 +13,16 @@
 #
 # The deceleration $a_y = F_{c,y}/m_p - g$ against time from the first contact, the peak deceleration against
 # $V_p^2$, and the vertical velocity with a zoom on the rebound. Reads `DEMWARP_RESULTS` (default
-# `../runs/paper`); `DEMWARP_SMOKE=1` runs it on the test suite's tiny runs.
+# `runs/paper`, relative to where Jupyter was started); figures go to `DEMWARP_RESULTS/figures`.
 
 # %%
-import os
 import pathlib
 
-from demwarp import plot, results
+from demwarp import plot, results, workspace
 
-RESULTS = pathlib.Path(os.environ.get("DEMWARP_RESULTS", "../runs/paper"))
-FIGURES = pathlib.Path(os.environ.get("DEMWARP_FIGURES", "../docs/figures"))
-FIGURES.mkdir(parents=True, exist_ok=True)
-rows = [r for r in results.table(RESULTS) if r.get("spin", 0.0) == 0.0 and r.get("friction_sand_sand", 0.0) > 0
+RESULTS = workspace.results_dir("runs/paper")  # $DEMWARP_RESULTS, from where Jupyter was started
+FIGURES = workspace.figures_dir(RESULTS)  # $DEMWARP_FIGURES, else RESULTS/figures
+rows = [r for r in results.table(RESULTS) if r.get("spin", 0.0) == 0.0 and r["friction_grains"] > 0
         and "drop_height" in r]
 rows.sort(key=lambda r: r["drop_height"])
 assert rows, "no frictional, spin-free impact among the runs"

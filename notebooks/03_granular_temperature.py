@@ -13,21 +13,20 @@
 #
 # θ = (1/3)|u − ū|² (Eq. 14), ū the mean velocity of the grains in the same cell, on the vertical slice
 # through the impact axis, at the grain snapshots taken during the impact, beside $a_y(t)$. The run with
-# the highest drop height among the spin-free, frictional runs of `DEMWARP_RESULTS` (default `../runs/paper`).
+# the highest drop height among the spin-free, frictional runs of `DEMWARP_RESULTS` (default `runs/paper`,
+# relative to where Jupyter was started); figures go to `DEMWARP_RESULTS/figures`.
 # It needs grain snapshots during the impact (`output.snapshot_every`).
 
 # %%
-import os
 import pathlib
 
 import numpy as np
 
-from demwarp import analysis, plot, results
+from demwarp import analysis, plot, results, workspace
 
-RESULTS = pathlib.Path(os.environ.get("DEMWARP_RESULTS", "../runs/paper"))
-FIGURES = pathlib.Path(os.environ.get("DEMWARP_FIGURES", "../docs/figures"))
-FIGURES.mkdir(parents=True, exist_ok=True)
-rows = [r for r in results.table(RESULTS) if r.get("spin", 0.0) == 0.0 and r.get("friction_sand_sand", 0.0) > 0
+RESULTS = workspace.results_dir("runs/paper")  # $DEMWARP_RESULTS, from where Jupyter was started
+FIGURES = workspace.figures_dir(RESULTS)  # $DEMWARP_FIGURES, else RESULTS/figures
+rows = [r for r in results.table(RESULTS) if r.get("spin", 0.0) == 0.0 and r["friction_grains"] > 0
         and "drop_height" in r]
 run = max(rows, key=lambda r: r["drop_height"])
 print("run:", run["name"], run["run"])

@@ -13,21 +13,20 @@
 #
 # The projectile's depth and velocity for the frictional bed, the frictionless bed (every μ and μ_r zero) and
 # the partly frictionless one (grain-projectile contacts without friction), at the same drop height. Reads
-# `DEMWARP_RESULTS` (default `../runs/paper`); `DEMWARP_SMOKE=1` runs it on the test suite's tiny runs.
+# `DEMWARP_RESULTS` (default `runs/paper`, relative to where Jupyter was started); figures go to
+# `DEMWARP_RESULTS/figures`.
 
 # %%
-import os
 import pathlib
 
-from demwarp import plot, results
+from demwarp import plot, results, workspace
 
-RESULTS = pathlib.Path(os.environ.get("DEMWARP_RESULTS", "../runs/paper"))
-FIGURES = pathlib.Path(os.environ.get("DEMWARP_FIGURES", "../docs/figures"))
-FIGURES.mkdir(parents=True, exist_ok=True)
+RESULTS = workspace.results_dir("runs/paper")  # $DEMWARP_RESULTS, from where Jupyter was started
+FIGURES = workspace.figures_dir(RESULTS)  # $DEMWARP_FIGURES, else RESULTS/figures
 
 
 def case(r):
-    grains, projectile = r.get("friction_sand_sand", 0.0), r.get("friction_sand_steel", 0.0)
+    grains, projectile = r["friction_grains"], r["friction_projectile"]
     if grains == 0 and projectile == 0:
         return "frictionless"
     if projectile == 0:

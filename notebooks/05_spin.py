@@ -14,18 +14,17 @@
 # Penetration depth δ and total revolution angle α against $K_\omega/K_v$ for spins about the vertical and a
 # horizontal axis (Figs. 8, 10; the spin-free run at the same drop height is the $K_\omega/K_v = 0$ point of
 # both series), and the crater of the fastest-spinning run seen from above, coloured by height (Fig. 9).
-# Reads `DEMWARP_RESULTS` (default `../runs/paper`); `DEMWARP_SMOKE=1` runs it on the test suite's tiny runs.
+# Reads `DEMWARP_RESULTS` (default `runs/paper`, relative to where Jupyter was started); figures go to
+# `DEMWARP_RESULTS/figures`.
 
 # %%
-import os
 import pathlib
 
-from demwarp import analysis, plot, results
+from demwarp import analysis, plot, results, workspace
 
-RESULTS = pathlib.Path(os.environ.get("DEMWARP_RESULTS", "../runs/paper"))
-FIGURES = pathlib.Path(os.environ.get("DEMWARP_FIGURES", "../docs/figures"))
-FIGURES.mkdir(parents=True, exist_ok=True)
-rows = [r for r in results.table(RESULTS) if "drop_height" in r and r.get("friction_sand_sand", 0.0) > 0]
+RESULTS = workspace.results_dir("runs/paper")  # $DEMWARP_RESULTS, from where Jupyter was started
+FIGURES = workspace.figures_dir(RESULTS)  # $DEMWARP_FIGURES, else RESULTS/figures
+rows = [r for r in results.table(RESULTS) if "drop_height" in r and r["friction_grains"] > 0]
 spinning = [r for r in rows if r["spin"] > 0]
 assert spinning, "no spinning impact among the runs"
 h = spinning[0]["drop_height"]

@@ -2,12 +2,12 @@
 # grains (Table I proportions at twice the study's sizes: 1.2-2.8 mm) in a 60 mm steel cylinder;
 # settle (low friction, as the study did to pack the bed) -> trim -> relax -> impact.
 # Sand is softened to E = 1e7 Pa (the study: 1e8) so the Rayleigh step 0.1 T_R is 5.3e-6 s.
-# Expected run time: about 2.5 minutes on one CPU core of the project's 2-core machine (measured 2 min 16 s,
-# 2026-12-14, warm kernel cache; a first run compiles for about 30 s more). Full-scale: scenarios/paper/.
-# Measured then: 9906 grains after trim, surface at 25.8 mm, bulk packing fraction 0.600 (core 0.629),
-# penetration 2.9 mm, peak deceleration 449 m/s^2, crater diameter 25 mm. The penetration depends on the
-# bed's realisation (4.66 mm with solver.pair_list=full, whose settle sums in another order; 2.46 mm with
-# seed 2): the sphere (5 grains across) lands on a handful of grains.
+# Its run time: the README's Current figures (a first run compiles Warp's kernels for about 30 s more).
+# Full-scale: scenarios/paper/.
+# Measured (mixed precision, CPU, 2026-12-17): 9901 grains after trim, surface at 25.8 mm, bulk packing
+# fraction 0.600 (core 0.630), penetration 3.53 mm, peak deceleration 431 m/s^2, crater diameter 34.7 mm. The
+# penetration depends on the bed's realisation (float32 settles to another bed: 2.9 mm): the sphere (5 grains
+# across) lands on a handful of grains.
 name: impact-small
 precision: mixed
 seed: 1

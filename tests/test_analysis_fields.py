@@ -69,3 +69,19 @@ def test_temperature_slice_of_known_fluctuations():
     _, _, empty = analysis.temperature_slice(x, v, cell, axis=1, at=3e-3, thickness=cell,
                                              extent=((0.0, 6 * cell), (0.0, 3 * cell)))
     assert np.isnan(empty[:, 4:]).all()
+
+
+def test_core_packing_fraction_of_a_lattice_and_nan_for_a_thin_core():
+    """A simple cubic lattice of touching spheres has φ = π/6 in any core many grains wide; a core thinner than two
+    of the largest grains (a bed barely thicker than its margins) gives NaN, not a count of whole spheres."""
+    r = 0.5e-3
+    xs = np.arange(-0.02 + r, 0.02, 2 * r)
+    zs = np.arange(r, 0.02, 2 * r)
+    x = np.array(list(itertools.product(xs, xs, zs)))
+    box = Container(shape="box", size=(0.04, 0.04), diameter=0.0, material="wall")
+    radius = np.full(len(x), r)
+    phi = analysis.core_packing_fraction(x, radius, box, height=0.02, margin=0.004)
+    assert phi == pytest.approx(np.pi / 6, rel=0.02)
+    thin = analysis.core_packing_fraction(x, radius, box, height=0.00806, margin=0.004)  # a 0.06 mm slab
+    assert np.isnan(thin)
+    assert np.isnan(analysis.core_packing_fraction(x, radius, _cylinder(0.01), height=0.02, margin=0.005))

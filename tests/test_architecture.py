@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 #: what users and notebooks import
 PUBLIC = {"demwarp", "demwarp.analysis", "demwarp.plot", "demwarp.results", "demwarp.config", "demwarp.grains",
-          "demwarp.scenario", "demwarp.sweep", "demwarp.errors"}
+          "demwarp.scenario", "demwarp.sweep", "demwarp.errors", "demwarp.api", "demwarp.workspace", "demwarp.view"}
 
 
 def _modules() -> dict:

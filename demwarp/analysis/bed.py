@@ -63,14 +63,18 @@ def bulk_packing_fraction(radius, container, height) -> float:
 def core_packing_fraction(position, radius, container, height, margin) -> float:
     """φ in a core region: farther than ``margin`` from the side walls, the floor and the surface at
     ``height``. Grains count by the volume of their sphere when their centre is in the core (an
-    estimate, unbiased for a core many grains wide)."""
+    estimate, unbiased for a core many grains wide). NaN where the core is less than two of the largest grains
+    thick or wide (the estimate there counts whole spheres for a slab thinner than they are)."""
     if container.shape == "cylinder":
         r = 0.5 * container.diameter - margin
         area = math.pi * r * r
+        width = 2 * r
     else:
+        width = min(container.size[0], container.size[1]) - 2 * margin
         area = (container.size[0] - 2 * margin) * (container.size[1] - 2 * margin)
     z_lo, z_hi = margin, height - margin
-    if area <= 0 or z_hi <= z_lo:
-        raise ValueError("the core region is empty: the bed is too small for the margin")
+    smallest = 4.0 * float(np.max(radius)) if len(radius) else math.inf
+    if area <= 0 or min(width, z_hi - z_lo) < smallest:
+        return float("nan")
     inside = inside_walls(position[:, :2], container, margin) & (position[:, 2] >= z_lo) & (position[:, 2] <= z_hi)
     return float(np.sum(4.0 / 3.0 * math.pi * radius[inside] ** 3) / (area * (z_hi - z_lo)))

@@ -183,6 +183,7 @@ def run_row(result: Result) -> dict:
         a, b = inter.between
         row[f"friction_{a}_{b}"] = inter.friction
         row[f"rolling_friction_{a}_{b}"] = inter.rolling_friction
+    row.update(_friction_by_role(result))
     row.update(result.results)
     if any(s.kind == "impact" for s in sc.stages):
         spec = result.impact_spec()
@@ -208,13 +209,39 @@ def run_row(result: Result) -> dict:
     return row
 
 
+def _friction_by_role(result: Result) -> dict:
+    """The friction of each pair by the roles of its bodies, whatever the materials are named: ``friction_grains``
+    and ``rolling_friction_grains`` (grain-grain), ``..._projectile`` (grain-projectile, for a run with an
+    impact) and ``..._wall`` (grain-container). NaN where the scene has no such pair."""
+    sc = result.scene
+    pairs = {frozenset(i.between): i for i in sc.interactions}
+    grains = sc.grains.material
+    if grains is None:  # (materials per grain, from a file: the most common one)
+        g = result.file[schema.particles(schema.GRAINS)]
+        names = [x.decode() for x in g["species"].attrs["names"]]
+        grains = names[int(np.bincount(g["species"][...]).argmax())] if g["species"].shape[0] else None
+    roles = {"grains": grains, "wall": sc.container.material}
+    if any(s.kind == "impact" for s in sc.stages):
+        roles["projectile"] = result.impact_spec().material
+    row = {}
+    for role, other in roles.items():
+        inter = pairs.get(frozenset((grains, other)))
+        row[f"friction_{role}"] = inter.friction if inter else float("nan")
+        row[f"rolling_friction_{role}"] = inter.rolling_friction if inter else float("nan")
+    return row
+
+
 def table(directory) -> list:
-    """A results table (list of :func:`run_row` dicts) of every ``*/result.h5`` under ``directory`` (one level,
-    sorted by path); runs without ``/results`` yet (still going, or killed) are left out."""
+    """A results table (list of :func:`run_row` dicts) of every ``result.h5`` under ``directory`` (at any depth:
+    a sweep's ``runs/`` and ``beds/``, several sweeps side by side; sorted by path). Runs without ``/results`` yet
+    (still going, or killed) are left out. A missing ``directory`` raises ``FileNotFoundError``. (A list of dicts:
+    ``pandas.DataFrame(table(d))`` makes a data frame of it where pandas is installed.)"""
     import pathlib
 
+    if not pathlib.Path(directory).is_dir():
+        raise FileNotFoundError(f"{directory}: no such folder of runs")
     rows = []
-    for path in sorted(pathlib.Path(directory).glob("*/result.h5")):
+    for path in sorted(pathlib.Path(directory).glob("**/result.h5")):
         with open_result(path) as r:
             if r.results:
                 rows.append(run_row(r))
