@@ -13,6 +13,7 @@
 #                                                  # the CUDA suite
 #   bash benchmarks/gpu_checks.sh late OUT ARGS... # issue 18: benchmarks/late_time.py ARGS (impacts to rest,
 #                                                  # settles; e.g. --parts impact --realisations 6)
+#   bash benchmarks/gpu_checks.sh late_tests OUT ARGS... # the same for at most 400 s, then the CUDA tests (150 s)
 #   bash benchmarks/gpu_checks.sh beds OUT ARGS... # issue 17: benchmarks/bed_packing.py ARGS (packing fraction
 #                                                  # against the settle friction)
 #   bash benchmarks/gpu_checks.sh study OUT SWEEP [SECONDS] # issue 17: a slot of a study sweep (default 540 s),
@@ -51,6 +52,12 @@ precision)
   date -u | tee -a "$out/gpu.txt"
   tp _precision 420 --sizes 1e6 --precision float32 mixed mixed-rounded float64 float32 mixed mixed-rounded
   (cd tests && timeout 240 python3 -m pytest -q -p no:cacheprovider -k cuda --durations=10 . 2>&1 | tail -30) \
+    | tee "$out/tests_cuda.log"
+  ;;
+late_tests)  # the late-time impacts (ARGS) for at most 400 s, then the CUDA half of the suite (150 s)
+  date -u | tee "$out/late.log"
+  timeout 400 python3 benchmarks/late_time.py --device cuda:0 --out "$out" "${@:3}" 2>&1 | quiet | tee -a "$out/late.log"
+  (cd tests && timeout 150 python3 -m pytest -q -p no:cacheprovider -k cuda --durations=10 . 2>&1 | tail -30) \
     | tee "$out/tests_cuda.log"
   ;;
 late)
