@@ -54,9 +54,9 @@ precision)
   (cd tests && timeout 240 python3 -m pytest -q -p no:cacheprovider -k cuda --durations=10 . 2>&1 | tail -30) \
     | tee "$out/tests_cuda.log"
   ;;
-late_tests)  # the late-time impacts (ARGS) for at most 400 s, then the CUDA half of the suite (150 s)
+late_tests)  # the late-time impacts (ARGS) for at most LATE_LIMIT (400) s, then the CUDA half of the suite (150 s)
   date -u | tee "$out/late.log"
-  timeout 400 python3 benchmarks/late_time.py --device cuda:0 --out "$out" "${@:3}" 2>&1 | quiet | tee -a "$out/late.log"
+  timeout "${LATE_LIMIT:-400}" python3 benchmarks/late_time.py --device cuda:0 --out "$out" "${@:3}" 2>&1 | quiet | tee -a "$out/late.log"
   (cd tests && timeout 150 python3 -m pytest -q -p no:cacheprovider -k cuda --durations=10 . 2>&1 | tail -30) \
     | tee "$out/tests_cuda.log"
   ;;
