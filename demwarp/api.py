@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import logging
 import sys
+from contextlib import contextmanager
 from pathlib import Path
 
 
@@ -47,26 +48,21 @@ def run(scene, *, overrides=(), device=None, out=None, overwrite=False, quiet=Fa
     return open_result(runner.out_dir)
 
 
-class _log_to_stderr:
+@contextmanager
+def _log_to_stderr(quiet):
     """demwarp's log lines to ``sys.stderr`` for the duration of a run (at INFO, or WARNING when quiet), unless the
     caller's logging already handles them."""
-
-    def __init__(self, quiet):
-        self.level = logging.WARNING if quiet else logging.INFO
-        self.handler = None
-
-    def __enter__(self):
-        log = logging.getLogger("demwarp")
-        self.previous = log.level
-        log.setLevel(self.level)
-        if not log.handlers and not logging.getLogger().handlers:
-            self.handler = logging.StreamHandler(sys.stderr)
-            self.handler.setFormatter(logging.Formatter("%(levelname)s: %(message)s"))
-            log.addHandler(self.handler)
-        return self
-
-    def __exit__(self, *exc):
-        log = logging.getLogger("demwarp")
-        if self.handler is not None:
-            log.removeHandler(self.handler)
-        log.setLevel(self.previous)
+    log = logging.getLogger("demwarp")
+    previous = log.level
+    log.setLevel(logging.WARNING if quiet else logging.INFO)
+    handler = None
+    if not log.handlers and not logging.getLogger().handlers:
+        handler = logging.StreamHandler(sys.stderr)
+        handler.setFormatter(logging.Formatter("%(levelname)s: %(message)s"))
+        log.addHandler(handler)
+    try:
+        yield
+    finally:
+        if handler is not None:
+            log.removeHandler(handler)
+        log.setLevel(previous)

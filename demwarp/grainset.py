@@ -20,9 +20,9 @@ class GrainSet:
         material: index into the model's materials, (N,) int32.
         velocity: [m/s], (N, 3) float64.
         angular_velocity: [rad/s], (N, 3) float64.
-        ids: each grain's id, (N,) int64, increasing: ``0 … N−1`` for a new bed; a trim removes ids and renumbers
-            none, and a bed read from a demwarp file keeps the ids it had there (the H5MD ``id`` of every frame).
-            The arrays' order (the "stable-id order" of the solver) is the order of the ids.
+        ids: each grain's id in the output, (N,) int64: ``0 … N−1`` for a new bed; a trim removes ids and
+            renumbers none, and a bed read from a demwarp file keeps the ids it had there (the H5MD ``id``). The
+            solver's stable ids are the rows' ranks; these label the rows in every output.
     """
 
     position: np.ndarray

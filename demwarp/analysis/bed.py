@@ -74,7 +74,7 @@ def core_packing_fraction(position, radius, container, height, margin) -> float:
         area = (container.size[0] - 2 * margin) * (container.size[1] - 2 * margin)
     z_lo, z_hi = margin, height - margin
     smallest = 4.0 * float(np.max(radius)) if len(radius) else math.inf
-    if area <= 0 or min(width, z_hi - z_lo) < smallest:
+    if min(width, z_hi - z_lo) < smallest:
         return float("nan")
     inside = inside_walls(position[:, :2], container, margin) & (position[:, 2] >= z_lo) & (position[:, 2] <= z_hi)
     return float(np.sum(4.0 / 3.0 * math.pi * radius[inside] ** 3) / (area * (z_hi - z_lo)))

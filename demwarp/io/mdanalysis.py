@@ -49,13 +49,12 @@ def _reader_class():
             self._particle_group = self._file["particles"][self._group]
 
         def _set_translated_units(self):
-            units = {"time": "position/time", "length": "position/value", "velocity": "velocity/value"}
-            for kind, path in units.items():
+            for path, field in (("position/time", "time"), ("position/value", "position"),
+                                ("velocity/value", "velocity")):  # (the units MDAnalysis asks for, as written)
                 unit = self._particle_group[path].attrs.get("unit", b"")
                 unit = unit.decode() if isinstance(unit, bytes) else str(unit)
-                expected = schema.UNITS["time" if kind == "time" else "position" if kind == "length" else "velocity"]
-                if unit != expected:
-                    raise ValueError(f"{self.filename}: {path} is in {unit!r}, not {expected!r}")
+                if unit != schema.UNITS[field]:
+                    raise ValueError(f"{self.filename}: {path} is in {unit!r}, not {schema.UNITS[field]!r}")
             self.units = dict(self.UNITS)
 
         def _copy_to_data(self):
