@@ -18,12 +18,18 @@
 #                                                  # against the settle friction)
 #   bash benchmarks/gpu_checks.sh study OUT SWEEP [SECONDS] # issue 17: a slot of a study sweep (default 540 s),
 #                                                  # packed into OUT (table and trajectories)
+#   bash benchmarks/gpu_checks.sh ab OUT BASE [PRECISION...] # before and after: 10^6 grains (half list, column
+#                                                  # slots) here and in BASE, an older copy of demwarp/, kernels/ and
+#                                                  # benchmarks/, alternately, two rounds (default: float32 mixed)
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
-# importable (pip install -e .).
+# importable (pip install -e ., or this folder on PYTHONPATH: kernels/ is then linked to demwarp/kernels).
 set -u
-part=${1:?part: throughput, tests, precision, late, beds, study, paper or settle}
+part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper or settle}
 out=${2:?output directory}
 mkdir -p "$out"
+# demwarp.kernels is the top-level kernels/ (pyproject's package-dir); with demwarp on PYTHONPATH and not
+# installed, it is linked into place
+python3 -c "import demwarp.kernels" 2>/dev/null || ln -sfn "$PWD/kernels" "$PWD/demwarp/kernels"
 quiet() { grep -v "^Module"; }
 tp() {
   tag=$1; limit=$2; shift 2
@@ -87,8 +93,24 @@ settle)
   timeout -s TERM 540 python3 -m demwarp.scenario scenarios/paper/impact_phi0554.yaml --device cuda --quiet $where \
     2>&1 | quiet | tee -a "$out/settle.log"
   ;;
+ab)
+  base=$(cd "${3:?BASE: an older copy of demwarp/, kernels/ and benchmarks/}" && pwd)
+  precs=("${@:4}"); [ ${#precs[@]} -gt 0 ] || precs=(float32 mixed)
+  [ -e "$base/demwarp/kernels" ] || ln -sfn "$base/kernels" "$base/demwarp/kernels"  # (BASE is never installed)
+  nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$out/gpu.txt"
+  date -u | tee -a "$out/gpu.txt"
+  for round in 1 2; do
+    for prec in "${precs[@]}"; do
+      tp "_head_${prec}_$round" 60 --sizes 1e6 --precision "$prec" | grep "^N=" | sed "s/^/head /" >> "$out/ab.log"
+      (cd "$base" && PYTHONPATH="$base:${PYTHONPATH:-}" timeout 60 python3 benchmarks/throughput.py --device cuda:0 \
+        --out "$out" --tag "_base_${prec}_$round" --pair-list half --slot-layout column --sizes 1e6 --precision "$prec" \
+        2>&1 | grep "^N=" | sed "s/^/base /" >> "$out/ab.log")
+    done
+  done
+  cat "$out/ab.log"
+  ;;
 *)
-  echo "unknown part: $part (throughput, tests, precision, late, beds, study, paper or settle)" >&2
+  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper or settle)" >&2
   exit 2
   ;;
 esac
