@@ -393,6 +393,8 @@ def figures(study=STUDY):
     import matplotlib
 
     matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
     from demwarp import plot
 
     study = pathlib.Path(study)
@@ -406,6 +408,7 @@ def figures(study=STUDY):
     def save(fig, name, note):
         fig.suptitle(note, fontsize="small")
         fig.savefig(study / name, dpi=130)
+        plt.close(fig)  # (pyplot keeps every figure open until closed)
         written.append(name)
 
     if plain:
