@@ -26,7 +26,7 @@
 set -u
 part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper or settle}
 out=${2:?output directory}
-mkdir -p "$out"
+mkdir -p "$out" && out=$(cd "$out" && pwd)  # (absolute: the ab part runs from another folder too)
 # demwarp.kernels is the top-level kernels/ (pyproject's package-dir); with demwarp on PYTHONPATH and not
 # installed, it is linked into place
 python3 -c "import demwarp.kernels" 2>/dev/null || ln -sfn "$PWD/kernels" "$PWD/demwarp/kernels"
@@ -102,9 +102,8 @@ ab)
   for round in 1 2; do
     for prec in "${precs[@]}"; do
       tp "_head_${prec}_$round" 60 --sizes 1e6 --precision "$prec" | grep "^N=" | sed "s/^/head /" >> "$out/ab.log"
-      (cd "$base" && PYTHONPATH="$base:${PYTHONPATH:-}" timeout 60 python3 benchmarks/throughput.py --device cuda:0 \
-        --out "$out" --tag "_base_${prec}_$round" --pair-list half --slot-layout column --sizes 1e6 --precision "$prec" \
-        2>&1 | grep "^N=" | sed "s/^/base /" >> "$out/ab.log")
+      (cd "$base" && PYTHONPATH="$base:${PYTHONPATH:-}" tp "_base_${prec}_$round" 60 --sizes 1e6 --precision "$prec") \
+        | grep "^N=" | sed "s/^/base /" >> "$out/ab.log"
     done
   done
   cat "$out/ab.log"

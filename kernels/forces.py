@@ -162,7 +162,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
     has_residual = bool(compensated)
     # the residuals change a distance by at most √3·2⁻²⁴ ≈ 1.03e-7 per metre of |x_i|∞ + |x_j|∞ ≤ 2|x_i|∞ + reach
     # (see the pair loop); 4e-7 leaves a factor 4 to spare
-    residual_slack = scalar(4.0e-7)
+    residual_slack = 4.0e-7
     has_projectiles = bool(projectiles)
     scatter = bool(half)
     has_friction = bool(friction)
@@ -254,10 +254,10 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         i = wp.tid()
         xi = x[i]
         lo_i = vec3(scalar(0.0))
-        coord_i = scalar(0.0)  # |x_i|∞ [m], the scale of the residuals (compensated only)
+        slack_i = scalar(0.0)  # the residuals' share of a distance from i [m] beyond the reach's (compensated only)
         if wp.static(has_residual):
             lo_i = x_lo[i]
-            coord_i = wp.max(wp.max(wp.abs(xi[0]), wp.abs(xi[1])), wp.abs(xi[2]))
+            slack_i = scalar(2.0 * residual_slack) * wp.max(wp.max(wp.abs(xi[0]), wp.abs(xi[1])), wp.abs(xi[2]))
         vi = v[i]
         wi = w[i]
         ri = radius[i]
@@ -280,7 +280,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                 # |x_lo_i − x_lo_j| ≤ √3·2⁻²⁴(|x_i|∞ + |x_j|∞), each residual below half an ulp of its coordinate:
                 # only a pair within reach + that slack can touch, so only its partner's residual is gathered
                 # (the pairs apart, most of the list, are decided as before: the same forces bit for bit)
-                near = reach + residual_slack * (reach + scalar(2.0) * coord_i)
+                near = scalar(1.0 + residual_slack) * reach + slack_i
                 if dist_sq < near * near:
                     d = d + (lo_i - x_lo[j])
                     dist_sq = wp.dot(d, d)
