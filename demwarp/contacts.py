@@ -21,6 +21,7 @@ from demwarp.kernels.grid import make_gather, make_grid_kernels
 from demwarp.kernels.types import make_types
 
 from .history_rows import MIN_CAPACITY, capacity_for, held_mask, mirrored_rows, owned_rows
+from .packed_history import PackedHistory
 
 log = logging.getLogger(__name__)
 
@@ -158,7 +159,7 @@ class Contacts:
     def strides(self) -> tuple:
         """(row_stride, slot_stride): slot k of row i sits at ``i * row_stride + k * slot_stride`` of the row
         arrays ((1, N) for column slots, (K, 1) for row slots)."""
-        return (1, self.grain_count) if self.column else (self.capacity, 1)
+        return self.strides_for(self.capacity)
 
     def host_rows(self, array) -> np.ndarray:
         """A row array (device or host copy, (N*K,) or (N*K, 3)) on the host as (N, K) or (N, K, 3), memory
@@ -316,40 +317,35 @@ class Contacts:
         return values[:n]
 
     def reorder_buffers(self, spare=None):
-        """The buffers a reordering permutes through, as ``through(dtype, length)``: one that ``spare(dtype, length)``
-        lends (the solver lends its restore point's, idle between blocks), else for the springs' rows one allocated
-        for the call and let go after it (no spring-sized scratch stays allocated: 12 K bytes per grain in
-        float32), else :meth:`scratch`."""
-        springs = (self.vec3, self.grain_count * self.capacity)
+        """The buffers a reordering permutes per-grain arrays through, as ``through(dtype, length)``: one that
+        ``spare(dtype, length)`` lends (the solver lends its restore point's, idle between blocks), else
+        :meth:`scratch`. (The rows move through a packed copy, :meth:`permute`.)"""
 
         def through(dtype, length):
             lent = spare(dtype, length) if spare is not None else None
-            if lent is not None:
-                return lent
-            if (dtype, length) == springs:
-                return wp.empty(int(length), dtype=dtype, device=self.device)
-            return self.scratch(dtype, length)
+            return lent if lent is not None else self.scratch(dtype, length)
 
         return through
 
-    def permute(self, perm, spare=None):
+    def permute(self, perm, spare=None, packed=None):
         """Move the rows of the history with the grains (``perm[i]``: old index of new grain i) and renumber the
-        partners' indices into the new order, in place (the list stays valid; no rebuild is needed), through
+        partners' indices into the new order, in place (the list stays valid; no rebuild is needed).
+
+        The rows and wall springs go through a packed copy (``packed``, a :class:`PackedHistory` whose buffers are
+        free now, e.g. the solver's restore point's; None: one for the call), the per-grain arrays through
         :meth:`reorder_buffers` of ``spare``."""
         n = self.grain_count
         if n == 0:
             return
+        packed = packed if packed is not None else PackedHistory()
+        copy = packed.pack(self)  # (old order)
         through = self.reorder_buffers(spare)
-        rows, walls = (self.capacity, self.strides), (self.wall_count, (self.wall_count, 1))
-        for name, (width, strides) in (("nbr_index", rows), ("nbr_count", (1, None)), ("spring_t", rows),
-                                       ("spring_r", rows), ("wall_spring_t", walls), ("wall_spring_r", walls),
-                                       ("wall_held", (min(self.wall_count, 1), None)), ("x_at_build", (1, None))):
-            if width:
-                permute_in_place(getattr(self, name), perm, width, through, strides)
+        for name in ("nbr_count", "wall_held", "x_at_build"):
+            if getattr(self, name).shape[0]:
+                permute_in_place(getattr(self, name), perm, 1, through)
         inverse = self.scratch(wp.int32, n, 2)
         wp.launch(self.kernels.invert_permutation, dim=n, inputs=[perm], outputs=[inverse], device=self.device)
-        wp.launch(self.kernels.renumber_rows, dim=(n, self.capacity), inputs=[inverse, self.nbr_count, *self.strides],
-                  outputs=[self.nbr_index], device=self.device)
+        PackedHistory.unpack(copy, self, perm=perm, inverse=inverse)
 
     def partner_ids(self, state) -> np.ndarray:
         """(N, K) int32 on the host, memory order: the stable id of each slot's partner (0 past a row's count)."""
@@ -409,10 +405,26 @@ class Contacts:
         self.rebuilds = int(rebuilds)
 
     def arrays(self) -> dict:
-        """The history arrays (and the build counter) by attribute name, for restore points."""
+        """The history arrays (and the build counter) by attribute name."""
         return {name: getattr(self, name) for name in
                 ("nbr_index", "nbr_count", "spring_t", "spring_r", "wall_spring_t",
                  "wall_spring_r", "wall_held", "x_at_build", "_rebuilds")}
+
+    def per_grain_arrays(self) -> dict:
+        """The history arrays of one entry per grain (and the build counter) by attribute name: what a restore
+        point copies whole beside the packed rows and wall springs (:class:`PackedHistory`)."""
+        return {name: getattr(self, name) for name in ("nbr_count", "wall_held", "x_at_build", "_rebuilds")}
+
+    def strides_for(self, capacity: int) -> tuple:
+        """:attr:`strides` of rows of ``capacity`` slots."""
+        return (1, self.grain_count) if self.column else (int(capacity), 1)
+
+    def empty_rows(self, capacity: int) -> dict:
+        """New (unfilled) row arrays of ``capacity`` slots: ``nbr_index``, ``spring_t``, ``spring_r``."""
+        size = self.grain_count * int(capacity)
+        return {"nbr_index": wp.zeros(size, dtype=wp.int32, device=self.device),
+                "spring_t": wp.zeros(size, dtype=self.vec3, device=self.device),
+                "spring_r": wp.zeros(size, dtype=self.vec3, device=self.device)}
 
     def memory(self) -> dict:
         """Bytes of the device arrays held [B]: ``contacts`` (rows, springs, walls' springs, flags), ``scratch``

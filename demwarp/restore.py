@@ -1,13 +1,17 @@
 """Restore points: a copy of everything a step block changes, taken before the block, so that the solver can
 go back to the last good state (after numerical trouble) or run the block again (after a row outgrew its slots).
 
-The copies go into buffers reused from block to block. Between blocks they are idle, and a reordering may
-borrow one as scratch (:meth:`RestorePoints.idle_buffer`): the next block takes a new copy anyway.
+The per-grain arrays are copied whole; the contact history's rows and wall springs are packed (only the used
+slots and the held springs, :class:`~demwarp.packed_history.PackedHistory`). The copies go into buffers reused
+from block to block. Between blocks they are idle, and a reordering may borrow them as scratch
+(:meth:`RestorePoints.idle_buffer`, :attr:`RestorePoints.history`): the next block takes a new copy anyway.
 """
 
 from __future__ import annotations
 
 import warp as wp
+
+from .packed_history import PackedHistory
 
 
 class RestorePoints:
@@ -15,10 +19,12 @@ class RestorePoints:
 
     def __init__(self):
         self._buffers = {}
+        #: the packed contact history's buffers (lent to reorderings between blocks)
+        self.history = PackedHistory()
 
-    def take(self, live: dict, **info) -> dict:
-        """Copy the ``live`` arrays (a dict key → array) into the reused buffers; returns the point (the copies and
-        ``info``, e.g. the step and the rows' capacity)."""
+    def take(self, live: dict, contacts, **info) -> dict:
+        """Copy the ``live`` arrays (a dict key → array) into the reused buffers and pack ``contacts``' history;
+        returns the point (the copies, the packed history and ``info``, e.g. the step and the rows' capacity)."""
         buffers = {}
         for key, a in live.items():
             buffer = self._buffers.get(key)
@@ -27,19 +33,21 @@ class RestorePoints:
             wp.copy(buffer, a)
             buffers[key] = buffer
         self._buffers = buffers
-        return {"arrays": buffers, **info}
+        return {"arrays": buffers, "history": self.history.pack(contacts), "capacity": contacts.capacity, **info}
 
     @staticmethod
-    def copy_back(point, live: dict) -> dict:
-        """Copy a point's arrays back into the ``live`` ones of the same shape; returns the keys whose live array
-        changed shape since (rows that grew), each with a copy of its old array to put in its place."""
-        replaced = {}
+    def copy_back(point, live: dict, contacts) -> dict | None:
+        """Copy a point's arrays back into the ``live`` ones and unpack its history into ``contacts``; returns
+        None, or, when the rows grew since the point, new rows of the point's capacity that hold its history
+        (``nbr_index``, ``spring_t``, ``spring_r``: the contacts take them back with that capacity)."""
         for key, buffer in point["arrays"].items():
-            if live[key].shape == buffer.shape:
-                wp.copy(live[key], buffer)
-            else:
-                replaced[key] = wp.clone(buffer)
-        return replaced
+            wp.copy(live[key], buffer)
+        if contacts.capacity == point["capacity"]:
+            PackedHistory.unpack(point["history"], contacts)
+            return None
+        rows = contacts.empty_rows(point["capacity"])
+        PackedHistory.unpack(point["history"], contacts, rows=rows, strides=contacts.strides_for(point["capacity"]))
+        return rows
 
     def idle_buffer(self, dtype, length):
         """A buffer of ``dtype`` and ``length`` to use as scratch between blocks (its copy is void then), or None."""
@@ -50,4 +58,4 @@ class RestorePoints:
 
     def arrays(self) -> list:
         """The buffers held (for the memory census)."""
-        return list(self._buffers.values())
+        return list(self._buffers.values()) + self.history.arrays()

@@ -393,7 +393,7 @@ class Solver:
         through = c.reorder_buffers(spare)
         for name in st.per_grain:
             permute_in_place(getattr(st, name), perm, 1, through)
-        c.permute(perm, spare=spare)
+        c.permute(perm, spare=spare, packed=self.restore_points.history)
         pj = self.projectiles
         if pj.count:
             permute_in_place(pj.spring_t, perm, pj.count, through)
@@ -452,23 +452,24 @@ class Solver:
                            max_displacement=float(self._displacement.numpy()[0]), rebuilds=self.contacts.rebuilds)
 
     def _live_arrays(self) -> dict:
-        """What a block changes: the moving state, the contact history, the projectiles (the grains' radius, mass,
-        material and ids change only by a reordering, which happens between blocks)."""
+        """What a block changes, less the contacts' rows and wall springs (packed apart): the moving state, the
+        contacts' per-grain arrays, the projectiles (the grains' radius, mass, material and ids change only by a
+        reordering, which happens between blocks)."""
         st, c, pj = self.state, self.contacts, self.projectiles
         arrays = {("state", name): getattr(st, name) for name in st.moving}
-        arrays.update({("contacts", name): a for name, a in c.arrays().items()})
+        arrays.update({("contacts", name): a for name, a in c.per_grain_arrays().items()})
         arrays.update({("projectiles", name): a for name, a in pj.arrays().items()})
         return arrays
 
     def _restore_point(self):
-        """Copies of the state, the contact history and the projectiles (into buffers reused block to block)."""
-        return self.restore_points.take(self._live_arrays(), capacity=self.contacts.capacity, step=self.clock.step)
+        """Copies of the state, the contact history (packed) and the projectiles (into buffers reused block to
+        block)."""
+        return self.restore_points.take(self._live_arrays(), self.contacts, step=self.clock.step)
 
     def _restore(self, point):
-        replaced = RestorePoints.copy_back(point, self._live_arrays())
-        # rows that grew since the point: the contacts take their old arrays and capacity back
-        self.contacts.restore_rows({name: a for (owner, name), a in replaced.items() if owner == "contacts"},
-                                   point["capacity"])
+        rows = RestorePoints.copy_back(point, self._live_arrays(), self.contacts)
+        if rows is not None:  # the rows grew since the point: the contacts take rows of its capacity back
+            self.contacts.restore_rows(rows, point["capacity"])
         self.sampler.void()  # samples past the restore point are void
         self.clock.step = point["step"]
 

@@ -19,6 +19,6 @@ def make_grid_kernels(scalar):
             displacement_exceeds=cells.displacement_exceeds, clear_cells=cells.clear_cells,
             link_cells=cells.link_cells, fill_neighbors=cells.fill_neighbors, finish_build=cells.finish_build,
             remap_history=history.remap_history, cell_keys=reorder.cell_keys,
-            invert_permutation=reorder.invert_permutation, renumber_rows=reorder.renumber_rows,
+            invert_permutation=reorder.invert_permutation,
         )
     return _kernels[scalar]

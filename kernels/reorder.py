@@ -10,7 +10,8 @@ _kernels = {}
 
 
 def make_reorder_kernels(scalar):
-    """Return ``cell_keys``, ``invert_permutation`` and ``renumber_rows`` for one scalar type, as a namespace."""
+    """Return ``cell_keys`` and ``invert_permutation`` for one scalar type, as a namespace (the rows move and their
+    partners are renumbered through a packed copy, :mod:`demwarp.kernels.packing`)."""
     if scalar in _kernels:
         return _kernels[scalar]
     vec3 = wp.types.vector(3, scalar)
@@ -44,23 +45,7 @@ def make_reorder_kernels(scalar):
         i = wp.tid()
         inverse[perm[i]] = i
 
-    @wp.kernel(module="unique", enable_backward=False)
-    def renumber_rows(
-        inverse: wp.array(dtype=wp.int32),
-        nbr_count: wp.array(dtype=wp.int32),
-        row_stride: int,
-        slot_stride: int,
-        # outputs
-        nbr_index: wp.array(dtype=wp.int32),
-    ):
-        """Each used slot's partner index into the new order (slots past a row's count are left alone)."""
-        i, k = wp.tid()
-        if k < nbr_count[i]:
-            s = i * row_stride + k * slot_stride
-            nbr_index[s] = inverse[nbr_index[s]]
-
-    _kernels[scalar] = Namespace(cell_keys=cell_keys, invert_permutation=invert_permutation,
-                                 renumber_rows=renumber_rows)
+    _kernels[scalar] = Namespace(cell_keys=cell_keys, invert_permutation=invert_permutation)
     return _kernels[scalar]
 
 

@@ -154,8 +154,9 @@ def test_rebuilds_and_reordering_do_not_change_the_trajectory(bed_simulation, ra
 @pytest.mark.parametrize("keep_last_good", [True, False])
 def test_no_spring_sized_scratch_stays_allocated(bed_simulation, random_bed, device, tmp_path, keep_last_good):
     """After rebuilds and reorderings the list holds no scratch the size of a spring array (the rebuild carries the
-    springs in place, a reordering borrows the idle restore point's buffers or lets its own go), and the memory
-    census adds up: the rows and springs take 28 B per slot (index and two vec3 springs, float32)."""
+    springs in place, a reordering moves the rows through a packed copy), and the memory census adds up: the rows
+    and springs take 28 B per slot (index and two vec3 springs, float32), the restore point (and the reorderings'
+    packed copy) 28 B per listed pair, never a copy of the full rows."""
     import warp as wp
 
     g = random_bed(216, d_min=1.2e-3, spacing=1.0, speed=0.5)
@@ -174,7 +175,12 @@ def test_no_spring_sized_scratch_stays_allocated(bed_simulation, random_bed, dev
     assert census["total"] == sum(v for k, v in census.items() if k not in ("total", "device_pool"))
     assert census["contacts"] >= 28 * spring_rows
     assert census["scratch"] == sum(b.capacity for b in c._scratch.values())
-    assert (census["restore_point"] >= 28 * spring_rows) == keep_last_good
+    listed = int(c.nbr_count.numpy().sum())
+    assert listed < 0.8 * spring_rows  # (rows with room to spare: a packed copy is smaller)
+    packed = sum(b.capacity for b in sim.solver.restore_points.history.arrays())
+    assert 28 * listed <= packed < 28 * spring_rows
+    moving = sum(getattr(sim.state, name).capacity for name in sim.state.moving)
+    assert (census["restore_point"] - packed >= moving) == keep_last_good  # the state's copy beside it
     assert wp.get_device(device).is_cuda == ("device_pool" in census)
 
 

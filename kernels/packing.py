@@ -1,0 +1,165 @@
+"""Packed contact history: the used slots of every neighbour row, and every wall spring a sphere holds, side by
+side (a compressed-row copy), for restore points and reorderings (docs/design.md §5).
+
+A row of K slots holds ``count[i]`` partners, 4.8 on average against K = 15 in a settled bed, so a copy of the used
+slots moves and keeps about a third of the rows' bytes. Row i's entries start at ``offset[i]`` (an exclusive scan
+of the counts); its wall springs start at ``wall_offset[i]``, one entry per wall its ``wall_held`` mask keeps (the
+other walls' springs are zero, docs/physics.md §5), each with the wall's slot.
+"""
+
+import warp as wp
+
+from .forces import HELD_BITS
+from .types import Namespace
+
+_kernels = {}
+
+
+@wp.func
+def wall_kept(held: int, k: int) -> int:
+    """Whether wall k's springs may be non-zero under a ``wall_held`` mask (walls from ``HELD_BITS`` on always)."""
+    if k >= HELD_BITS:
+        return 1
+    if (held & (int(1) << k)) != 0:
+        return 1
+    return 0
+
+
+@wp.func
+def count_walls(held: int, wall_count: int) -> int:
+    """The walls whose springs a sphere of mask ``held`` may hold."""
+    m = int(0)
+    for k in range(wall_count):
+        m += wall_kept(held, k)
+    return m
+
+
+@wp.kernel(module="unique", enable_backward=False)
+def count_kept_walls(
+    held: wp.array(dtype=wp.int32),
+    wall_count: int,
+    # outputs
+    kept: wp.array(dtype=wp.int32),
+):
+    """kept[i]: the walls whose springs sphere i may hold."""
+    i = wp.tid()
+    kept[i] = count_walls(held[i], wall_count)
+
+
+@wp.kernel(module="unique", enable_backward=False)
+def packed_lengths(
+    count: wp.array(dtype=wp.int32),
+    offset: wp.array(dtype=wp.int32),
+    wall_kept_count: wp.array(dtype=wp.int32),
+    wall_offset: wp.array(dtype=wp.int32),
+    last: int,
+    # outputs
+    lengths: wp.array(dtype=wp.int32),
+):
+    """lengths = (row entries, wall entries) of the packed copy (one thread; ``last`` is the last grain)."""
+    lengths[0] = offset[last] + count[last]
+    lengths[1] = wall_offset[last] + wall_kept_count[last]
+
+
+def make_packing_kernels(scalar):
+    """Return the kernels that pack a list's history (``pack_history``) and unpack it, in place or permuted
+    (``unpack_history``), for one scalar type, as a namespace."""
+    if scalar in _kernels:
+        return _kernels[scalar]
+    vec3 = wp.types.vector(3, scalar)
+
+    @wp.kernel(module="unique", enable_backward=False)
+    def pack_history(
+        count: wp.array(dtype=wp.int32),
+        offset: wp.array(dtype=wp.int32),
+        row_stride: int,
+        slot_stride: int,
+        nbr_index: wp.array(dtype=wp.int32),
+        spring_t: wp.array(dtype=vec3),
+        spring_r: wp.array(dtype=vec3),
+        held: wp.array(dtype=wp.int32),
+        wall_offset: wp.array(dtype=wp.int32),
+        wall_count: int,
+        wall_spring_t: wp.array(dtype=vec3),
+        wall_spring_r: wp.array(dtype=vec3),
+        # outputs
+        packed_index: wp.array(dtype=wp.int32),
+        packed_t: wp.array(dtype=vec3),
+        packed_r: wp.array(dtype=vec3),
+        packed_wall: wp.array(dtype=wp.int32),
+        packed_wall_t: wp.array(dtype=vec3),
+        packed_wall_r: wp.array(dtype=vec3),
+    ):
+        """Row i's used slots (partner index, ξ [m], M [N m]) to entries offset[i]...; its kept wall springs (wall
+        slot, ξ, M) to wall_offset[i]... Slot k of row i is ``i * row_stride + k * slot_stride``."""
+        i = wp.tid()
+        o = offset[i]
+        for k in range(count[i]):
+            s = i * row_stride + k * slot_stride
+            packed_index[o + k] = nbr_index[s]
+            packed_t[o + k] = spring_t[s]
+            packed_r[o + k] = spring_r[s]
+        o = wall_offset[i]
+        for k in range(wall_count):
+            if wall_kept(held[i], k) != 0:
+                packed_wall[o] = k
+                packed_wall_t[o] = wall_spring_t[i * wall_count + k]
+                packed_wall_r[o] = wall_spring_r[i * wall_count + k]
+                o += 1
+
+    @wp.kernel(module="unique", enable_backward=False)
+    def unpack_history(
+        count: wp.array(dtype=wp.int32),
+        held: wp.array(dtype=wp.int32),
+        permuted: int,
+        perm: wp.array(dtype=wp.int32),
+        inverse: wp.array(dtype=wp.int32),
+        offset: wp.array(dtype=wp.int32),
+        wall_offset: wp.array(dtype=wp.int32),
+        row_stride: int,
+        slot_stride: int,
+        wall_count: int,
+        packed_index: wp.array(dtype=wp.int32),
+        packed_t: wp.array(dtype=vec3),
+        packed_r: wp.array(dtype=vec3),
+        packed_wall: wp.array(dtype=wp.int32),
+        packed_wall_t: wp.array(dtype=vec3),
+        packed_wall_r: wp.array(dtype=vec3),
+        # outputs
+        nbr_index: wp.array(dtype=wp.int32),
+        spring_t: wp.array(dtype=vec3),
+        spring_r: wp.array(dtype=vec3),
+        wall_spring_t: wp.array(dtype=vec3),
+        wall_spring_r: wp.array(dtype=vec3),
+    ):
+        """Row i (``count[i]`` slots; slots past it are left alone) and wall springs i (the walls that ``held[i]``
+        does not keep set to zero) from the packed entries of grain i or, if ``permuted``, of grain perm[i] of the
+        packed order, each partner index j then renumbered to inverse[j]. ``count`` and ``held`` are in the
+        target order (already permuted); ``offset`` and ``wall_offset`` in the packed one."""
+        i = wp.tid()
+        src = i
+        if permuted != 0:
+            src = perm[i]
+        o = offset[src]
+        for k in range(count[i]):
+            s = i * row_stride + k * slot_stride
+            j = packed_index[o + k]
+            if permuted != 0:
+                j = inverse[j]
+            nbr_index[s] = j
+            spring_t[s] = packed_t[o + k]
+            spring_r[s] = packed_r[o + k]
+        if wall_count > 0:
+            zero = vec3(scalar(0.0))
+            for k in range(wall_count):
+                wall_spring_t[i * wall_count + k] = zero
+                wall_spring_r[i * wall_count + k] = zero
+            o = wall_offset[src]
+            for m in range(count_walls(held[i], wall_count)):
+                k = packed_wall[o + m]
+                wall_spring_t[i * wall_count + k] = packed_wall_t[o + m]
+                wall_spring_r[i * wall_count + k] = packed_wall_r[o + m]
+
+    _kernels[scalar] = Namespace(pack_history=pack_history, unpack_history=unpack_history,
+                                 count_kept_walls=count_kept_walls, packed_lengths=packed_lengths)
+    return _kernels[scalar]

@@ -1,0 +1,79 @@
+"""The packed copy of the contact history (restore points, reorderings): only the used slots and the held wall
+springs are kept, and they come back exactly, in place, into rows of another capacity, or in a new order."""
+
+import numpy as np
+import pytest
+
+from demwarp.packed_history import PackedHistory
+
+HISTORY = ("count", "partner", "spring_t", "spring_r", "wall_spring_t", "wall_spring_r")
+
+
+def _bed(bed_simulation, random_bed, tmp_path, device, pair_list, slot_layout, steps=300):
+    """343 grains shaken in a box a little wider than the cloud, so that they touch each other and the walls."""
+    g = random_bed(343, d_min=1.0e-3, d_max=1.4e-3, spacing=1.0, speed=0.5)
+    sim = bed_simulation(tmp_path, g, device, precision="float32",
+                         container="{shape: box, size: [0.011, 0.011], material: steel}",
+                         extra=[f"solver.pair_list={pair_list}", f"solver.slot_layout={slot_layout}"])
+    sim.solver.setup()
+    sim.solver.advance(steps)
+    return sim
+
+
+def _assert_same_history(a, b):
+    for name in HISTORY:
+        assert np.array_equal(a[name], b[name]), name
+
+
+@pytest.mark.parametrize("slot_layout", ["row", "column"])
+@pytest.mark.parametrize("pair_list", ["full", "half"])
+def test_a_packed_copy_gives_the_history_back_exactly(bed_simulation, random_bed, tmp_path, device, pair_list,
+                                                       slot_layout):
+    sim = _bed(bed_simulation, random_bed, tmp_path, device, pair_list, slot_layout)
+    c, st = sim.contacts, sim.state
+    before = c.history_rows(st)
+    count = c.nbr_count.numpy()
+    held = c.wall_held.numpy()
+    # the bed exercises what the copy must keep: listed pairs with springs, and walls holding springs
+    assert np.abs(before["spring_t"]).max() > 0 and np.abs(before["wall_spring_t"]).max() > 0
+    assert 0 < count.sum() < 0.8 * count.size * c.capacity  # rows with empty slots, which the copy leaves out
+    copy = PackedHistory().pack(c)
+    assert copy["entries"] == count.sum()
+    assert copy["wall_entries"] == sum(bin(int(h)).count("1") for h in held)
+    # spoil every live slot and wall spring, then unpack
+    for name in ("spring_t", "spring_r", "wall_spring_t", "wall_spring_r"):
+        getattr(c, name).fill_(1.0)
+    c.nbr_index.fill_(0)
+    PackedHistory.unpack(copy, c)
+    _assert_same_history(before, c.history_rows(st))
+    free = (held[:, None] >> np.arange(c.wall_count)[None, :]) & 1 == 0
+    assert not np.abs(c.wall_spring_t.numpy().reshape(-1, c.wall_count, 3)[free]).any()  # released walls: zero
+
+
+@pytest.mark.parametrize("pair_list", ["full", "half"])
+def test_a_packed_copy_fills_rows_of_another_capacity(bed_simulation, random_bed, tmp_path, device, pair_list):
+    """A restore point taken before the rows grew gives its history back in rows of its own capacity."""
+    sim = _bed(bed_simulation, random_bed, tmp_path, device, pair_list, "column")
+    c, st = sim.contacts, sim.state
+    before, capacity = c.history_rows(st), c.capacity
+    copy = PackedHistory().pack(c)
+    c.grow(capacity + 7)
+    rows = c.empty_rows(capacity)
+    PackedHistory.unpack(copy, c, rows=rows, strides=c.strides_for(capacity))
+    c.restore_rows(rows, capacity)
+    assert c.capacity == capacity and c.nbr_index.shape[0] == st.grain_count * capacity
+    _assert_same_history(before, c.history_rows(st))
+
+
+@pytest.mark.parametrize("slot_layout", ["row", "column"])
+@pytest.mark.parametrize("pair_list", ["full", "half"])
+def test_a_reordering_moves_the_history_with_the_grains(bed_simulation, random_bed, tmp_path, device, pair_list,
+                                                        slot_layout):
+    """The rows go through a packed copy in a reordering: by stable id, every pair keeps its springs and every
+    grain its wall springs, while the memory order changes."""
+    sim = _bed(bed_simulation, random_bed, tmp_path, device, pair_list, slot_layout)
+    c, st = sim.contacts, sim.state
+    before, ids = c.history_rows(st), st.grain_id.numpy().copy()
+    sim.solver.reorder(rebuild=False)
+    assert not np.array_equal(ids, st.grain_id.numpy())
+    _assert_same_history(before, c.history_rows(st))
