@@ -1,13 +1,14 @@
 """Parameter sweeps on Dask (docs/design.md §10).
 
-    python -m demwarp.sweep SWEEP.yaml [--scheduler local|serial|ADDRESS] [--workers N] [--out DIR]
-                                       [--max-time SECONDS] [--skip-done TABLE.csv]
+    python -m demwarp.sweep SWEEP.yaml [--scheduler local|serial|ADDRESS] [--workers N] [--gpus all|N|LIST]
+                                       [--out DIR] [--max-time SECONDS] [--skip-done TABLE.csv]
 
 A sweep file names a base scene and the overrides to vary, in ``--set`` syntax::
 
     base: ../impact.yaml              # the base scene (relative to this file)
     out: runs/sweep-morphology        # where the runs go, relative to this file (--out wins)
     device: auto                      # each run's --device (cuda: one Dask worker per GPU)
+    gpus: all                         # cuda: the GPUs to use (all, a count, or a list such as "0,2"; --gpus wins)
     impact_keys: [stages.impact, stages.relax]   # keys that do not change the bed (prefixes)
     set:                              # overrides of every run (before its own)
       stages.impact.duration: 0.1
@@ -28,6 +29,11 @@ and ``done.json`` once finished), and ``table.csv`` / ``table.h5``: one row per 
 (``set:<key>`` columns), status, error and ``/results``, rewritten as runs finish. A sweep run again skips what
 is done (an interrupted sweep resumes). Progress lines give the done / running / failed counts; the Dask
 dashboard address is printed at the start.
+
+With ``device: cuda`` the local cluster has one worker per GPU (``--gpus``; :mod:`demwarp.gpu_cluster`): each
+worker's process sees its GPU alone and offers one ``GPU`` resource, each run asks for one, so every GPU runs one
+simulation at a time. A worker lost mid-run (its process killed, its node gone) has its run sent SIGTERM, which
+checkpoints it, and Dask gives the run to another worker, which resumes it from that checkpoint.
 
 ``--scheduler serial`` runs the beds, then the impacts, one after another in this process, without Dask (a machine
 without ``distributed``, or one GPU). With ``--max-time`` it starts no run after that many seconds and stops the
@@ -55,10 +61,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import ConfigError
+from .gpu_cluster import choose_gpus, gpu_cluster, gpu_count, task_resources, visible_gpus, worker_device
 
 log = logging.getLogger(__name__)
 
-SWEEP_KEYS = ("base", "out", "device", "impact_keys", "set", "grid", "runs", "name", "workers")
+SWEEP_KEYS = ("base", "out", "device", "impact_keys", "set", "grid", "runs", "name", "workers", "gpus")
 
 
 @dataclass
@@ -72,6 +79,7 @@ class Sweep:
     impact_keys: tuple = ("stages.impact", "stages.relax")
     runs: list = field(default_factory=list)  # list of dicts {key: value-as-YAML-text}
     workers: int | None = None
+    gpus: str | None = None  # cuda: "all", a count or a list of GPUs (see demwarp.gpu_cluster.choose_gpus)
 
 
 def _text(value) -> str:
@@ -119,7 +127,8 @@ def load_sweep(path, out=None) -> Sweep:
     out_dir = pathlib.Path(out) if out else path.parent / str(raw.get("out", f"runs/sweep-{path.stem}"))
     impact_keys = tuple(raw.get("impact_keys", ("stages.impact", "stages.relax")))
     return Sweep(source=path, base=base, out=out_dir, device=str(raw.get("device", "auto")),
-                 impact_keys=impact_keys, runs=runs, workers=raw.get("workers"))
+                 impact_keys=impact_keys, runs=runs, workers=raw.get("workers"),
+                 gpus=None if raw.get("gpus") is None else str(raw["gpus"]))
 
 
 def _digest(obj) -> str:
@@ -182,26 +191,39 @@ def _plain(raw, base_dir):
     return data
 
 
-def _worker_device(device: str) -> str:
-    """cuda on a worker of a local per-GPU cluster: the GPU of the worker's index."""
-    if device != "cuda":
-        return device
-    try:
-        from distributed import get_worker
+#: run before a run's command (``python -c``): have Linux send it SIGTERM when the thread that started it dies
+#: (prctl's PR_SET_PDEATHSIG, kept over the exec), then exec the command; exits 1 if that parent is already gone
+_TERM_WITH_PARENT = (
+    "import ctypes, ctypes.util, os, signal, sys\n"
+    "try:\n"
+    "    ctypes.CDLL(ctypes.util.find_library('c') or 'libc.so.6').prctl(1, int(signal.SIGTERM))\n"
+    "except (OSError, AttributeError):\n"
+    "    pass\n"
+    "if os.getppid() != int(sys.argv[1]):\n"
+    "    sys.exit(1)\n"
+    "os.execv(sys.argv[2], sys.argv[2:])\n"
+)
 
-        name = get_worker().name
-        index = int(name) if str(name).isdigit() else 0
-    except (ImportError, ValueError):
-        index = 0
-    count = int(os.environ.get("DEMWARP_GPUS", "1"))
-    return f"cuda:{index % max(count, 1)}"
+
+def _term_with_parent(cmd: list) -> list:
+    """``cmd`` run so that it gets SIGTERM when this process (a Dask worker) dies: a lost worker's run then
+    checkpoints and stops instead of running on beside its retry (Linux; elsewhere the command runs as it is)."""
+    if not sys.platform.startswith("linux"):
+        return cmd
+    return [sys.executable, "-c", _TERM_WITH_PARENT, str(os.getpid()), *cmd]
 
 
 def run_job(job: dict, device: str, after=None, timeout=None) -> dict:
     """Run one scene in a subprocess (a Dask task): writes scene.yaml, overrides.json and, on success, done.json.
     Returns the job's outcome: status ok / failed / interrupted / skipped, the error line, the wall time. ``after``
     is the outcome of the bed this run starts from (a failed bed fails the run). After ``timeout`` seconds the run
-    is sent SIGTERM: it checkpoints and stops, and the outcome is "interrupted" (a later call resumes it)."""
+    is sent SIGTERM: it checkpoints and stops, and the outcome is "interrupted" (a later call resumes it).
+
+    The run holds a lock on its folder (``.running``, passed down to the scene's process) from start to exit, and
+    gets SIGTERM if this process dies: a retry of a lost worker's run waits for that run to checkpoint and stop,
+    then resumes it."""
+    import fcntl
+
     import yaml
 
     out = pathlib.Path(job["dir"])
@@ -214,27 +236,30 @@ def run_job(job: dict, device: str, after=None, timeout=None) -> dict:
     scene_path.write_text(yaml.safe_dump(job["scene"], sort_keys=False))
     (out / "overrides.json").write_text(json.dumps(job["overrides"], indent=1))
     t = time.perf_counter()
-    # (the sweep owns its run folders: a run that failed before is replaced, an interrupted one continued)
-    cmd = [sys.executable, "-m", "demwarp.scenario", str(scene_path), "--quiet", "--out", str(out), "--overwrite",
-           "--device", _worker_device(device)]
-    if (out / "checkpoint.h5").exists() and (out / "result.h5").exists():  # an interrupted run: continue it
-        cmd = [sys.executable, "-m", "demwarp.scenario", "--quiet", "--resume", str(out), "--device",
-               _worker_device(device)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        stdout, stderr = proc.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        proc.terminate()  # SIGTERM: the scene checkpoints at the end of its step block
-        stdout, stderr = proc.communicate()
-        return {"id": job["id"], "status": "interrupted", "error": "stopped at --max-time (resumable)",
-                "wall_s": time.perf_counter() - t}
+    with open(out / ".running", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # (an earlier attempt's run, a lost worker's, may still be checkpointing)
+        # (the sweep owns its run folders: a run that failed before is replaced, an interrupted one continued)
+        cmd = [sys.executable, "-m", "demwarp.scenario", str(scene_path), "--quiet", "--out", str(out),
+               "--overwrite", "--device", worker_device(device)]
+        if (out / "checkpoint.h5").exists() and (out / "result.h5").exists():  # an interrupted run: continue it
+            cmd = [sys.executable, "-m", "demwarp.scenario", "--quiet", "--resume", str(out), "--device",
+                   worker_device(device)]
+        proc = subprocess.Popen(_term_with_parent(cmd), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                pass_fds=(lock.fileno(),))
+        try:
+            stdout, stderr = proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            proc.terminate()  # SIGTERM: the scene checkpoints at the end of its step block
+            stdout, stderr = proc.communicate()
+            return {"id": job["id"], "status": "interrupted", "error": "stopped at --max-time (resumable)",
+                    "wall_s": time.perf_counter() - t}
     p = subprocess.CompletedProcess(cmd, proc.returncode, stdout, stderr)
     wall = time.perf_counter() - t
     if p.returncode != 0:
         lines = [ln for ln in p.stderr.strip().splitlines() if ln.startswith("error:")] or \
             p.stderr.strip().splitlines()[-1:] or [f"exit status {p.returncode}"]
         return {"id": job["id"], "status": "failed", "error": lines[-1], "exit_status": p.returncode, "wall_s": wall}
-    outcome = {"id": job["id"], "status": "ok", "error": "", "wall_s": wall, "device": _worker_device(device),
+    outcome = {"id": job["id"], "status": "ok", "error": "", "wall_s": wall, "device": worker_device(device),
                "date": time.strftime("%Y-%m-%d")}
     (out / "done.json").write_text(json.dumps(outcome))
     return outcome
@@ -290,17 +315,15 @@ def write_table(sweep: Sweep, impacts, outcomes):
     return rows
 
 
-def client_for(scheduler: str, workers: int | None, device: str):
-    """A Dask client: a new local cluster (one worker per GPU for cuda, else per CPU core) or an existing
-    scheduler at ``scheduler`` (an address such as tcp://host:8786)."""
+def client_for(scheduler: str, workers: int | None, device: str, gpus=None):
+    """A Dask client: a new local cluster or an existing scheduler at ``scheduler`` (an address such as
+    tcp://host:8786). The local cluster has, for cuda, one worker per GPU of ``gpus`` (:func:`choose_gpus`: "all",
+    a count, a list; None: ``workers`` GPUs, or all), each seeing that GPU alone (:func:`gpu_cluster`); else
+    ``workers`` processes (None: one per CPU core)."""
     from distributed import Client, LocalCluster
 
     if scheduler != "local":
         return Client(scheduler)
-    if workers is None:
-        gpus = _gpu_count() if device.startswith("cuda") else 0
-        workers = gpus if gpus else max(1, (os.cpu_count() or 1))
-        os.environ["DEMWARP_GPUS"] = str(gpus)
 
     def quiet():  # the in-process scheduler's INFO lines
         for name in list(logging.root.manager.loggerDict):
@@ -308,8 +331,11 @@ def client_for(scheduler: str, workers: int | None, device: str):
                 logging.getLogger(name).setLevel(logging.WARNING)
 
     quiet()
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
-                           silence_logs=logging.WARNING)
+    if device.startswith("cuda"):
+        cluster = gpu_cluster(choose_gpus(gpus if gpus is not None else workers, visible_gpus()))
+    else:
+        cluster = LocalCluster(n_workers=workers or max(1, (os.cpu_count() or 1)), threads_per_worker=1,
+                               processes=True, dashboard_address=":0", silence_logs=logging.WARNING)
     quiet()
     return Client(cluster)
 
@@ -325,10 +351,12 @@ def done_runs(table_path) -> set:
         return {row["run"] for row in csv.DictReader(fh) if row.get("status") == "ok" and row.get("run")}
 
 
-def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, quiet=False, max_time=None, skip=()) -> list:
+def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, gpus=None, quiet=False, max_time=None,
+              skip=()) -> list:
     """Plan the sweep, run the beds then the impacts (on Dask, or one after another with ``scheduler="serial"``,
     for at most ``max_time`` seconds), keep the table up to date; returns its rows. Runs whose id is in ``skip``
-    are left out (done in an earlier sweep)."""
+    are left out (done in an earlier sweep). ``gpus`` (None: the sweep's ``gpus``) picks the local cluster's GPUs
+    for cuda (:func:`client_for`)."""
     beds, impacts = plan(sweep)
     if skip:
         impacts = [j for j in impacts if j["id"] not in skip]
@@ -336,7 +364,7 @@ def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, quiet=False, max
         beds = {k: v for k, v in beds.items() if k in needed}
     device = sweep.device
     if device in ("cuda", "auto"):
-        device = "cuda" if _gpu_count() else "cpu"
+        device = "cuda" if gpu_count() else "cpu"
     outcomes = {j["id"]: {"status": "invalid", "error": j["error"]} for j in impacts if j.get("status") == "invalid"}
     write_table(sweep, impacts, outcomes)
     todo = [j for j in impacts if j.get("status") != "invalid"]
@@ -348,15 +376,19 @@ def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, quiet=False, max
     except ImportError:
         raise ConfigError([("--scheduler", "Dask's distributed is not installed here: pip install "
                                            "'dask[distributed]', or run with --scheduler serial")]) from None
-    with client_for(scheduler, workers or sweep.workers, device) as client:
+    with client_for(scheduler, workers or sweep.workers, device, gpus if gpus is not None else sweep.gpus) as client:
+        resources = task_resources(client)  # (one GPU per run where the workers offer GPUs)
         say(f"demwarp sweep: {len(beds)} bed(s), {len(todo)} impact run(s) ({len(outcomes)} invalid); "
-            f"dashboard {client.dashboard_link}")
-        bed_futures = {bid: client.submit(run_job, job, device, key=f"{bid}", pure=False) for bid, job in beds.items()}
+            f"{len(client.scheduler_info().get('workers', {}))} worker(s)"
+            f"{', one GPU each' if resources else ''}; dashboard {client.dashboard_link}")
+        bed_futures = {bid: client.submit(run_job, job, device, key=f"{bid}", pure=False, resources=resources)
+                       for bid, job in beds.items()}
         futures = {}
         jobs = {job["id"]: job for job in todo}
         for job in todo:
             after = bed_futures.get(job.get("bed"))
-            futures[client.submit(run_job, job, device, after, key=job["id"], pure=False)] = job["id"]
+            futures[client.submit(run_job, job, device, after, key=job["id"], pure=False,
+                                  resources=resources)] = job["id"]
         done = failed = 0
         for fut in as_completed(list(futures)):
             try:
@@ -418,16 +450,6 @@ def _run_serial(sweep, beds, impacts, todo, outcomes, device, max_time, say) -> 
     return rows
 
 
-def _gpu_count() -> int:
-    """CUDA devices Warp sees here (0 without a driver)."""
-    try:
-        from .simulation import init_warp
-
-        return init_warp().get_cuda_device_count()
-    except Exception:  # noqa: BLE001  (no Warp CUDA: the CPU does the work)
-        return 0
-
-
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m demwarp.sweep", description="Run a demwarp parameter sweep on Dask.")
     p.add_argument("sweep", help="sweep file (YAML)")
@@ -438,6 +460,8 @@ def main(argv=None) -> int:
                                                   "running then with a checkpoint (the next call resumes it)")
     p.add_argument("--skip-done", metavar="TABLE", help="leave out the runs this table lists as ok (by run id)")
     p.add_argument("--workers", type=int, help="workers of the local cluster (default: one per GPU, else per core)")
+    p.add_argument("--gpus", help="cuda: the local cluster's GPUs, one worker each: all (default), a count, or a "
+                                  "list such as 0,2 (entries of CUDA_VISIBLE_DEVICES where it is set)")
     p.add_argument("--out", help="output directory (default: the sweep's out)")
     p.add_argument("--quiet", action="store_true")
     a = p.parse_args(argv)
@@ -449,8 +473,8 @@ def main(argv=None) -> int:
         if a.max_time is not None and a.scheduler != "serial":
             raise ConfigError([("--max-time", "needs --scheduler serial (a Dask sweep runs its runs at once)")])
         skip = done_runs(a.skip_done) if a.skip_done else set()
-        rows = run_sweep(sweep, scheduler=a.scheduler, workers=a.workers, quiet=a.quiet, max_time=a.max_time,
-                         skip=skip)
+        rows = run_sweep(sweep, scheduler=a.scheduler, workers=a.workers, gpus=a.gpus, quiet=a.quiet,
+                         max_time=a.max_time, skip=skip)
     except ConfigError as exc:
         for line in exc.lines():
             print(f"error: {line}", file=sys.stderr)
