@@ -33,7 +33,8 @@ class PackedHistory:
 
     def pack(self, contacts) -> dict:
         """Pack ``contacts``' rows and wall springs (its ``nbr_count`` and ``wall_held`` say which slots are used);
-        returns the copy: the packed arrays by name and the entries (one host read, for the lengths)."""
+        returns the copy: the packed arrays (a ``Packed`` struct of :mod:`demwarp.kernels.packing`) and the entries
+        (one host read, for the lengths)."""
         c, dev, n = contacts, contacts.device, contacts.grain_count
         kernels = make_packing_kernels(c.scalar)
         walls = c.wall_count
@@ -55,21 +56,20 @@ class PackedHistory:
             entries = wall_entries = 0
         wall_entries = wall_entries if walls else 0
         vec3 = c.vec3
-        packed = {"index": self._buffer("index", wp.int32, entries, dev),
-                  "spring_t": self._buffer("spring_t", vec3, entries, dev),
-                  "spring_r": self._buffer("spring_r", vec3, entries, dev),
-                  "wall": self._buffer("wall", wp.int32, wall_entries, dev),
-                  "wall_t": self._buffer("wall_t", vec3, wall_entries, dev),
-                  "wall_r": self._buffer("wall_r", vec3, wall_entries, dev)}
+        packed = kernels.Packed()
+        packed.offset, packed.wall_offset = offset, wall_offset if walls else offset
+        packed.index = self._buffer("index", wp.int32, entries, dev)
+        packed.spring_t = self._buffer("spring_t", vec3, entries, dev)
+        packed.spring_r = self._buffer("spring_r", vec3, entries, dev)
+        packed.wall = self._buffer("wall", wp.int32, wall_entries, dev)
+        packed.wall_t = self._buffer("wall_t", vec3, wall_entries, dev)
+        packed.wall_r = self._buffer("wall_r", vec3, wall_entries, dev)
         if n:
             wp.launch(kernels.pack_history, dim=n,
-                      inputs=[c.nbr_count, offset, *c.strides, c.nbr_index, c.spring_t, c.spring_r,
-                              c.wall_held if walls else c.nbr_count, wall_offset if walls else offset, walls,
-                              c.wall_spring_t, c.wall_spring_r],
-                      outputs=[packed["index"], packed["spring_t"], packed["spring_r"], packed["wall"],
-                               packed["wall_t"], packed["wall_r"]], device=dev)
-        return {"packed": packed, "offset": offset, "wall_offset": wall_offset, "entries": entries,
-                "wall_entries": wall_entries}
+                      inputs=[c.nbr_count, *c.strides, c.nbr_index, c.spring_t, c.spring_r,
+                              c.wall_held if walls else c.nbr_count, walls, c.wall_spring_t, c.wall_spring_r],
+                      outputs=[packed], device=dev)
+        return {"packed": packed, "entries": entries, "wall_entries": wall_entries}
 
     @staticmethod
     def unpack(copy, contacts, *, rows=None, strides=None, perm=None, inverse=None):
@@ -87,14 +87,12 @@ class PackedHistory:
         rows = rows or {name: getattr(c, name) for name in ("nbr_index", "spring_t", "spring_r")}
         strides = strides or c.strides
         walls = c.wall_count
-        p = copy["packed"]
         permuted = perm is not None
         perm = perm if permuted else c.nbr_count
         inverse = inverse if permuted else c.nbr_count
         wp.launch(kernels.unpack_history, dim=n,
-                  inputs=[c.nbr_count, c.wall_held if walls else c.nbr_count, int(permuted), perm, inverse,
-                          copy["offset"], copy["wall_offset"] if walls else copy["offset"], *strides, walls,
-                          p["index"], p["spring_t"], p["spring_r"], p["wall"], p["wall_t"], p["wall_r"]],
+                  inputs=[c.nbr_count, c.wall_held if walls else c.nbr_count, int(permuted), perm, inverse, *strides,
+                          walls, copy["packed"]],
                   outputs=[rows["nbr_index"], rows["spring_t"], rows["spring_r"], c.wall_spring_t, c.wall_spring_r],
                   device=dev)
 

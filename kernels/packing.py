@@ -62,49 +62,57 @@ def packed_lengths(
 
 
 def make_packing_kernels(scalar):
-    """Return the kernels that pack a list's history (``pack_history``) and unpack it, in place or permuted
-    (``unpack_history``), for one scalar type, as a namespace."""
+    """Return the struct of a packed copy (``Packed``) and the kernels that pack a list's history
+    (``pack_history``) and unpack it, in place or permuted (``unpack_history``), for one scalar type, as a
+    namespace."""
     if scalar in _kernels:
         return _kernels[scalar]
     vec3 = wp.types.vector(3, scalar)
 
+    @wp.struct
+    class Packed:
+        """A packed copy: row i's entries (partner index, ξ [m], M [N m]) from ``offset[i]``, its kept wall springs
+        (wall slot, ξ, M) from ``wall_offset[i]``."""
+
+        offset: wp.array(dtype=wp.int32)
+        index: wp.array(dtype=wp.int32)
+        spring_t: wp.array(dtype=vec3)
+        spring_r: wp.array(dtype=vec3)
+        wall_offset: wp.array(dtype=wp.int32)
+        wall: wp.array(dtype=wp.int32)
+        wall_t: wp.array(dtype=vec3)
+        wall_r: wp.array(dtype=vec3)
+
     @wp.kernel(module="unique", enable_backward=False)
     def pack_history(
         count: wp.array(dtype=wp.int32),
-        offset: wp.array(dtype=wp.int32),
         row_stride: int,
         slot_stride: int,
         nbr_index: wp.array(dtype=wp.int32),
         spring_t: wp.array(dtype=vec3),
         spring_r: wp.array(dtype=vec3),
         held: wp.array(dtype=wp.int32),
-        wall_offset: wp.array(dtype=wp.int32),
         wall_count: int,
         wall_spring_t: wp.array(dtype=vec3),
         wall_spring_r: wp.array(dtype=vec3),
-        # outputs
-        packed_index: wp.array(dtype=wp.int32),
-        packed_t: wp.array(dtype=vec3),
-        packed_r: wp.array(dtype=vec3),
-        packed_wall: wp.array(dtype=wp.int32),
-        packed_wall_t: wp.array(dtype=vec3),
-        packed_wall_r: wp.array(dtype=vec3),
+        # outputs (its offsets are inputs)
+        packed: Packed,
     ):
-        """Row i's used slots (partner index, ξ [m], M [N m]) to entries offset[i]...; its kept wall springs (wall
-        slot, ξ, M) to wall_offset[i]... Slot k of row i is ``i * row_stride + k * slot_stride``."""
+        """Row i's used slots to ``packed`` from offset[i], its kept wall springs from wall_offset[i]. Slot k of
+        row i is ``i * row_stride + k * slot_stride``."""
         i = wp.tid()
-        o = offset[i]
+        o = packed.offset[i]
         for k in range(count[i]):
             s = i * row_stride + k * slot_stride
-            packed_index[o + k] = nbr_index[s]
-            packed_t[o + k] = spring_t[s]
-            packed_r[o + k] = spring_r[s]
-        o = wall_offset[i]
+            packed.index[o + k] = nbr_index[s]
+            packed.spring_t[o + k] = spring_t[s]
+            packed.spring_r[o + k] = spring_r[s]
+        o = packed.wall_offset[i]
         for k in range(wall_count):
             if wall_kept(held[i], k) != 0:
-                packed_wall[o] = k
-                packed_wall_t[o] = wall_spring_t[i * wall_count + k]
-                packed_wall_r[o] = wall_spring_r[i * wall_count + k]
+                packed.wall[o] = k
+                packed.wall_t[o] = wall_spring_t[i * wall_count + k]
+                packed.wall_r[o] = wall_spring_r[i * wall_count + k]
                 o += 1
 
     @wp.kernel(module="unique", enable_backward=False)
@@ -114,17 +122,10 @@ def make_packing_kernels(scalar):
         permuted: int,
         perm: wp.array(dtype=wp.int32),
         inverse: wp.array(dtype=wp.int32),
-        offset: wp.array(dtype=wp.int32),
-        wall_offset: wp.array(dtype=wp.int32),
         row_stride: int,
         slot_stride: int,
         wall_count: int,
-        packed_index: wp.array(dtype=wp.int32),
-        packed_t: wp.array(dtype=vec3),
-        packed_r: wp.array(dtype=vec3),
-        packed_wall: wp.array(dtype=wp.int32),
-        packed_wall_t: wp.array(dtype=vec3),
-        packed_wall_r: wp.array(dtype=vec3),
+        packed: Packed,
         # outputs
         nbr_index: wp.array(dtype=wp.int32),
         spring_t: wp.array(dtype=vec3),
@@ -135,31 +136,31 @@ def make_packing_kernels(scalar):
         """Row i (``count[i]`` slots; slots past it are left alone) and wall springs i (the walls that ``held[i]``
         does not keep set to zero) from the packed entries of grain i or, if ``permuted``, of grain perm[i] of the
         packed order, each partner index j then renumbered to inverse[j]. ``count`` and ``held`` are in the
-        target order (already permuted); ``offset`` and ``wall_offset`` in the packed one."""
+        target order (already permuted), the packed offsets in the packed one."""
         i = wp.tid()
         src = i
         if permuted != 0:
             src = perm[i]
-        o = offset[src]
+        o = packed.offset[src]
         for k in range(count[i]):
             s = i * row_stride + k * slot_stride
-            j = packed_index[o + k]
+            j = packed.index[o + k]
             if permuted != 0:
                 j = inverse[j]
             nbr_index[s] = j
-            spring_t[s] = packed_t[o + k]
-            spring_r[s] = packed_r[o + k]
+            spring_t[s] = packed.spring_t[o + k]
+            spring_r[s] = packed.spring_r[o + k]
         if wall_count > 0:
             zero = vec3(scalar(0.0))
             for k in range(wall_count):
                 wall_spring_t[i * wall_count + k] = zero
                 wall_spring_r[i * wall_count + k] = zero
-            o = wall_offset[src]
+            o = packed.wall_offset[src]
             for m in range(count_walls(held[i], wall_count)):
-                k = packed_wall[o + m]
-                wall_spring_t[i * wall_count + k] = packed_wall_t[o + m]
-                wall_spring_r[i * wall_count + k] = packed_wall_r[o + m]
+                k = packed.wall[o + m]
+                wall_spring_t[i * wall_count + k] = packed.wall_t[o + m]
+                wall_spring_r[i * wall_count + k] = packed.wall_r[o + m]
 
-    _kernels[scalar] = Namespace(pack_history=pack_history, unpack_history=unpack_history,
+    _kernels[scalar] = Namespace(Packed=Packed, pack_history=pack_history, unpack_history=unpack_history,
                                  count_kept_walls=count_kept_walls, packed_lengths=packed_lengths)
     return _kernels[scalar]
