@@ -21,10 +21,14 @@
 #   bash benchmarks/gpu_checks.sh ab OUT BASE [PRECISION...] # before and after: 10^6 grains (half list, column
 #                                                  # slots) here and in BASE, an older copy of demwarp/, kernels/ and
 #                                                  # benchmarks/, alternately, two rounds (default: float32 mixed)
+#   bash benchmarks/gpu_checks.sh pending OUT [SECONDS] # the GPU work still open, most needed first, within SECONDS
+#                                                  # (default 560): late-time impacts in float64 and both mixed
+#                                                  # variants (issue 18), 10^6-grain step times, the CUDA tests,
+#                                                  # then the phi 0.554 study sweep with the time left
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e ., or this folder on PYTHONPATH: kernels/ is then linked to demwarp/kernels).
 set -u
-part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper or settle}
+part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle or pending}
 out=${2:?output directory}
 mkdir -p "$out" && out=$(cd "$out" && pwd)  # (absolute: the ab part runs from another folder too)
 # demwarp.kernels is the top-level kernels/ (pyproject's package-dir); with demwarp on PYTHONPATH and not
@@ -93,6 +97,25 @@ settle)
   timeout -s TERM 540 python3 -m demwarp.scenario scenarios/paper/impact_phi0554.yaml --device cuda --quiet $where \
     2>&1 | quiet | tee -a "$out/settle.log"
   ;;
+pending)  # each step gets at most its share, and never more than what is left of the budget
+  budget=${3:-560}; start=$SECONDS
+  left() { echo $(( budget - (SECONDS - start) )); }
+  share() { local l; l=$(left); [ "$l" -gt "$1" ] && echo "$1" || echo $(( l > 1 ? l : 1 )); }  # (timeout 0: none)
+  nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$out/gpu.txt"
+  date -u | tee -a "$out/gpu.txt"
+  timeout "$(share 170)" python3 benchmarks/late_time.py --device cuda:0 --out "$out" --parts impact \
+    --realisations 8 --precision float64 mixed mixed-rounded 2>&1 | quiet > "$out/late.log"
+  tail -3 "$out/late.log"
+  [ "$(left)" -gt 30 ] && tp _precision "$(share 100)" --sizes 1e6 --precision float32 mixed float32 mixed | grep "^N="
+  [ "$(left)" -gt 30 ] && (cd tests && timeout "$(share 90)" python3 -m pytest -q -p no:cacheprovider -k cuda . 2>&1 \
+    | tail -15) > "$out/tests_cuda.log"
+  tail -4 "$out/tests_cuda.log" 2>/dev/null
+  if [ "$(left)" -gt 200 ]; then
+    python3 -m demwarp.sweep scenarios/paper/study_phi0554.yaml --scheduler serial --max-time "$(( $(left) - 40 ))" \
+      --skip-done docs/study/runs.csv --out /tmp/demwarp_study 2>&1 | quiet | tee "$out/study.log"
+    python3 benchmarks/study_campaign.py pack /tmp/demwarp_study "$out" 2>&1 | tee -a "$out/study.log"
+  fi
+  ;;
 ab)
   base=$(cd "${3:?BASE: an older copy of demwarp/, kernels/ and benchmarks/}" && pwd)
   precs=("${@:4}"); [ ${#precs[@]} -gt 0 ] || precs=(float32 mixed)
@@ -109,7 +132,7 @@ ab)
   cat "$out/ab.log"
   ;;
 *)
-  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper or settle)" >&2
+  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle or pending)" >&2
   exit 2
   ;;
 esac
