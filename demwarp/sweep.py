@@ -332,12 +332,14 @@ def client_for(scheduler: str, workers: int | None, device: str, gpus=None):
 
     quiet()
     if device.startswith("cuda"):
-        cluster = gpu_cluster(choose_gpus(gpus if gpus is not None else workers, visible_gpus()))
+        chosen = choose_gpus(gpus if gpus is not None else workers, visible_gpus())
+        client = Client(gpu_cluster(chosen))
+        client.wait_for_workers(len(chosen))  # (so that the runs see the workers' GPU resources)
     else:
-        cluster = LocalCluster(n_workers=workers or max(1, (os.cpu_count() or 1)), threads_per_worker=1,
-                               processes=True, dashboard_address=":0", silence_logs=logging.WARNING)
+        client = Client(LocalCluster(n_workers=workers or max(1, (os.cpu_count() or 1)), threads_per_worker=1,
+                                     processes=True, dashboard_address=":0", silence_logs=logging.WARNING))
     quiet()
-    return Client(cluster)
+    return client
 
 
 def done_runs(table_path) -> set:

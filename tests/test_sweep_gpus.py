@@ -187,3 +187,18 @@ def test_a_run_whose_worker_is_lost_finishes_on_another(cluster, tmp_path, capsy
     assert not _scenario_processes(killed["run"])  # the lost worker's run did not run on
     assert float(next(r for r in rows if r["run"] == killed["run"].name)["penetration_depth"]) > 0
     client.wait_for_workers(2)  # (the nanny restarted the killed worker)
+
+
+def test_a_cuda_sweep_gets_one_worker_per_chosen_gpu(monkeypatch):
+    """``client_for`` for cuda: the GPUs that --gpus picks among the visible ones, one worker each, registered
+    (with their resources) before the first run is submitted."""
+    pytest.importorskip("distributed")
+    from demwarp.sweep import client_for
+
+    monkeypatch.setenv("CUDA_VISIBLE_DEVICES", "4,6,7")
+    with client_for("local", None, "cuda", gpus="6,4") as client:
+        assert sorted(client.run(lambda: os.environ["CUDA_VISIBLE_DEVICES"]).values()) == ["4", "6"]
+        assert task_resources(client) == {"GPU": 1}
+        client.cluster.close()
+    with pytest.raises(ConfigError, match="--gpus"):
+        client_for("local", None, "cuda", gpus="5")
