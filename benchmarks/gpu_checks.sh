@@ -40,10 +40,23 @@ tp() {
   timeout "$limit" python3 benchmarks/throughput.py --device cuda:0 --out "$out" --tag "$tag" --pair-list half \
     --slot-layout column "$@" 2>&1 | quiet | tee "$out/throughput$tag.log"
 }
-case "$part" in
-throughput)
+gpu_info() {  # the GPU and the time, to OUT/gpu.txt
   nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.max.sm --format=csv | tee "$out/gpu.txt"
   date -u | tee -a "$out/gpu.txt"
+}
+cuda_tests() {  # the CUDA half of the test suite, for at most $1 s, to OUT/tests_cuda.log
+  (cd tests && timeout "$1" python3 -m pytest -q -p no:cacheprovider -k cuda --durations=10 . 2>&1 | tail -40) \
+    | tee "$out/tests_cuda.log"
+}
+study_slot() {  # a slot of the study sweep $1 for at most $2 s, packed into OUT (table and trajectories)
+  date -u | tee -a "$out/study.log"
+  python3 -m demwarp.sweep "$1" --scheduler serial --max-time "$2" --skip-done docs/study/runs.csv \
+    --out /tmp/demwarp_study 2>&1 | quiet | tee -a "$out/study.log"
+  python3 benchmarks/study_campaign.py pack /tmp/demwarp_study "$out" 2>&1 | tee -a "$out/study.log"
+}
+case "$part" in
+throughput)
+  gpu_info
   tp _lists 110 --sizes 1e6 --pair-list half full
   tp _small 50 --sizes 1e4 1e5
   tp _big 60 --sizes 1e7 --steps 1000
@@ -52,23 +65,19 @@ throughput)
     --set output.vtk=false 2>&1 | quiet | tee "$out/impact_cuda.log"
   ;;
 tests)
-  (cd tests && timeout 380 python3 -m pytest -q -p no:cacheprovider -k cuda --durations=15 . 2>&1 | tail -45) \
-    | tee "$out/tests_cuda.log"
+  cuda_tests 380
   tp _off 50 --sizes 1e6 --friction off
   tp _f64 60 --sizes 1e6 --precision float64
   ;;
 precision)
-  nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.max.sm --format=csv | tee "$out/gpu.txt"
-  date -u | tee -a "$out/gpu.txt"
+  gpu_info
   tp _precision 420 --sizes 1e6 --precision float32 mixed mixed-rounded float64 float32 mixed mixed-rounded
-  (cd tests && timeout 240 python3 -m pytest -q -p no:cacheprovider -k cuda --durations=10 . 2>&1 | tail -30) \
-    | tee "$out/tests_cuda.log"
+  cuda_tests 240
   ;;
 late_tests)  # the late-time impacts (ARGS) for at most LATE_LIMIT (400) s, then the CUDA half of the suite (150 s)
   date -u | tee "$out/late.log"
   timeout "${LATE_LIMIT:-400}" python3 benchmarks/late_time.py --device cuda:0 --out "$out" "${@:3}" 2>&1 | quiet | tee -a "$out/late.log"
-  (cd tests && timeout 150 python3 -m pytest -q -p no:cacheprovider -k cuda --durations=10 . 2>&1 | tail -30) \
-    | tee "$out/tests_cuda.log"
+  cuda_tests 150
   ;;
 late)
   date -u | tee "$out/late.log"
@@ -79,11 +88,7 @@ beds)
   timeout 570 python3 benchmarks/bed_packing.py --device cuda:0 --out "$out" "${@:3}" 2>&1 | quiet | tee -a "$out/beds.log"
   ;;
 study)
-  sweep=${3:?the study sweep file}; slot=${4:-540}
-  date -u | tee -a "$out/study.log"
-  python3 -m demwarp.sweep "$sweep" --scheduler serial --max-time "$slot" --skip-done docs/study/runs.csv \
-    --out /tmp/demwarp_study 2>&1 | quiet | tee -a "$out/study.log"
-  python3 benchmarks/study_campaign.py pack /tmp/demwarp_study "$out" 2>&1 | tee -a "$out/study.log"
+  study_slot "${3:?the study sweep file}" "${4:-540}"
   ;;
 paper)
   date -u
@@ -101,27 +106,19 @@ pending)  # each step gets at most its share, and never more than what is left o
   budget=${3:-560}; start=$SECONDS
   left() { echo $(( budget - (SECONDS - start) )); }
   share() { local l; l=$(left); [ "$l" -gt "$1" ] && echo "$1" || echo $(( l > 1 ? l : 1 )); }  # (timeout 0: none)
-  nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$out/gpu.txt"
-  date -u | tee -a "$out/gpu.txt"
+  gpu_info
   timeout "$(share 170)" python3 benchmarks/late_time.py --device cuda:0 --out "$out" --parts impact \
     --realisations 8 --precision float64 mixed mixed-rounded 2>&1 | quiet > "$out/late.log"
   tail -3 "$out/late.log"
   [ "$(left)" -gt 30 ] && tp _precision "$(share 100)" --sizes 1e6 --precision float32 mixed float32 mixed | grep "^N="
-  [ "$(left)" -gt 30 ] && (cd tests && timeout "$(share 90)" python3 -m pytest -q -p no:cacheprovider -k cuda . 2>&1 \
-    | tail -15) > "$out/tests_cuda.log"
-  tail -4 "$out/tests_cuda.log" 2>/dev/null
-  if [ "$(left)" -gt 200 ]; then
-    python3 -m demwarp.sweep scenarios/paper/study_phi0554.yaml --scheduler serial --max-time "$(( $(left) - 40 ))" \
-      --skip-done docs/study/runs.csv --out /tmp/demwarp_study 2>&1 | quiet | tee "$out/study.log"
-    python3 benchmarks/study_campaign.py pack /tmp/demwarp_study "$out" 2>&1 | tee -a "$out/study.log"
-  fi
+  [ "$(left)" -gt 30 ] && cuda_tests "$(share 90)" | tail -4
+  [ "$(left)" -gt 200 ] && study_slot scenarios/paper/study_phi0554.yaml "$(( $(left) - 40 ))"
   ;;
 ab)
   base=$(cd "${3:?BASE: an older copy of demwarp/, kernels/ and benchmarks/}" && pwd)
   precs=("${@:4}"); [ ${#precs[@]} -gt 0 ] || precs=(float32 mixed)
   [ -e "$base/demwarp/kernels" ] || ln -sfn "$base/kernels" "$base/demwarp/kernels"  # (BASE is never installed)
-  nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$out/gpu.txt"
-  date -u | tee -a "$out/gpu.txt"
+  gpu_info
   for round in 1 2; do
     for prec in "${precs[@]}"; do
       tp "_head_${prec}_$round" 60 --sizes 1e6 --precision "$prec" | grep "^N=" | sed "s/^/head /" >> "$out/ab.log"

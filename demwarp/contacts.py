@@ -143,11 +143,9 @@ class Contacts:
         self.cell_next = wp.zeros(max(n, 1), dtype=wp.int32, device=device)
 
     def _allocate_rows(self, capacity):
-        n = self.grain_count
         self.capacity = capacity
-        self.nbr_index = wp.zeros(n * capacity, dtype=wp.int32, device=self.device)
-        self.spring_t = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
-        self.spring_r = wp.zeros(n * capacity, dtype=self.vec3, device=self.device)
+        for name, array in self.empty_rows(capacity).items():
+            setattr(self, name, array)
         self._scratch.clear()
 
     @property

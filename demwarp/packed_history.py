@@ -48,16 +48,14 @@ class PackedHistory:
                           device=dev)
                 wp.utils.array_scan(wall_kept[:n], wall_offset[:n], inclusive=False)
             lengths = self._buffer("lengths", wp.int32, 2, dev)
-            kept, kept_offset = (wall_kept, wall_offset) if walls else (c.nbr_count, offset)
-            wp.launch(kernels.packed_lengths, dim=1, inputs=[c.nbr_count, offset, kept, kept_offset, n - 1],
+            wp.launch(kernels.packed_lengths, dim=1, inputs=[c.nbr_count, offset, wall_kept, wall_offset, walls, n - 1],
                       outputs=[lengths], device=dev)
             entries, wall_entries = (int(v) for v in lengths.numpy()[:2])
         else:
             entries = wall_entries = 0
-        wall_entries = wall_entries if walls else 0
         vec3 = c.vec3
         packed = kernels.Packed()
-        packed.offset, packed.wall_offset = offset, wall_offset if walls else offset
+        packed.offset, packed.wall_offset = offset, wall_offset
         packed.index = self._buffer("index", wp.int32, entries, dev)
         packed.spring_t = self._buffer("spring_t", vec3, entries, dev)
         packed.spring_r = self._buffer("spring_r", vec3, entries, dev)
@@ -66,8 +64,8 @@ class PackedHistory:
         packed.wall_r = self._buffer("wall_r", vec3, wall_entries, dev)
         if n:
             wp.launch(kernels.pack_history, dim=n,
-                      inputs=[c.nbr_count, *c.strides, c.nbr_index, c.spring_t, c.spring_r,
-                              c.wall_held if walls else c.nbr_count, walls, c.wall_spring_t, c.wall_spring_r],
+                      inputs=[c.nbr_count, *c.strides, c.nbr_index, c.spring_t, c.spring_r, c.wall_held, walls,
+                              c.wall_spring_t, c.wall_spring_r],
                       outputs=[packed], device=dev)
         return {"packed": packed, "entries": entries, "wall_entries": wall_entries}
 
@@ -86,13 +84,12 @@ class PackedHistory:
         kernels = make_packing_kernels(c.scalar)
         rows = rows or {name: getattr(c, name) for name in ("nbr_index", "spring_t", "spring_r")}
         strides = strides or c.strides
-        walls = c.wall_count
         permuted = perm is not None
-        perm = perm if permuted else c.nbr_count
+        perm = perm if permuted else c.nbr_count  # (not read unless permuted)
         inverse = inverse if permuted else c.nbr_count
         wp.launch(kernels.unpack_history, dim=n,
-                  inputs=[c.nbr_count, c.wall_held if walls else c.nbr_count, int(permuted), perm, inverse, *strides,
-                          walls, copy["packed"]],
+                  inputs=[c.nbr_count, c.wall_held, int(permuted), perm, inverse, *strides, c.wall_count,
+                          copy["packed"]],
                   outputs=[rows["nbr_index"], rows["spring_t"], rows["spring_r"], c.wall_spring_t, c.wall_spring_r],
                   device=dev)
 

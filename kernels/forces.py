@@ -36,6 +36,17 @@ FORCE_KERNEL_REGISTERS = {wp.float32: 80, wp.float64: 128}
 HELD_BITS = wp.constant(31)  # walls whose springs a sphere's ``wall_held`` mask tracks (bits of an int32)
 
 
+@wp.func
+def wall_kept(held: int, k: int) -> int:
+    """Whether wall k's springs may be non-zero under a ``wall_held`` mask: bit k set, or k ≥ ``HELD_BITS``
+    (walls the mask does not track are always read)."""
+    if k >= HELD_BITS:
+        return 1
+    if (held & (int(1) << k)) != 0:
+        return 1
+    return 0
+
+
 def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool = False):
     """Return the ``wp.func`` summing the wall contacts of one sphere (a grain or a projectile); ``compensated``: its
     centre is x + x_lo (the mixed precision's residual ``lo_i`` enters the distances), else ``lo_i`` is not read."""
@@ -85,7 +96,7 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool 
             bit = int(0)
             if k < HELD_BITS:
                 bit = int(1) << k
-            kept = bit == 0 or (held & bit) != 0  # the springs may be non-zero
+            kept = wall_kept(held, k) != 0  # the springs may be non-zero
             dw, n = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], xi, lo_i)
             delta = ri - dw
             if delta <= zero:

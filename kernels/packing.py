@@ -9,20 +9,10 @@ other walls' springs are zero, docs/physics.md §5), each with the wall's slot.
 
 import warp as wp
 
-from .forces import HELD_BITS
+from .forces import wall_kept
 from .types import Namespace
 
 _kernels = {}
-
-
-@wp.func
-def wall_kept(held: int, k: int) -> int:
-    """Whether wall k's springs may be non-zero under a ``wall_held`` mask (walls from ``HELD_BITS`` on always)."""
-    if k >= HELD_BITS:
-        return 1
-    if (held & (int(1) << k)) != 0:
-        return 1
-    return 0
 
 
 @wp.func
@@ -52,13 +42,17 @@ def packed_lengths(
     offset: wp.array(dtype=wp.int32),
     wall_kept_count: wp.array(dtype=wp.int32),
     wall_offset: wp.array(dtype=wp.int32),
+    wall_count: int,
     last: int,
     # outputs
     lengths: wp.array(dtype=wp.int32),
 ):
-    """lengths = (row entries, wall entries) of the packed copy (one thread; ``last`` is the last grain)."""
+    """lengths = (row entries, wall entries) of the packed copy (one thread; ``last`` is the last grain; the wall
+    arrays are read only with walls)."""
     lengths[0] = offset[last] + count[last]
-    lengths[1] = wall_offset[last] + wall_kept_count[last]
+    lengths[1] = 0
+    if wall_count > 0:
+        lengths[1] = wall_offset[last] + wall_kept_count[last]
 
 
 def make_packing_kernels(scalar):
