@@ -23,8 +23,9 @@
 #                                                  # benchmarks/, alternately, two rounds (default: float32 mixed)
 #   bash benchmarks/gpu_checks.sh pending OUT [SECONDS] # the GPU work still open, most needed first, within SECONDS
 #                                                  # (default 560): late-time impacts in float64 and both mixed
-#                                                  # variants (issue 18), 10^6-grain step times, the CUDA tests,
-#                                                  # then the phi 0.554 study sweep with the time left
+#                                                  # variants (issue 18), 10^6-grain step times, the small scenes'
+#                                                  # fixed cost against .device/base_fixed (issue 21, when carried),
+#                                                  # the CUDA tests, then the phi 0.554 study sweep with the time left
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e ., or this folder on PYTHONPATH: kernels/ is then linked to demwarp/kernels).
 set -u
@@ -53,6 +54,22 @@ study_slot() {  # a slot of the study sweep $1 for at most $2 s, packed into OUT
   python3 -m demwarp.sweep "$1" --scheduler serial --max-time "$2" --skip-done docs/study/runs.csv \
     --out /tmp/demwarp_study 2>&1 | quiet | tee -a "$out/study.log"
   python3 benchmarks/study_campaign.py pack /tmp/demwarp_study "$out" 2>&1 | tee -a "$out/study.log"
+}
+ab() {  # before and after: BASE ($1) and this tree alternately, two rounds, for each precision (${@:2}; default
+        # float32 mixed), at the sizes AB_SIZES (default 1e6), to OUT/ab.log
+  local base precs round prec
+  base=$(cd "$1" && pwd)
+  precs=("${@:2}"); [ ${#precs[@]} -gt 0 ] || precs=(float32 mixed)
+  [ -e "$base/demwarp/kernels" ] || ln -sfn "$base/kernels" "$base/demwarp/kernels"  # (BASE is never installed)
+  for round in 1 2; do
+    for prec in "${precs[@]}"; do
+      tp "_head_${prec}_$round" 60 --sizes ${AB_SIZES:-1e6} --precision "$prec" | grep "^N=" | sed "s/^/head /" \
+        >> "$out/ab.log"
+      (cd "$base" && PYTHONPATH="$base:${PYTHONPATH:-}" tp "_base_${prec}_$round" 60 --sizes ${AB_SIZES:-1e6} \
+        --precision "$prec") | grep "^N=" | sed "s/^/base /" >> "$out/ab.log"
+    done
+  done
+  cat "$out/ab.log"
 }
 case "$part" in
 throughput)
@@ -111,22 +128,13 @@ pending)  # each step gets at most its share, and never more than what is left o
     --realisations 8 --precision float64 mixed mixed-rounded 2>&1 | quiet > "$out/late.log"
   tail -3 "$out/late.log"
   [ "$(left)" -gt 30 ] && tp _precision "$(share 100)" --sizes 1e6 --precision float32 mixed float32 mixed | grep "^N="
+  [ "$(left)" -gt 150 ] && [ -d .device/base_fixed ] && AB_SIZES="1e4 1e5" ab .device/base_fixed float32 | tail -4
   [ "$(left)" -gt 30 ] && cuda_tests "$(share 90)" | tail -4
   [ "$(left)" -gt 200 ] && study_slot scenarios/paper/study_phi0554.yaml "$(( $(left) - 40 ))"
   ;;
 ab)
-  base=$(cd "${3:?BASE: an older copy of demwarp/, kernels/ and benchmarks/}" && pwd)
-  precs=("${@:4}"); [ ${#precs[@]} -gt 0 ] || precs=(float32 mixed)
-  [ -e "$base/demwarp/kernels" ] || ln -sfn "$base/kernels" "$base/demwarp/kernels"  # (BASE is never installed)
   gpu_info
-  for round in 1 2; do
-    for prec in "${precs[@]}"; do
-      tp "_head_${prec}_$round" 60 --sizes 1e6 --precision "$prec" | grep "^N=" | sed "s/^/head /" >> "$out/ab.log"
-      (cd "$base" && PYTHONPATH="$base:${PYTHONPATH:-}" tp "_base_${prec}_$round" 60 --sizes 1e6 --precision "$prec") \
-        | grep "^N=" | sed "s/^/base /" >> "$out/ab.log"
-    done
-  done
-  cat "$out/ab.log"
+  ab "${3:?BASE: an older copy of demwarp/, kernels/ and benchmarks/}" "${@:4}"
   ;;
 *)
   echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle or pending)" >&2

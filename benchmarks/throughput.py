@@ -187,11 +187,10 @@ def phases(sim, repeat):
     dev = s.device
     pj = s.projectiles
 
-    def integrate():  # what a step within a block launches: the kicks, the drift and the skin check in one pass
-        c.flag.zero_()
+    def integrate():  # what a step within a block launches: the kicks, the drift, the skin check, the forces zeroed
         wp.launch(s.integrate_between, dim=st.grain_count,
                   inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, s.dt, s.max_speed_sq, c.x_at_build,
-                          c.displacement_limit_sq],
+                          c.displacement_limit_sq, int(c.half)],
                   outputs=[st.x, st.x_lo, st.v, st.w, s.error, c.flag], device=dev)
 
     no_projectile = type(pj).empty(s.scalar, dev)

@@ -197,13 +197,6 @@ class Contacts:
         for a rebuild (docs/physics.md §7.1)."""
         return self.scalar((0.5 * self.skin) ** 2)
 
-    def check_displacement(self, state):
-        """Set ``flag`` (on the device) when some grain moved more than skin/2 since the last build."""
-        self.flag.zero_()
-        wp.launch(self.kernels.displacement_exceeds, dim=self.grain_count,
-                  inputs=[state.x, self.x_at_build, self.displacement_limit_sq],
-                  outputs=[self.flag], device=self.device)
-
     def rebuild(self, state, *, overlapping_only=False):
         """Rebuild the list from the current positions, growing the rows first if one would not fit (one host
         read; the rows are filled twice only when they grow)."""

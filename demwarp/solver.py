@@ -246,29 +246,31 @@ class Solver:
         with those done. The projectiles are kicked apart (they are sampled between steps)."""
         st, c, pj = self.state, self.contacts, self.projectiles
         n, dev = st.grain_count, self.device
-        # 1. initial_integrate: kick and drift (grains, then projectiles)
+        adds = int(c.half)  # the half list's force kernel adds into f, t: the kick that reads them zeroes them
+        # 1-2. initial_integrate: kick and drift (grains, then projectiles); for the grains the neighbour decision on
+        # the device (flag[0] = 1 when some grain moved more than skin/2: rebuild)
         if first:
-            wp.launch(self.integrate_initial, dim=n, inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, self.dt],
-                      outputs=[st.x, st.x_lo, st.v, st.w], device=dev)
+            c.flag.zero_()
+            wp.launch(self.integrate_initial, dim=n,
+                      inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, self.dt, adds, c.x_at_build,
+                              c.displacement_limit_sq],
+                      outputs=[st.x, st.x_lo, st.v, st.w, c.flag], device=dev)
         if pj.count:
-            wp.launch(self.integrate_initial, dim=pj.count, inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, self.dt],
-                      outputs=[pj.x, pj.x_lo, pj.v, pj.w], device=dev)
-        # 2. neighbour decision on the device: rebuild when some grain moved more than skin/2
-        if first:
-            c.check_displacement(st)
-        wp.capture_if(c.flag, on_true=self._rebuild)
+            wp.launch(self.integrate_initial, dim=pj.count,
+                      inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, self.dt, 1, None, self.scalar(-1.0)],
+                      outputs=[pj.x, pj.x_lo, pj.v, pj.w, None], device=dev)
+        wp.capture_if(c.flag, on_true=self._rebuild)  # (the rebuild zeroes the flag)
         # 3-5. pair forces, walls, projectile contacts, gravity (with the half-step velocities)
-        self._forces(update_history=True, measure=measure)
+        self._forces(update_history=True, measure=measure, zeroed=True)
         # 6. final_integrate: second kick (and for the grains, unless last, the next step's 1-2)
         if last:
             wp.launch(self.integrate_final, dim=n,
                       inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, st.x, self.dt, self.max_speed_sq],
                       outputs=[st.v, st.w, self.error], device=dev)
         else:
-            c.flag.zero_()
             wp.launch(self.integrate_between, dim=n,
                       inputs=[st.f, st.t, st.inv_mass, st.inv_inertia, self.dt, self.max_speed_sq, c.x_at_build,
-                              c.displacement_limit_sq],
+                              c.displacement_limit_sq, adds],
                       outputs=[st.x, st.x_lo, st.v, st.w, self.error, c.flag], device=dev)
         if pj.count:
             wp.launch(self.integrate_final, dim=pj.count,
@@ -297,18 +299,21 @@ class Solver:
         self.sampler.recorded(first, steps)
         self.clock.step = first + steps
 
-    def _forces(self, *, update_history: bool, measure: bool):
+    def _forces(self, *, update_history: bool, measure: bool, zeroed: bool = False):
+        """The force evaluation; ``zeroed``: the kicks before it zeroed the forces the kernels add into (a step's
+        launches), else they are zeroed here."""
         st, c, m, pj = self.state, self.contacts, self.model, self.projectiles
         switches = self._switches[bool(update_history)]
         if measure:
             self.max_overlap.zero_()
             self.contact_count.zero_()
-        if pj.count:
-            pj.f.zero_()
-            pj.t.zero_()
-        if c.half:  # (the scatter loop adds every pair's reaction to the partner's force)
-            st.f.zero_()
-            st.t.zero_()
+        if not zeroed:
+            if pj.count:
+                pj.f.zero_()
+                pj.t.zero_()
+            if c.half:  # (the scatter loop adds every pair's reaction to the partner's force)
+                st.f.zero_()
+                st.t.zero_()
         wp.launch(self.force_kernel, dim=st.grain_count, inputs=[
             st.x, st.x_lo if m.residual_contacts else None, st.v, st.w, st.radius, st.mass, st.material,
             c.nbr_index, c.nbr_count, *c.strides, self.walls, self._bodies(), self.tables, self.gravity, self.dt,
@@ -328,7 +333,9 @@ class Solver:
         self._forces(update_history=update_history, measure=measure)
 
     def _rebuild(self):
+        """The rebuild a step's skin test asked for (under the conditional node), then the test's flag zeroed."""
         self.contacts.refresh(self.state, self.error, overlapping_only=self.model.keep_separated)
+        self.contacts.flag.zero_()
 
     def _load_modules(self):
         """Load every kernel a block may launch before capturing it (a graph cannot load modules)."""

@@ -23,20 +23,6 @@ def make_cell_kernels(scalar):
     vec3 = wp.types.vector(3, scalar)
     types = make_types(scalar)
 
-    @wp.kernel(module="unique", enable_backward=False)
-    def displacement_exceeds(
-        x: wp.array(dtype=vec3),
-        x_at_build: wp.array(dtype=vec3),
-        limit_sq: scalar,
-        # outputs
-        flag: wp.array(dtype=wp.int32),
-    ):
-        """Sets flag[0] = 1 when some grain moved more than half the skin since the last build (§7.1)."""
-        i = wp.tid()
-        d = x[i] - x_at_build[i]
-        if wp.dot(d, d) > limit_sq:
-            flag[0] = 1
-
     @wp.func
     def owns(id_i: int, id_j: int) -> bool:
         """Whether the pair of stable ids (id_i, id_j) sits in id_i's row of a half list: the smaller id's when
@@ -231,7 +217,7 @@ def make_cell_kernels(scalar):
             error[ERROR_CAPACITY] = 1
 
     _kernels[scalar] = Namespace(
-        displacement_exceeds=displacement_exceeds, clear_cells=clear_cells, link_cells=link_cells,
+        clear_cells=clear_cells, link_cells=link_cells,
         fill_neighbors=fill_neighbors, finish_build=finish_build, cell_index=cell_index, owns=owns,
     )
     return _kernels[scalar]

@@ -59,24 +59,42 @@ def make_integrators(scalar, compensated: bool = False):
         inv_mass: wp.array(dtype=scalar),
         inv_inertia: wp.array(dtype=scalar),
         dt: scalar,
+        zero_forces: int,
+        x_at_build: wp.array(dtype=vec3),
+        limit_sq: scalar,
         # outputs
         x: wp.array(dtype=vec3),
         x_lo: wp.array(dtype=vec3),
         v: wp.array(dtype=vec3),
         w: wp.array(dtype=vec3),
+        flag: wp.array(dtype=wp.int32),
     ):
-        """``initial_integrate``: v += Δt/2 F/m; x += Δt v; ω += Δt/2 T/I, I = 0.4 m R² (docs/physics.md §6.1)."""
+        """``initial_integrate``: v += Δt/2 F/m; x += Δt v; ω += Δt/2 T/I, I = 0.4 m R² (docs/physics.md §6.1).
+
+        With ``zero_forces`` ≠ 0, f and t are zeroed once read (for a force kernel that adds into them); with
+        ``limit_sq`` ≥ 0, the skin test of ``integrate_between`` on the drifted x (flag[0] = 1 when
+        |x − x_at_build|² > limit_sq [m²]; flag zeroed before); with ``limit_sq`` < 0, x_at_build and flag are not
+        read (pass None)."""
         i = wp.tid()
         half = scalar(0.5) * dt
-        vi = v[i] + (half * inv_mass[i]) * f[i]
+        fi = f[i]
+        ti = t[i]
+        if zero_forces != 0:
+            f[i] = vec3(scalar(0.0))
+            t[i] = vec3(scalar(0.0))
+        vi = v[i] + (half * inv_mass[i]) * fi
         v[i] = vi
         if wp.static(compensated):
-            xs, xe = two_sum(x[i], dt * vi + x_lo[i])
-            x[i] = xs
+            xi, xe = two_sum(x[i], dt * vi + x_lo[i])
             x_lo[i] = xe
         else:
-            x[i] = x[i] + dt * vi
-        w[i] = w[i] + (half * inv_inertia[i]) * t[i]
+            xi = x[i] + dt * vi
+        x[i] = xi
+        w[i] = w[i] + (half * inv_inertia[i]) * ti
+        if limit_sq >= scalar(0.0):
+            d = xi - x_at_build[i]
+            if wp.dot(d, d) > limit_sq:
+                flag[0] = 1
 
     @wp.kernel(module="unique", enable_backward=False, module_options=NO_CONTRACTION)
     def integrate_final(
@@ -115,6 +133,7 @@ def make_integrators(scalar, compensated: bool = False):
         max_speed_sq: scalar,
         x_at_build: wp.array(dtype=vec3),
         limit_sq: scalar,
+        zero_forces: int,
         # outputs
         x: wp.array(dtype=vec3),
         x_lo: wp.array(dtype=vec3),
@@ -126,11 +145,15 @@ def make_integrators(scalar, compensated: bool = False):
         """The second kick of a step and the first kick and drift of the next one in one pass (the same
         arithmetic as ``integrate_final`` then ``integrate_initial``, so the same result bit for bit), with the
         checks of ``integrate_final`` on the full-step state, and the next step's skin test: flag[0] = 1 when
-        |x − x_at_build|² > limit_sq [m²] (``displacement_exceeds`` of the grid kernels; flag zeroed before)."""
+        |x − x_at_build|² > limit_sq [m²] (as ``integrate_initial``; flag zeroed before). With
+        ``zero_forces`` ≠ 0, f and t are zeroed once read, for the next force evaluation to add into."""
         i = wp.tid()
         half = scalar(0.5) * dt
         fi = f[i]
         ti = t[i]
+        if zero_forces != 0:
+            f[i] = vec3(scalar(0.0))
+            t[i] = vec3(scalar(0.0))
         kick_v = half * inv_mass[i]
         kick_w = half * inv_inertia[i]
         xi = x[i]
