@@ -175,3 +175,25 @@ def test_a_graph_that_will_not_launch_falls_back_to_eager_steps(impact, monkeypa
     a, b = eager.state.to_host(("x", "v", "w")), graph.state.to_host(("x", "v", "w"))
     for k in a:
         assert np.array_equal(a[k], b[k]), k
+
+
+@pytest.mark.parametrize("pair_list", ["full", "half"])
+def test_a_step_within_a_block_is_few_graph_nodes(impact, device, pair_list, monkeypatch):
+    """A step that is neither a block's first nor its last launches the fused kicks and the force kernel, and for
+    the projectile its kicks and walls: no memset (the kicks zero the forces they read) and no separate skin test.
+    Each launch, memset and conditional is a node of the captured graph, whose count sets the small scenes' cost."""
+    import warp as wp
+
+    sim = impact(device, False, pair_list=pair_list)
+    s = sim.solver
+    s.advance(10)
+    nodes = []
+    launch, zero, capture_if = wp.launch, wp.array.zero_, wp.capture_if
+    monkeypatch.setattr(wp, "launch", lambda kernel, *a, **k: (nodes.append(kernel.key), launch(kernel, *a, **k)))
+    monkeypatch.setattr(wp.array, "zero_", lambda self: (nodes.append("memset"), zero(self)))
+    monkeypatch.setattr(wp, "capture_if", lambda *a, **k: nodes.append("conditional"))  # (the rebuild left out)
+    s._launch_step(measure=False, first=False, last=False)
+    assert "memset" not in nodes
+    grains = [k for k in nodes if k.endswith(("integrate_between", "conditional", "grain_forces"))]
+    assert len(grains) == 3, nodes
+    assert len(nodes) == 6, nodes  # and the projectile's first kick, walls and gravity, second kick
