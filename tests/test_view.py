@@ -2,6 +2,7 @@
 Xdmf3ReaderT, PVDReader): run where ParaView's pvbatch is installed; the command's one-line errors everywhere."""
 
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -12,19 +13,19 @@ import pytest
 
 from demwarp import view
 
-HAS_PARAVIEW = shutil.which("pvbatch") is not None and shutil.which("xvfb-run") is not None
-paraview = pytest.mark.skipif(not HAS_PARAVIEW, reason="ParaView's pvbatch (and xvfb-run) not installed")
+HAS_PARAVIEW = shutil.which("pvbatch") is not None and (os.environ.get("DISPLAY") or shutil.which("Xvfb"))
+paraview = pytest.mark.skipif(not HAS_PARAVIEW, reason="ParaView's pvbatch (and Xvfb) not installed")
 
 
 def test_view_names_what_is_missing(tmp_path, monkeypatch, pipeline_run, capsys):
-    """No pvbatch, no series.pvd, no display without xvfb-run: exit 2 with one line naming the cause."""
+    """No pvbatch, no series.pvd, no display without Xvfb: exit 2 with one line naming the cause."""
     monkeypatch.setattr(shutil, "which", lambda name: None)
     assert view.main([str(pipeline_run)]) == 2
     assert "pvbatch is not on PATH" in capsys.readouterr().err
     with pytest.raises(ValueError, match="no such file"):
         view.command(tmp_path, pvbatch="/usr/bin/pvbatch")
     monkeypatch.delenv("DISPLAY", raising=False)
-    with pytest.raises(ValueError, match="no display and no xvfb-run"):
+    with pytest.raises(ValueError, match="no display and no Xvfb"):
         view.command(pipeline_run, pvbatch="/usr/bin/pvbatch")
     monkeypatch.setenv("DISPLAY", ":0")
     args = view.command(pipeline_run, pvbatch="/usr/bin/pvbatch", png="a.png", time=0.05)
@@ -78,8 +79,7 @@ def test_paraview_readers_read_the_whole_series(pipeline_run, tmp_path):
     angular_velocity, radius, species, id and granular_temperature; its PVD reader three blocks named grains,
     projectile and container at every time."""
     (tmp_path / "probe.py").write_text(PROBE)
-    done = subprocess.run(["xvfb-run", "-a", "pvbatch", str(tmp_path / "probe.py"), str(pipeline_run)],
-                          capture_output=True, text=True, timeout=300, check=False)
+    done = view.run_pvbatch(["pvbatch", str(tmp_path / "probe.py"), str(pipeline_run)], timeout=300)
     line = [x for x in done.stdout.splitlines() if x.startswith("JSON")]
     assert line, done.stderr[-2000:]
     got = json.loads(line[0][4:])
@@ -94,3 +94,16 @@ def test_paraview_readers_read_the_whole_series(pipeline_run, tmp_path):
         assert all(n == counts[round(t, 9)] and a == arrays for t, n, a in got[name]), name
     assert len(got["PVDReader"]) == len(counts)
     assert all([b for b, _ in blocks] == ["grains", "projectile", "container"] for _, blocks in got["PVDReader"])
+
+
+@pytest.mark.skipif(shutil.which("Xvfb") is None, reason="Xvfb not installed")
+def test_virtual_displays_are_private_and_go_away(monkeypatch):
+    """Without a display each view gets an Xvfb server of its own, up before the block runs and gone after it;
+    one that cannot start says so in one line."""
+    monkeypatch.delenv("DISPLAY", raising=False)
+    with view.virtual_display() as a, view.virtual_display() as b:
+        sockets = [f"/tmp/.X11-unix/X{env['DISPLAY'][1:]}" for env in (a, b)]
+        assert a["DISPLAY"] != b["DISPLAY"] and all(os.path.exists(x) for x in sockets)
+    assert not any(os.path.exists(x) for x in sockets)
+    with pytest.raises(RuntimeError, match="Xvfb did not start"), view.virtual_display(xvfb="/bin/false"):
+        pass
