@@ -43,6 +43,24 @@ def make_integrators(scalar, compensated: bool = False):
         return s, e
 
     @wp.func
+    def take_forces(f: wp.array(dtype=vec3), t: wp.array(dtype=vec3), i: int, zero_forces: int):
+        """(f[i], t[i]), both zeroed behind when ``zero_forces`` ≠ 0: the next force kernel adds into them."""
+        fi = f[i]
+        ti = t[i]
+        if zero_forces != 0:
+            f[i] = vec3(scalar(0.0))
+            t[i] = vec3(scalar(0.0))
+        return fi, ti
+
+    @wp.func
+    def skin_test(xi: vec3, x_at_build: vec3, limit_sq: scalar, flag: wp.array(dtype=wp.int32)):
+        """flag[0] = 1 when the grain moved more than half the skin since the last build: |x − x_at_build|² >
+        limit_sq [m²] (docs/physics.md §7.1; flag zeroed before)."""
+        d = xi - x_at_build
+        if wp.dot(d, d) > limit_sq:
+            flag[0] = 1
+
+    @wp.func
     def check_state(xi: vec3, vi: vec3, wi: vec3, max_speed_sq: scalar, error: wp.array(dtype=wp.int32)):
         """error[ERROR_NONFINITE] = 1 when a position, velocity or angular velocity is not finite, error[ERROR_SPEED]
         = 1 when |v|² > max_speed_sq [m²/s²] (an explosion)."""
@@ -77,11 +95,7 @@ def make_integrators(scalar, compensated: bool = False):
         read (pass None)."""
         i = wp.tid()
         half = scalar(0.5) * dt
-        fi = f[i]
-        ti = t[i]
-        if zero_forces != 0:
-            f[i] = vec3(scalar(0.0))
-            t[i] = vec3(scalar(0.0))
+        fi, ti = take_forces(f, t, i, zero_forces)
         vi = v[i] + (half * inv_mass[i]) * fi
         v[i] = vi
         if wp.static(compensated):
@@ -92,9 +106,7 @@ def make_integrators(scalar, compensated: bool = False):
         x[i] = xi
         w[i] = w[i] + (half * inv_inertia[i]) * ti
         if limit_sq >= scalar(0.0):
-            d = xi - x_at_build[i]
-            if wp.dot(d, d) > limit_sq:
-                flag[0] = 1
+            skin_test(xi, x_at_build[i], limit_sq, flag)
 
     @wp.kernel(module="unique", enable_backward=False, module_options=NO_CONTRACTION)
     def integrate_final(
@@ -149,11 +161,7 @@ def make_integrators(scalar, compensated: bool = False):
         ``zero_forces`` ≠ 0, f and t are zeroed once read, for the next force evaluation to add into."""
         i = wp.tid()
         half = scalar(0.5) * dt
-        fi = f[i]
-        ti = t[i]
-        if zero_forces != 0:
-            f[i] = vec3(scalar(0.0))
-            t[i] = vec3(scalar(0.0))
+        fi, ti = take_forces(f, t, i, zero_forces)
         kick_v = half * inv_mass[i]
         kick_w = half * inv_inertia[i]
         xi = x[i]
@@ -169,9 +177,7 @@ def make_integrators(scalar, compensated: bool = False):
         v[i] = vi
         x[i] = xi
         w[i] = wi + kick_w * ti
-        d = xi - x_at_build[i]
-        if wp.dot(d, d) > limit_sq:
-            flag[0] = 1
+        skin_test(xi, x_at_build[i], limit_sq, flag)
 
     _kernels[key] = Namespace(integrate_initial=integrate_initial, integrate_final=integrate_final,
                               integrate_between=integrate_between)
