@@ -188,7 +188,7 @@ def test_a_step_within_a_block_is_few_graph_nodes(impact, device, pair_list, mon
     s = sim.solver
     s.advance(10)
     nodes = []
-    launch, zero, capture_if = wp.launch, wp.array.zero_, wp.capture_if
+    launch, zero = wp.launch, wp.array.zero_
     monkeypatch.setattr(wp, "launch", lambda kernel, *a, **k: (nodes.append(kernel.key), launch(kernel, *a, **k)))
     monkeypatch.setattr(wp.array, "zero_", lambda self: (nodes.append("memset"), zero(self)))
     monkeypatch.setattr(wp, "capture_if", lambda *a, **k: nodes.append("conditional"))  # (the rebuild left out)
