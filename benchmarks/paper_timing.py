@@ -27,7 +27,8 @@ import yaml
 
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-from throughput import tile_copies  # noqa: E402
+from throughput import tile_copies
+
 try:
     import demwarp.kernels  # noqa: F401  (installed, or on PYTHONPATH with its kernels)
 except ImportError:  # a plain checkout: the package from the repository

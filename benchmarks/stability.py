@@ -56,6 +56,7 @@ def energy_drift(device, precision, steps, samples=20):
 
 def blows_up(device, fraction, steps):
     from conftest import bed_simulation, random_bed
+
     from demwarp.errors import ConfigError, InstabilityError
 
     g = random_bed(216, d_min=1.0e-3, d_max=1.4e-3, spacing=0.97, speed=0.5)  # compressed: overlaps ~2 % R
@@ -89,7 +90,7 @@ def main(argv=None):
         print(f"energy drift {d['precision']}: {d['drift_per_1e5_steps']:+.3g} per 1e5 steps "
               f"(max |ΔE|/E {d['relative_energy_max_abs']:.3g} over {d['steps']} steps at "
               f"{d['dt_over_rayleigh']:.2f} T_R)", flush=True)
-    import demwarp.model as model
+    from demwarp import model
 
     limit = model.RAYLEIGH_FRACTION_LIMIT
     model.RAYLEIGH_FRACTION_LIMIT = 10.0  # let the sweep go past the refusal limit

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import itertools
 import pathlib
 import shutil
 import sys
@@ -290,7 +291,7 @@ def claims(rows, traj) -> list:
         if len(by_phi) >= 2:
             means = [np.mean(v) for _, v in sorted(by_phi.items())]
             compared += 1
-            trend.append(all(a > b for a, b in zip(means, means[1:])))
+            trend.append(all(a > b for a, b in itertools.pairwise(means)))
     out.append(("2b", "δ grows as φ falls (at each h)", "δ larger on looser beds",
                 f"decreasing with φ at {sum(trend)} of {compared} heights" if compared else "fewer than 2 φ per h",
                 _verdict(compared > 0, compared > 0 and all(trend))))
@@ -452,8 +453,8 @@ def figures(study=STUDY):
              "| --- | --- | --- | --- | --- |"]
     lines += [f"| {f} | {c} | {s} | {d} | {h} |" for f, c, s, d, h in table]
     lines += ["", "Runs (φ bulk, h, δ, D_c, t_c = final_stop_time, a_peak, rebound, GPU, wall time, date):", "",
-              "| run | φ | h [m] | friction | K_ω/K_v | impact point [mm] | δ [mm] | D_c [mm] | t_c [ms] | "
-              "a_peak [m/s²] | rebound [µm] | GPU | wall [s] | date |",
+              ("| run | φ | h [m] | friction | K_ω/K_v | impact point [mm] | δ [mm] | D_c [mm] | t_c [ms] | "
+              "a_peak [m/s²] | rebound [µm] | GPU | wall [s] | date |"),
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in sorted(rows, key=lambda r: (r["packing_fraction"], r["drop_height"], r.get("spin_ratio", 0.0))):
         lines.append(

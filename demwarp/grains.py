@@ -47,8 +47,8 @@ def load_grains(scene, material_names) -> GrainSet:
     if path.suffix.lower() in (".h5", ".hdf5"):
         return read_grain_h5(path, material_names, where)
     if path.suffix.lower() != ".csv":
-        raise ConfigError([(where, f"unsupported grain file type '{path.suffix}' (expected .csv, or .h5: a "
-                                   f"demwarp checkpoint or result file)")])
+        raise ConfigError([(where, (f"unsupported grain file type '{path.suffix}' (expected .csv, or .h5: a "
+                                   f"demwarp checkpoint or result file)"))])
     return read_grain_csv(path, material_names, src.material, where)
 
 

@@ -97,13 +97,13 @@ def check_grains(scene, grains, max_speed: float):
     speed = big * np.sqrt(np.sum((v / big[:, None]) ** 2, axis=1))  # (scaled: 1e200 m/s does not overflow)
     if speed.max() > max_speed:
         k = int(np.argmax(speed))
-        raise ConfigError([(where, f"grain {k} starts at {speed[k]:.3g} m/s, above solver.max_speed = "
-                                   f"{max_speed:g} m/s")])
+        raise ConfigError([(where, (f"grain {k} starts at {speed[k]:.3g} m/s, above solver.max_speed = "
+                                   f"{max_speed:g} m/s"))])
     outside = _outside(scene.container, x, r)
     if outside is not None and outside.any():
         k = int(np.nonzero(outside)[0][0])
-        raise ConfigError([(where, f"{int(outside.sum())} grain(s) lie outside the container (grain {k} at "
-                                   f"({x[k, 0]:.4g}, {x[k, 1]:.4g}, {x[k, 2]:.4g}) m, radius {r[k]:.3g} m)")])
+        raise ConfigError([(where, (f"{int(outside.sum())} grain(s) lie outside the container (grain {k} at "
+                                   f"({x[k, 0]:.4g}, {x[k, 1]:.4g}, {x[k, 2]:.4g}) m, radius {r[k]:.3g} m)"))])
 
 
 def _outside(container, x, r):

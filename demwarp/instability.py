@@ -28,7 +28,7 @@ def diagnose(solver) -> dict:
             out.update(speed=float(vp.max()), fastest="the projectile")
     mats = st.material.numpy()
     radius, mass = st.radius.numpy().astype(np.float64), st.mass.numpy().astype(np.float64)
-    e_min = min((m.pair_e[a, a], a) for a in set(int(x) for x in mats)) if len(mats) else (math.inf, 0)
+    e_min = min((m.pair_e[a, a], a) for a in {int(x) for x in mats}) if len(mats) else (math.inf, 0)
     grain = int(np.argmax(mats == e_min[1])) if len(mats) else 0
     v_hit = out["speed"] if math.isfinite(out["speed"]) else 0.0
     if len(mats) and v_hit > 0:

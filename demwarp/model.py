@@ -184,7 +184,7 @@ def build_model(scene, grains, *, radius_max=None) -> Model:
     mats = [scene.materials[k] for k in names]
     tables = _pair_tables(scene, names, mats)
     walls = container_walls(scene, names)
-    grain_mats = sorted(set(int(k) for k in grains.material)) if grains.count else []
+    grain_mats = sorted({int(k) for k in grains.material}) if grains.count else []
     used = _touching_pairs(scene, names, grains, grain_mats, walls, tables["defined"])
     # a stage that overrides μ or μ_r (settle) needs the code for them too
     overrides = [st for st in scene.stages if getattr(st, "kind", "") == "settle"]
@@ -268,8 +268,8 @@ def _touching_pairs(scene, names, grains, grain_mats, walls, defined) -> list:
         pairs = ", ".join(f"{names[a]}-{names[b]}" for a, b in missing)
         a, b = missing[0]
         raise ConfigError([(scene.line_of("interactions"),
-                            f"no interaction between {pairs}, which can touch "
-                            f"(add - {{between: [{names[a]}, {names[b]}], restitution: …}})")])
+                            (f"no interaction between {pairs}, which can touch "
+                            f"(add - {{between: [{names[a]}, {names[b]}], restitution: …}})"))])
     return sorted(touching)
 
 
@@ -290,8 +290,8 @@ def _time_step(scene, grains, grain_mats, mats):
         frac = dt / t_r
         if frac > RAYLEIGH_FRACTION_LIMIT:
             raise ConfigError([(scene.line_of("time_step"),
-                                f"{dt:.3g} s is {frac:.2f} of the Rayleigh time {t_r:.3g} s, above the stability "
-                                f"limit {RAYLEIGH_FRACTION_LIMIT}; use at most {RAYLEIGH_FRACTION_WARN * t_r:.3g} s")])
+                                (f"{dt:.3g} s is {frac:.2f} of the Rayleigh time {t_r:.3g} s, above the stability "
+                                f"limit {RAYLEIGH_FRACTION_LIMIT}; use at most {RAYLEIGH_FRACTION_WARN * t_r:.3g} s"))])
         if frac > RAYLEIGH_FRACTION_WARN:
             log.warning("time_step %.3g s is %.1f %% of the Rayleigh time %.3g s (above %.0f %%)",
                         dt, 100 * frac, t_r, 100 * RAYLEIGH_FRACTION_WARN)

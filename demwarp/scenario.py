@@ -110,16 +110,16 @@ def _resume(folder, device, quiet, given=None):
         raise ConfigError([("--resume", f"no result.h5 in {folder} to continue")])
     run_id = str(data["attrs"].get("run_id", ""))
     if result_run_id(folder / "result.h5") != run_id:
-        raise ConfigError([("--resume", f"{folder}: checkpoint.h5 belongs to another run than result.h5 (run ids "
-                                        f"differ); the run cannot be continued from it")])
+        raise ConfigError([("--resume", (f"{folder}: checkpoint.h5 belongs to another run than result.h5 (run ids "
+                                        f"differ); the run cannot be continued from it"))])
     try:
         scene = checkpoint_scene(data, str(folder / "checkpoint.h5"))
         if given is not None:
             _check_same_scene(given, scene, folder)
         sim = restore_simulation(scene, data, device)
     except (KeyError, ValueError, TypeError, IndexError) as exc:
-        raise ConfigError([("--resume", f"{folder / 'checkpoint.h5'} is damaged (a part missing or of the wrong "
-                                        f"shape: {str(exc)[:120]}); the run cannot be continued from it")]) from None
+        raise ConfigError([("--resume", (f"{folder / 'checkpoint.h5'} is damaged (a part missing or of the wrong "
+                                        f"shape: {str(exc)[:120]}); the run cannot be continued from it"))]) from None
     return _run(sim, folder, quiet, data=data, run_id=run_id)
 
 
@@ -153,9 +153,9 @@ def _check_same_scene(given, stored, folder):
     found = walk(scene_to_dict(given), scene_to_dict(stored), "")
     if found:
         key, mine, theirs = found
-        raise ConfigError([(f"--resume: {key}", f"the scene file says {mine!r}, the run in {folder} was started with "
+        raise ConfigError([(f"--resume: {key}", (f"the scene file says {mine!r}, the run in {folder} was started with "
                                                 f"{theirs!r}; leave the scene file out to continue the run as it was, "
-                                                f"or start a new run")])
+                                                f"or start a new run"))])
 
 
 def _run(sim, folder, quiet, *, data, run_id):
@@ -186,8 +186,8 @@ def summary_lines(runner):
     """The summary printed at the end of a run."""
     sim = runner.sim
     o = sim.solver.observables()
-    lines = [f"demwarp: {sim.grains.count} grains on {sim.device} ({sim.model.variant}), "
-             f"time step {sim.model.time_step:.3g} s = {sim.model.time_step / sim.model.rayleigh_time:.3f} T_R"]
+    lines = [(f"demwarp: {sim.grains.count} grains on {sim.device} ({sim.model.variant}), "
+             f"time step {sim.model.time_step:.3g} s = {sim.model.time_step / sim.model.rayleigh_time:.3f} T_R")]
     for r in runner.records:
         rate = f"  ({r.steps / r.wall_seconds:.0f} steps/s)" if r.steps and r.wall_seconds > 0 else ""
         lines.append(f"  {r.name:<12} {r.steps:>9d} steps  t = {r.t_start:.6g} → {r.t_end:.6g} s  "

@@ -34,8 +34,7 @@ def init_warp():
     printed it; ``device: auto`` says at the info level where the run goes instead)."""
     import warp as wp
 
-    if wp.config.log_level < wp.LOG_WARNING:
-        wp.config.log_level = wp.LOG_WARNING
+    wp.config.log_level = max(wp.config.log_level, wp.LOG_WARNING)
     if not _warp_ready:
         _init_filtering_stderr(wp)
         _warp_ready.append(True)
@@ -314,11 +313,11 @@ def check_initial_overlaps(sim, limit=INITIAL_OVERLAP_LIMIT):
         bad = ov > limit
         if bad.any():
             k = int(np.argmax(ov))
-            raise ConfigError([(where, f"{int(bad.sum())} pairs of initial grains overlap by more than {limit:g} of "
+            raise ConfigError([(where, (f"{int(bad.sum())} pairs of initial grains overlap by more than {limit:g} of "
                                        f"the smaller radius (worst: grains {pairs[k, 0]} and {pairs[k, 1]}, "
-                                       f"{ov[k]:.3g}); separate them in the input")])
+                                       f"{ov[k]:.3g}); separate them in the input"))])
     from .input_checks import wall_overlap
 
     worst = wall_overlap(sim.scene.container, x, r)
-    raise ConfigError([(where, f"initial grains overlap the container's walls by up to {worst:.3g} of their radius "
-                               f"(more than {limit:g}); move them inside")])
+    raise ConfigError([(where, (f"initial grains overlap the container's walls by up to {worst:.3g} of their radius "
+                               f"(more than {limit:g}); move them inside"))])

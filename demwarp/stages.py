@@ -82,8 +82,8 @@ def stage_trim(runner, stage, index):
     try:
         height = analysis.flat_surface_height(h["x"], h["radius"], scene.container, cell, margin)
     except ValueError as exc:
-        raise ConfigError([(scene.line_of(f"stages[{index}].trim"), f"{exc} (cell {cell:.3g} m, wall_margin "
-                                                                    f"{margin:.3g} m)")]) from None
+        raise ConfigError([(scene.line_of(f"stages[{index}].trim"), (f"{exc} (cell {cell:.3g} m, wall_margin "
+                                                                    f"{margin:.3g} m)"))]) from None
     remove = h["x"][:, 2] > height
     t0 = sim.solver.time
     new = remove_grains(sim, remove)
@@ -175,7 +175,7 @@ def stage_impact(runner, stage, index):
         last = solver.last_sample()
         if last is None:
             return False
-        step, t, sample = last
+        _step, t, sample = last
         if np.linalg.norm(sample[0, 3]) > 0:
             state["touched"] = True
         if not state["touched"]:

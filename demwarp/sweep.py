@@ -376,8 +376,8 @@ def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, gpus=None, quiet
     try:
         from distributed import as_completed
     except ImportError:
-        raise ConfigError([("--scheduler", "Dask's distributed is not installed here: pip install "
-                                           "'dask[distributed]', or run with --scheduler serial")]) from None
+        raise ConfigError([("--scheduler", ("Dask's distributed is not installed here: pip install "
+                                           "'dask[distributed]', or run with --scheduler serial"))]) from None
     with client_for(scheduler, workers or sweep.workers, device, gpus if gpus is not None else sweep.gpus) as client:
         resources = task_resources(client)  # (one GPU per run where the workers offer GPUs)
         say(f"demwarp sweep: {len(beds)} bed(s), {len(todo)} impact run(s) ({len(outcomes)} invalid); "

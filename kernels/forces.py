@@ -112,7 +112,7 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool 
                 old_r = wall_spring_r[s]
             p = mat_i * tables.count + walls.material[k]
             lever_i = ri - scalar(0.5) * delta
-            fc, tc, st, sr, fn = law(
+            fc, tc, st, sr, _fn = law(
                 n,
                 delta,
                 ri,
@@ -207,7 +207,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         half_delta = scalar(0.5) * delta
         lever_i = ri - half_delta
         lever_j = rj - half_delta
-        fc, tc, st, sr, fn = law(
+        fc, tc, st, sr, _fn = law(
             n, delta, ri * rj / (ri + rj), mi * mj / (mi + mj), tables.e[p], tables.g[p], tables.beta[p],
             tables.mu[p], tables.mu_r[p], vi - vj, lever_i * wi + lever_j * wj, wi - wj, lever_i, spring_t,
             spring_r, dt, sw,

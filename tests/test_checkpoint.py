@@ -126,8 +126,8 @@ def test_resume_inside_impact_equals_straight_run(tmp_path, monkeypatch):
             assert np.array_equal(a[key][...], b[key][...]), key
         ra, rb = dict(a["results"].attrs), dict(b["results"].attrs)
         assert ra.keys() == rb.keys()
-        for k in ra:
-            assert np.array_equal(ra[k], rb[k], equal_nan=True), k
+        for k, value in ra.items():
+            assert np.array_equal(value, rb[k], equal_nan=True), k
 
 
 def test_sigkill_leaves_a_readable_result(tmp_path):

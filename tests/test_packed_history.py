@@ -39,7 +39,7 @@ def test_a_packed_copy_gives_the_history_back_exactly(bed_simulation, random_bed
     assert 0 < count.sum() < 0.8 * count.size * c.capacity  # rows with empty slots, which the copy leaves out
     copy = PackedHistory().pack(c)
     assert copy["entries"] == count.sum()
-    assert copy["wall_entries"] == sum(bin(int(h)).count("1") for h in held)
+    assert copy["wall_entries"] == sum(int(h).bit_count() for h in held)
     # spoil every live slot and wall spring, then unpack
     for name in ("spring_t", "spring_r", "wall_spring_t", "wall_spring_r"):
         getattr(c, name).fill_(1.0)

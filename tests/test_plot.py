@@ -4,11 +4,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
+import numpy as np
+import pytest
 
-from demwarp import analysis, plot  # noqa: E402
-from demwarp.results import Trajectory  # noqa: E402
+from demwarp import analysis, plot
+from demwarp.results import Trajectory
 
 
 def _table():
@@ -33,7 +33,7 @@ def test_morphology_and_collapse():
     fig = plot.morphology(_table(), grain_density=2600, projectile_density=7865, projectile_diameter=0.015)
     a, b = fig.axes[:2]
     assert len(a.lines) == 3 and len(b.lines) == 4  # two φ series + correlations
-    x, y = a.lines[0].get_data()
+    _x, y = a.lines[0].get_data()
     assert np.allclose(y, 0.05 * np.array([0.075, 0.25, 0.5, 1.0]) ** 0.25 * 1e3)  # mm
     fig = plot.depth_collapse(_table())
     ys = [line.get_data()[1] for line in fig.axes[0].lines]

@@ -12,7 +12,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
-import study_campaign  # noqa: E402
+import study_campaign
 
 G = 9.81
 FRICTION = {"all": (0.52, 0.5), "mu=0": (0.0, 0.0), "mu_gg=0": (0.0, 0.5)}

@@ -2,6 +2,7 @@
 GPU cluster sees one GPU and offers one GPU resource, a run takes one, and a worker lost mid-run has its run
 stopped and finished elsewhere."""
 
+import itertools
 import os
 import signal
 import subprocess
@@ -84,7 +85,7 @@ def test_each_worker_sees_its_gpu_alone_and_runs_one_task_at_a_time(cluster):
     assert {gpu for gpu, _, _, _ in done} == {"3", "5"}  # both GPUs worked
     for gpu in ("3", "5"):
         spans = sorted((a, b) for g, _, a, b in done if g == gpu)
-        assert all(b0 <= a1 for (_, b0), (a1, _) in zip(spans, spans[1:])), spans  # one at a time
+        assert all(b0 <= a1 for (_, b0), (a1, _) in itertools.pairwise(spans)), spans  # one at a time
 
 
 def test_a_run_gets_sigterm_when_its_worker_dies(tmp_path):

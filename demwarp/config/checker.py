@@ -11,7 +11,6 @@ import math
 
 from .yaml12 import LineDict, LineList
 
-
 #: the longest value an error message echoes [characters]
 ECHO_LIMIT = 80
 #: numbers beyond this magnitude are refused as input (a float64 overflows near 1.8e308)

@@ -80,8 +80,8 @@ def _check_arrays(path, where, x, v, w, radius, species, names):
     for label, a, shape in (("position", x, (n, 3)), ("velocity", v, (n, 3)), ("angular velocity", w, (n, 3)),
                             ("species", species, (n,))):
         if n < 0 or a.shape != shape:
-            raise ConfigError([(where, f"{path}: the {label} array has shape {a.shape}, not {shape} (one per "
-                                       f"grain's radius)")])
+            raise ConfigError([(where, (f"{path}: the {label} array has shape {a.shape}, not {shape} (one per "
+                                       f"grain's radius)"))])
     for label, a in (("position", x), ("velocity", v), ("angular velocity", w), ("radius", radius)):
         bad = ~np.isfinite(a)
         if bad.any():
@@ -90,8 +90,8 @@ def _check_arrays(path, where, x, v, w, radius, species, names):
     if n and radius.min() <= 0:
         raise ConfigError([(where, f"{path}: grain {int(np.argmin(radius))} has a radius ≤ 0 ({radius.min():g} m)")])
     if n and (species.min() < 0 or species.max() >= len(names)):
-        raise ConfigError([(where, f"{path}: a grain's species ({int(species.max())}) has no material name "
-                                   f"(names: {', '.join(names)})")])
+        raise ConfigError([(where, (f"{path}: a grain's species ({int(species.max())}) has no material name "
+                                   f"(names: {', '.join(names)})"))])
 
 
 def _check_ids(path, where, ids, n):
@@ -99,8 +99,8 @@ def _check_ids(path, where, ids, n):
     if ids is None:
         return
     if ids.shape != (n,) or ids.dtype.kind not in "iu":
-        raise ConfigError([(where, f"{path}: the id array has shape {ids.shape} and type {ids.dtype}, not ({n},) "
-                                   f"integers")])
+        raise ConfigError([(where, (f"{path}: the id array has shape {ids.shape} and type {ids.dtype}, not ({n},) "
+                                   f"integers"))])
     if n and (ids.min() < 0 or np.unique(ids).size != n):
         raise ConfigError([(where, f"{path}: the grains' ids are not unique non-negative integers")])
 
@@ -124,8 +124,8 @@ def _read_csv(path, material_names, default_material, where) -> GrainSet:
             raise ConfigError([(where, f"{path}: empty file")]) from None
         unknown = [h[:40] for h in header if h not in CSV_COLUMNS]
         if unknown:
-            raise ConfigError([(where, f"{path}:1: unknown column(s) {unknown[:5]}; allowed: "
-                                       f"{', '.join(CSV_COLUMNS)}")])
+            raise ConfigError([(where, (f"{path}:1: unknown column(s) {unknown[:5]}; allowed: "
+                                       f"{', '.join(CSV_COLUMNS)}"))])
         twice = sorted({h for h in header if header.count(h) > 1})
         if twice:
             raise ConfigError([(where, f"{path}:1: column(s) {', '.join(twice)} given more than once")])
