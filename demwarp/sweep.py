@@ -236,14 +236,14 @@ def run_job(job: dict, device: str, after=None, timeout=None) -> dict:
     scene_path.write_text(yaml.safe_dump(job["scene"], sort_keys=False))
     (out / "overrides.json").write_text(json.dumps(job["overrides"], indent=1))
     t = time.perf_counter()
+    run_device = worker_device(device)
     with open(out / ".running", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # (an earlier attempt's run, a lost worker's, may still be checkpointing)
         # (the sweep owns its run folders: a run that failed before is replaced, an interrupted one continued)
         cmd = [sys.executable, "-m", "demwarp.scenario", str(scene_path), "--quiet", "--out", str(out),
-               "--overwrite", "--device", worker_device(device)]
+               "--overwrite", "--device", run_device]
         if (out / "checkpoint.h5").exists() and (out / "result.h5").exists():  # an interrupted run: continue it
-            cmd = [sys.executable, "-m", "demwarp.scenario", "--quiet", "--resume", str(out), "--device",
-                   worker_device(device)]
+            cmd = [sys.executable, "-m", "demwarp.scenario", "--quiet", "--resume", str(out), "--device", run_device]
         proc = subprocess.Popen(_term_with_parent(cmd), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                 pass_fds=(lock.fileno(),))
         try:
@@ -259,7 +259,7 @@ def run_job(job: dict, device: str, after=None, timeout=None) -> dict:
         lines = [ln for ln in p.stderr.strip().splitlines() if ln.startswith("error:")] or \
             p.stderr.strip().splitlines()[-1:] or [f"exit status {p.returncode}"]
         return {"id": job["id"], "status": "failed", "error": lines[-1], "exit_status": p.returncode, "wall_s": wall}
-    outcome = {"id": job["id"], "status": "ok", "error": "", "wall_s": wall, "device": worker_device(device),
+    outcome = {"id": job["id"], "status": "ok", "error": "", "wall_s": wall, "device": run_device,
                "date": time.strftime("%Y-%m-%d")}
     (out / "done.json").write_text(json.dumps(outcome))
     return outcome

@@ -22,6 +22,7 @@ import tempfile
 from pathlib import Path
 
 SCRIPT = Path(__file__).resolve().parent / "io" / "paraview_scripts" / "view_state.py"
+NO_XVFB = "no display and no Xvfb: install xvfb (apt-get install xvfb) or run where there is a display"
 
 
 def command(run, *, state=None, png=None, time=None, size=None, pvbatch=None, xvfb=None):
@@ -35,8 +36,7 @@ def command(run, *, state=None, png=None, time=None, size=None, pvbatch=None, xv
     if not series.is_file():
         raise ValueError(f"{series}: no such file (is {run} a run folder written with output.vtk: true?)")
     if not os.environ.get("DISPLAY") and (xvfb or shutil.which("Xvfb")) is None:
-        raise ValueError("no display and no Xvfb: install xvfb (apt-get install xvfb) or run where there is a "
-                         "display")
+        raise ValueError(NO_XVFB)
     args = [pvbatch, str(SCRIPT), str(run)]
     for flag, value in (("--state", state), ("--png", png), ("--time", time)):
         if value is not None:
@@ -61,7 +61,7 @@ def virtual_display(xvfb=None, timeout: float = 60.0):
         return
     xvfb = xvfb or shutil.which("Xvfb")
     if xvfb is None:
-        raise RuntimeError("no display and no Xvfb: install xvfb (apt-get install xvfb)")
+        raise RuntimeError(NO_XVFB)
     read, write = os.pipe()
     with tempfile.TemporaryFile() as log:
         server = subprocess.Popen([xvfb, "-displayfd", str(write), "-screen", "0", "1280x1024x24", "-nolisten",

@@ -16,7 +16,8 @@ def make_grid_kernels(scalar):
     if scalar not in _kernels:
         cells, history, reorder = make_cell_kernels(scalar), make_history_kernels(scalar), make_reorder_kernels(scalar)
         _kernels[scalar] = Namespace(
-            clear_cells=cells.clear_cells, link_cells=cells.link_cells, fill_neighbors=cells.fill_neighbors, finish_build=cells.finish_build,
+            clear_cells=cells.clear_cells, link_cells=cells.link_cells, fill_neighbors=cells.fill_neighbors,
+            finish_build=cells.finish_build,
             remap_history=history.remap_history, cell_keys=reorder.cell_keys,
             invert_permutation=reorder.invert_permutation,
         )
