@@ -62,7 +62,7 @@ def effective_modulus(e1, nu1, e2, nu2):
 
 
 def effective_shear_modulus(e1, nu1, e2, nu2):
-    """G* [Pa]: 1/G* = 2(2−ν₁)(1+ν₁)/E₁ + 2(2−ν₂)(1+ν₂)/E₂ (docs/physics.md §1.2, the study's Eq. A8)."""
+    """G* [Pa]: 1/G* = 2(2−ν₁)(1+ν₁)/E₁ + 2(2−ν₂)(1+ν₂)/E₂ (docs/physics.md §1.2)."""
     return 1.0 / (2 * (2 - nu1) * (1 + nu1) / e1 + 2 * (2 - nu2) * (1 + nu2) / e2)
 
 

@@ -55,10 +55,10 @@ class Clock:
 class Solver:
     """Advances a :class:`~demwarp.state.State` and its :class:`~demwarp.contacts.Contacts` under a model.
 
-    A step (:meth:`_launch_step`) is one velocity-Verlet step in LIGGGHTS order. Within a block of steps the
-    second kick of a step, the first kick and drift of the next and its neighbour check run as one kernel (the
-    same arithmetic, so the same result bit for bit as separate launches: one pass over the grains instead of
-    three).
+    A step (:meth:`_launch_step`) is one velocity-Verlet step in LIGGGHTS order (docs/physics.md §6.2). Within a
+    block of steps the second kick of a step, the first kick and drift of the next and its neighbour check run as
+    one kernel (the same arithmetic, so the same result bit for bit as separate launches: one pass over the grains
+    instead of three).
 
     Attributes:
         keep_last_good: take a restore point before every block (needed to step again after a row overflow).
@@ -207,7 +207,7 @@ class Solver:
     # ---------------------------------------------------------------- steps
     def setup(self):
         """Build the neighbour list and evaluate the forces once, with the full-step velocities and without updating
-        any history (LIGGGHTS' `run` setup)."""
+        any history (as LIGGGHTS' `run` starts; docs/physics.md §6)."""
         self.contacts.rebuild(self.state)
         self._forces(update_history=False, measure=True)
         self.clock.forces_valid = True

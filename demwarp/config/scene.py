@@ -83,7 +83,7 @@ class SolverOptions:
     """Numerics: Verlet ``skin`` [m] (None: a quarter of the largest grain diameter), grain reordering every
     ``reorder_every`` rebuilds (0: never), ``block_steps`` steps between host checks, the overlap
     δ/min(R_i, R_j) above which the run is stopped as unstable, and ``max_speed`` [m/s]: a grain or projectile
-    faster than this is an explosion (stops the run; the study's impacts stay below 5 m/s), and ``pair_list``:
+    faster than this is an explosion (stops the run; the impacts of scenarios/paper stay below 5 m/s), and ``pair_list``:
     ``full`` (every pair in both grains' rows), ``half`` (once, the reaction added to the partner) or ``auto``
     (half: the fastest on the CPU and on an H100), and ``slot_layout``: ``row`` (a grain's slots side by side), ``column``
     (slot k of every grain side by side: a GPU warp reads them in one sweep) or ``auto`` (row on the CPU,
@@ -113,8 +113,8 @@ class StageRun:
 class StageSettle:
     """``settle``: fall under gravity until the kinetic energy per grain is below ``kinetic_energy_per_grain``
     [J] (checked every ``check_every`` [s]) or ``max_time`` [s] has passed. ``friction`` and
-    ``rolling_friction``, when given, replace μ and μ_r of every interaction during this stage (the study
-    controlled the packing fraction so)."""
+    ``rolling_friction``, when given, replace μ and μ_r of every interaction during this stage (how the beds of
+    scenarios/paper set their packing fraction, README: The study at full scale)."""
 
     kind = "settle"
     max_time: float = 1.0
