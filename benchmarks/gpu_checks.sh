@@ -24,6 +24,7 @@
 #   bash benchmarks/gpu_checks.sh pending OUT [SECONDS] # the GPU work still open, most needed first, within SECONDS
 #                                                  # (default 560): late-time impacts in float64 and both mixed
 #                                                  # variants (issue 18), 10^6-grain step times, the small scenes'
+#                                                  # compact rows against column slots at 10^6 (memory, time),
 #                                                  # fixed cost against .device/base_fixed (issue 21, when carried),
 #                                                  # the CUDA tests, then the phi 0.554 study sweep with the time left
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
@@ -128,6 +129,8 @@ pending)  # each step gets at most its share, and never more than what is left o
     --realisations 8 --precision float64 mixed mixed-rounded 2>&1 | quiet > "$out/late.log"
   tail -3 "$out/late.log"
   [ "$(left)" -gt 30 ] && tp _precision "$(share 100)" --sizes 1e6 --precision float32 mixed float32 mixed | grep "^N="
+  [ "$(left)" -gt 120 ] && tp _compact "$(share 80)" --sizes 1e6 --precision float32 --slot-layout column compact \
+    column compact | grep "^N="  # (compact rows: the census against the CUDA pool, the step time against column)
   [ "$(left)" -gt 150 ] && [ -d .device/base_fixed ] && AB_SIZES="1e4 1e5" ab .device/base_fixed float32 | tail -4
   [ "$(left)" -gt 30 ] && cuda_tests "$(share 90)" | tail -4
   [ "$(left)" -gt 200 ] && study_slot scenarios/paper/study_phi0554.yaml "$(( $(left) - 40 ))"

@@ -296,7 +296,7 @@ def main(argv=None):
     p.add_argument("--graph", choices=["auto", "on", "off"], default="auto")
     p.add_argument("--pair-list", nargs="+", default=["auto"], choices=["auto", "full", "half"],
                    help="solver.pair_list (auto: half)")
-    p.add_argument("--slot-layout", nargs="+", default=["auto"], choices=["auto", "row", "column"],
+    p.add_argument("--slot-layout", nargs="+", default=["auto"], choices=["auto", "row", "column", "compact"],
                    help="solver.slot_layout (auto: row on the CPU, column on CUDA)")
     p.add_argument("--steps", type=int, default=2000)
     p.add_argument("--block", type=int, default=500, help="solver.block_steps")

@@ -18,83 +18,38 @@ import numpy as np
 import warp as wp
 
 from demwarp.kernels.grid import make_gather, make_grid_kernels
+from demwarp.kernels.rows import compact_total, compact_widths, compact_widths_back
 from demwarp.kernels.types import make_types
 
-from .history_rows import MIN_CAPACITY, capacity_for, held_mask, mirrored_rows, owned_rows
+from .history_rows import MIN_CAPACITY, ROW_SLACK, capacity_for, held_mask, mirrored_rows, owned_rows
+from .list_settings import grid_dims, half_list, resolved_layout
 from .packed_history import PackedHistory
 
+#: compact rows' arrays are allocated this factor above the slots their rows need, and again when they outgrow that
+#: (or shrink below 1/SHRINK of it: after a trim, a settle's loose start)
+COMPACT_GROWTH = 1.1
+COMPACT_SHRINK = 1.25
+
 log = logging.getLogger(__name__)
-
-#: grid cells at most: max(MIN_GRID_CELLS, GRID_CELLS_PER_GRAIN × grains) (the grid wraps, so this bounds its
-#: memory, 4 B a cell, not the domain); a domain of no more than 128³ cells gets all of them
-MIN_GRID_CELLS = 128**3
-GRID_CELLS_PER_GRAIN = 2
-
-
-def grid_dims(extent, cell: float, grain_count: int) -> list:
-    """Cells per axis of the linked-cell grid for a domain of ``extent`` [m] and cells of ``cell`` [m].
-
-    The domain's own cells, unless there are more than max(:data:`MIN_GRID_CELLS`, :data:`GRID_CELLS_PER_GRAIN` ×
-    ``grain_count``): then every axis shrinks by one factor and the grid wraps (a sparse domain, e.g. a tall
-    cloud settling, whose far cells share a list). A wide bed keeps a cell per cell width, so the cells' lists stay
-    as short at 4·10⁷ grains as at 10⁴ (the cap of 128 cells per axis before folded the benchmark's bed one tile
-    deep, 1037 cells wide at 4·10⁷ grains, 66 cells into each: the rebuild was 81 % of a step on an H100)."""
-    dims = [max(1, math.ceil(float(e) / cell)) for e in extent]
-    cap = max(MIN_GRID_CELLS, GRID_CELLS_PER_GRAIN * int(grain_count))
-    total = math.prod(dims)
-    if total > cap:
-        shrink = (cap / total) ** (1.0 / 3.0)
-        need = dims
-        dims = [max(1, int(d * shrink)) for d in need]
-        grown = True
-        while grown:  # (the truncation left room: give it to the axes folded most)
-            grown = False
-            for k in sorted(range(3), key=lambda k: dims[k] / need[k]):
-                if dims[k] < need[k] and math.prod(dims) // dims[k] * (dims[k] + 1) <= cap:
-                    dims[k] += 1
-                    grown = True
-                    break
-    return dims
-
-
-def half_list(pair_list: str) -> bool:
-    """Whether ``solver.pair_list`` (``full``, ``half`` or ``auto``) means a half list.
-
-    ``auto``: half on every device, measured fastest on both: each pair once, half the work of a full list on one
-    CPU core, and on an H100 2.4 times the speed of the best full-list case at 10^6 grains (benchmarks/NOTES.md
-    §11). A full list (gather sums, no atomics) keeps a GPU run's sums independent of the order in which
-    threads run, so the same run repeats bit for bit; a half list's atomic reactions do not.
-    """
-    return pair_list in ("auto", "half")
-
-
-def column_slots(slot_layout: str, device) -> bool:
-    """Whether ``solver.slot_layout`` (``row``, ``column`` or ``auto``) means column slots on ``device``.
-
-    Row slots (slot k of grain i at ``i*K + k``) keep a grain's row in one stretch of memory: what one CPU
-    thread walking its row wants. Column slots (at ``k*N + i``) put slot k of consecutive grains side by side,
-    so the 32 threads of a GPU warp read one contiguous stretch at each step of their rows (coalesced; the
-    layout LAMMPS-KOKKOS gives its neighbour lists on GPUs). ``auto``: row on the CPU, column on CUDA. The
-    layout changes addresses only: the sums and the results are the same bit for bit.
-    """
-    if slot_layout == "auto":
-        return wp.get_device(device).is_cuda
-    return slot_layout == "column"
-
 
 class Contacts:
     """Neighbour list and contact history of a scene.
 
     Attributes:
-        half: a half list (each pair in one row only), else a full one (see :func:`half_list`).
-        column: column slots, else row slots (see :func:`column_slots`, :attr:`strides`, :meth:`host_rows`).
-        capacity: slots per grain row K.
-        nbr_index: (N*K,) int32, current index of each row's partners (rows sorted by the partners' stable ids,
-            ``state.grain_id`` at these indices; a reordering renumbers them). The row arrays (``nbr_index``,
-            ``spring_t``, ``spring_r``) hold slot k of row i at ``i * strides[0] + k * strides[1]``.
+        half: a half list (each pair in one row only), else a full one (see
+            :func:`~demwarp.list_settings.half_list`).
+        layout: ``row``, ``column`` or ``compact`` (see :func:`~demwarp.list_settings.resolved_layout`,
+            :meth:`host_rows`).
+        capacity: slots of the widest row (K, the slots of every row, unless compact).
+        nbr_start, slot_stride: slot k of row i is ``nbr_start[i] + k * slot_stride`` of the row arrays
+            (``nbr_index``, ``spring_t``, ``spring_r``); nbr_start is (N+1,) int32 (see :mod:`demwarp.kernels.rows`).
+        nbr_index: (slots,) int32, current index of each row's partners (rows sorted by the partners' stable ids,
+            ``state.grain_id`` at these indices; a reordering renumbers them).
         nbr_count: (N,) int32, partners in each row.
-        spring_t: (N*K,) vec3, tangential spring ξ [m] of each pair, grain i's view.
-        spring_r: (N*K,) vec3, EPSD2 rolling torque history [N m], grain i's view.
+        need: (N+1,) int32 for compact rows (else empty): the true length of a row a build had to cut, for the next
+            lay-out (zero else).
+        spring_t: (slots,) vec3, tangential spring ξ [m] of each pair, grain i's view.
+        spring_r: (slots,) vec3, EPSD2 rolling torque history [N m], grain i's view.
         wall_spring_t, wall_spring_r: (N*W,) vec3, the same for each (grain, wall).
         wall_held: (N,) int32 (empty without walls), bit k set where grain i's wall-k springs may be non-zero
             (clear: they are zero, and the force kernel neither reads nor zeroes them; see :func:`held_mask`).
@@ -115,12 +70,16 @@ class Contacts:
         self.cell = max(2.0 * model.radius_max + model.skin, 1e-12)
         self.wall_count = len(model.walls)
         self.half = half_list(model.pair_list)
-        self.column = column_slots(model.slot_layout, device)
+        self.layout = resolved_layout(model.slot_layout, device)
+        self.compact = self.layout == "compact"
+        self.slot_stride = n if self.layout == "column" else 1
         self.capacity = 0
         self._scratch = {}
         self._rebuilds = wp.zeros(1, dtype=wp.int32, device=device)
         self._build_error = wp.zeros(4, dtype=wp.int32, device=device)  # error word of the growing rebuild()
-        self.nbr_index = self.spring_t = self.spring_r = None
+        self.nbr_index = self.spring_t = self.spring_r = self.nbr_start = None
+        self.need = wp.zeros(n + 1 if self.compact else 0, dtype=wp.int32, device=device)
+        self._lengths = wp.zeros(2, dtype=wp.int32, device=device)  # a compact lay-out's widest row and total
         self._allocate_rows(MIN_CAPACITY)
         self.nbr_count = wp.zeros(n, dtype=wp.int32, device=device)
         self.wall_spring_t = wp.zeros(n * self.wall_count, dtype=self.vec3, device=device)
@@ -128,7 +87,7 @@ class Contacts:
         self.wall_held = wp.zeros(n if self.wall_count else 0, dtype=wp.int32, device=device)
         self.x_at_build = wp.zeros(n, dtype=self.vec3, device=device)
         self.flag = wp.zeros(1, dtype=wp.int32, device=device)
-        self._count_max = wp.zeros(1, dtype=wp.int32, device=device)
+        self._count_max = wp.zeros(2, dtype=wp.int32, device=device)  # longest row found, a row cut
         # grid box: origin and extent of the domain, for the cell grid dimensions and the reordering keys
         if origin is None or (extent is None and dims is None):
             x = state.x.numpy().astype(np.float64) if n else np.zeros((1, 3))
@@ -142,36 +101,59 @@ class Contacts:
         self.cell_head = wp.zeros(math.prod(self.dims), dtype=wp.int32, device=device)
         self.cell_next = wp.zeros(max(n, 1), dtype=wp.int32, device=device)
 
-    def _allocate_rows(self, capacity):
-        self.capacity = capacity
-        for name, array in self.empty_rows(capacity).items():
-            setattr(self, name, array)
+    def _allocate_rows(self, capacity: int, starts=None, slots=None):
+        """New row arrays: rows of ``capacity`` slots each, or (compact) rows from the host ``starts`` ((N+1,), the
+        widest ``capacity``) in arrays of ``slots`` entries (default: what the starts need). The history is not
+        kept (see :meth:`lay_out`)."""
+        n, dev = self.grain_count, self.device
+        self.capacity = int(capacity)
+        if starts is None:
+            width = 1 if self.layout == "column" else self.capacity
+            starts = np.arange(n + 1, dtype=np.int64) * width
+            slots = n * self.capacity
+        slots = int(starts[-1]) if slots is None else int(slots)
+        self.nbr_start = wp.array(np.asarray(starts, dtype=np.int32), dtype=wp.int32, device=dev)
+        self.nbr_index = wp.zeros(slots, dtype=wp.int32, device=dev)
+        self.spring_t = wp.zeros(slots, dtype=self.vec3, device=dev)
+        self.spring_r = wp.zeros(slots, dtype=self.vec3, device=dev)
         self._scratch.clear()
 
     @property
-    def layout(self) -> str:
-        """``column`` or ``row`` (the resolved ``solver.slot_layout``)."""
-        return "column" if self.column else "row"
+    def slots(self) -> int:
+        """Entries of the row arrays (N K, or a compact list's allocation)."""
+        return int(self.nbr_index.shape[0])
 
     @property
-    def strides(self) -> tuple:
-        """(row_stride, slot_stride): slot k of row i sits at ``i * row_stride + k * slot_stride`` of the row
-        arrays ((1, N) for column slots, (K, 1) for row slots)."""
-        return self.strides_for(self.capacity)
+    def uniform_capacity(self) -> int:
+        """K for rows of one width, 0 for compact rows (the kernels' ``capacity``; see :mod:`demwarp.kernels.rows`)."""
+        return 0 if self.compact else self.capacity
+
+    def _host_slots(self):
+        """(index, used): the array index of slot k of row i ((N, capacity) int64) and whether that slot is within
+        the row's width ((N, capacity) bool), on the host."""
+        n, k = self.grain_count, self.capacity
+        start = self.nbr_start.numpy().astype(np.int64)
+        width = np.diff(start) if self.compact else np.full(n, k)
+        slot = np.arange(k)[None, :]
+        used = slot < width[:, None]
+        return np.where(used, start[:-1, None] + slot * self.slot_stride, 0), used
 
     def host_rows(self, array) -> np.ndarray:
-        """A row array (device or host copy, (N*K,) or (N*K, 3)) on the host as (N, K) or (N, K, 3), memory
-        order, whatever the layout."""
+        """A row array (device or host copy, (slots,) or (slots, 3)) on the host as (N, capacity) or (N, capacity,
+        3), memory order, whatever the layout (zeros past a compact row's width)."""
         a = array.numpy() if isinstance(array, wp.array) else np.asarray(array)
-        n, k = self.grain_count, self.capacity
-        if self.column:
-            return np.swapaxes(a.reshape((k, n) + a.shape[1:]), 0, 1)
-        return a.reshape((n, k) + a.shape[1:])
+        index, used = self._host_slots()
+        rows = a[index]
+        return np.where(used.reshape(used.shape + (1,) * (a.ndim - 1)), rows, 0).astype(a.dtype)
 
     def _device_rows(self, rows: np.ndarray, dtype):
-        """(N, K) or (N, K, 3) host rows (memory order) as a device row array of the list's layout."""
-        flat = np.swapaxes(rows, 0, 1) if self.column else rows
-        flat = np.ascontiguousarray(flat).reshape((-1,) + rows.shape[2:])
+        """(N, capacity) or (N, capacity, 3) host rows (memory order) as a device row array of the list's layout."""
+        index, used = self._host_slots()
+        flat = np.zeros((self.slots,) + rows.shape[2:], dtype=rows.dtype)
+        if rows.shape[1] < self.capacity:  # (the slots past the rows' width are unused)
+            rows = np.concatenate([rows, np.zeros((rows.shape[0], self.capacity - rows.shape[1]) + rows.shape[2:],
+                                                  dtype=rows.dtype)], axis=1)
+        flat[index[used]] = rows[:, :self.capacity][used]
         return wp.array(flat, dtype=dtype, device=self.device)
 
     @property
@@ -197,17 +179,19 @@ class Contacts:
         for a rebuild (docs/physics.md §7.1)."""
         return self.scalar((0.5 * self.skin) ** 2)
 
-    def rebuild(self, state, *, overlapping_only=False):
-        """Rebuild the list from the current positions, growing the rows first if one would not fit (one host
-        read; the rows are filled twice only when they grow)."""
+    def rebuild(self, state, *, overlapping_only=False, packed=None):
+        """Rebuild the list from the current positions, widening the rows first if one would not fit (one host
+        read; the rows are filled twice only when they are widened, through ``packed``, a :class:`PackedHistory`
+        whose buffers are free now, or one for the call)."""
         if self.grain_count == 0:
             return
         self.begin_block()
         self._link_cells(state)
         self._fill(state)
-        longest = self.largest_row
-        if longest > self.capacity:
-            self.grow_to_fit(longest)
+        counts = self._count_max.numpy()
+        if counts[1]:
+            self.grow_to_fit(int(counts[0]), packed=packed)
+            self._count_max.zero_()
             self._fill(state)
         self._commit(state, self._build_error, overlapping_only)
 
@@ -215,14 +199,62 @@ class Contacts:
         """Start a step block: :attr:`largest_row` then holds the longest row of the block's builds."""
         self._count_max.zero_()
 
+    def lay_out_for_block(self, copy=None, packed=None):
+        """Before a block: compact rows each as wide as its count plus the slack again, from ``copy`` (the block's
+        restore point's packed history) or packed into ``packed`` (free buffers); nothing for rows of one width."""
+        if self.compact and self.grain_count:
+            self.lay_out(copy if copy is not None else packed.pack(self))
+
+    def end_block(self):
+        """A block ran through without a cut row: compact rows forget the lengths of the rows cut before it."""
+        if self.compact:
+            self.need.zero_()
+
     @property
     def largest_row(self) -> int:
         """The longest row any build found since :meth:`begin_block` (one host read)."""
         return int(self._count_max.numpy()[0])
 
-    def grow_to_fit(self, longest: int):
-        """Widen the rows to hold a row of ``longest`` partners with room to spare (:func:`capacity_for`)."""
-        self.grow(capacity_for(longest))
+    def grow_to_fit(self, longest: int, packed=None, copy=None):
+        """Make room for the rows a build had to cut: rows of one width grow to hold a row of ``longest`` partners
+        with room to spare (:func:`capacity_for`); compact rows are laid out anew, each as wide as its true length
+        (:attr:`need`) plus the slack. The history comes from ``copy`` (a :meth:`PackedHistory.pack` copy of this
+        list as it stands), else it is packed into ``packed`` (free buffers; None: one for the call)."""
+        if copy is None:
+            copy = (packed if packed is not None else PackedHistory()).pack(self)
+        self.lay_out(copy, capacity=None if self.compact else max(self.capacity, capacity_for(longest)))
+
+    def lay_out(self, copy, capacity=None):
+        """Lay the rows out anew and unpack ``copy`` (a :class:`PackedHistory` copy whose counts and wall masks are
+        this list's now) into them: rows of one width take ``capacity`` slots (None: as they are); compact rows
+        take each count (or :attr:`need`) plus :data:`~demwarp.history_rows.ROW_SLACK`. The arrays keep their memory
+        (captured blocks stay valid) unless the slots change: a wider K, compact rows that outgrew their
+        allocation or need less than 1/:data:`COMPACT_SHRINK` of it."""
+        if self.compact:
+            self._lay_out_compact()
+        elif capacity is not None and int(capacity) != self.capacity:
+            self._allocate_rows(int(capacity))
+        PackedHistory.unpack(copy, self)
+
+    def _lay_out_compact(self):
+        """New starts for compact rows from the counts and :attr:`need`, on the device (a scan and one host read of
+        the total and the widest row). The needs stay until a block runs through (:meth:`end_block`)."""
+        n, dev = self.grain_count, self.device
+        if n == 0:
+            return
+        self._lengths.zero_()
+        width = self.need  # (the widths replace the needs they are made of, then the starts are scanned from them)
+        wp.launch(compact_widths, dim=n + 1, inputs=[self.nbr_count, self.need, ROW_SLACK, n],
+                  outputs=[width, self._lengths], device=dev)
+        wp.utils.array_scan(width, self.nbr_start, inclusive=False)
+        wp.launch(compact_total, dim=1, inputs=[self.nbr_start, n], outputs=[self._lengths], device=dev)
+        wp.launch(compact_widths_back, dim=n + 1, inputs=[self.nbr_start, self.nbr_count, ROW_SLACK, n],
+                  outputs=[self.need], device=dev)
+        widest, total = (int(v) for v in self._lengths.numpy())
+        self.capacity = widest
+        if total > self.slots or total * COMPACT_SHRINK < self.slots:
+            starts = wp.clone(self.nbr_start)
+            self._allocate_rows(widest, starts=starts.numpy(), slots=max(int(total * COMPACT_GROWTH), 1))
 
     def refresh(self, state, error, *, overlapping_only=False):
         """Rebuild the list in place at the current capacity and carry every pair's springs over.
@@ -252,48 +284,41 @@ class Contacts:
                   outputs=[self.cell_head, self.cell_next], device=self.device)
 
     def _fill(self, state):
-        """The new rows into the scratch buffers (cells linked); the longest row's true length into count_max."""
+        """The new rows into the scratch buffers (cells linked); the longest row's true length into count_max[0], a
+        cut row into count_max[1] (and its length into :attr:`need`, compact rows)."""
         new_index, new_count = self.refresh_buffers()
         wp.launch(self.kernels.fill_neighbors, dim=self.grain_count,
                   inputs=[self.cell_head, self.cell_next, self._grid_box(), state.x, state.radius, state.grain_id,
-                          self.scalar(self.skin), int(self.half), self.capacity, *self.strides],
-                  outputs=[new_index, new_count, self._count_max], device=self.device)
+                          self.scalar(self.skin), int(self.half), self.nbr_start, self.slot_stride,
+                          self.uniform_capacity],
+                  outputs=[new_index, new_count, self._count_max, self.need], device=self.device)
 
     def _commit(self, state, error, overlapping_only):
         """Carry the springs from the live rows to the filled ones (in place, see ``remap_history``), make the
         filled rows live and count the build."""
-        k, capacity = self.kernels, self.capacity
+        k = self.kernels
         new_index, new_count = self.refresh_buffers()
         wp.launch(k.remap_history, dim=self.grain_count,
-                  inputs=[self.nbr_index, self.nbr_count, new_index, new_count, *self.strides, state.grain_id,
-                          state.x, state.radius, int(overlapping_only)],
+                  inputs=[self.nbr_index, self.nbr_count, new_index, new_count, self.nbr_start, self.slot_stride,
+                          state.grain_id, state.x, state.radius, int(overlapping_only)],
                   outputs=[self.spring_t, self.spring_r], device=self.device)
         for live, new in ((self.nbr_index, new_index), (self.nbr_count, new_count), (self.x_at_build, state.x)):
             wp.copy(live, new)
-        wp.launch(k.finish_build, dim=1, inputs=[self._count_max, capacity], outputs=[self._rebuilds, error],
+        wp.launch(k.finish_build, dim=1, inputs=[self._count_max], outputs=[self._rebuilds, error],
                   device=self.device)
 
     def refresh_buffers(self):
         """The scratch rows :meth:`refresh` fills, partner indices and counts (allocated once per capacity; call it
         before capturing a graph, so that no allocation happens inside one)."""
-        n, capacity = self.grain_count, self.capacity
-        return self.scratch(wp.int32, n * capacity, 0), self.scratch(wp.int32, n, 0)
+        return self.scratch(wp.int32, self.slots, 0), self.scratch(wp.int32, self.grain_count, 0)
 
-    def grow(self, capacity: int):
-        """Widen every row to ``capacity`` slots, keeping its partners and springs (new arrays)."""
-        n, old = self.grain_count, self.capacity
-        if capacity <= old:
+    def grow(self, capacity: int, packed=None):
+        """Widen rows of one width to ``capacity`` slots, keeping their partners and springs (new arrays; through
+        ``packed``, free :class:`PackedHistory` buffers, or one for the call)."""
+        if capacity <= self.capacity or self.compact:
             return
-        log.debug("neighbour rows grow from %d to %d slots", old, capacity)
-        rows = {name: getattr(self, name) for name in ("nbr_index", "spring_t", "spring_r")}
-        old_strides = self.strides
-        self._allocate_rows(capacity)
-        if n == 0 or old == 0:
-            return
-        for name, src in rows.items():
-            widen = make_gather(src.dtype).widen_rows
-            wp.launch(widen, dim=(n, old), inputs=[src, *old_strides, *self.strides], outputs=[getattr(self, name)],
-                      device=self.device)
+        log.debug("neighbour rows grow from %d to %d slots", self.capacity, capacity)
+        self.lay_out((packed if packed is not None else PackedHistory()).pack(self), capacity=capacity)
 
     def reorder_permutation(self, state):
         """A permutation (device int32) that sorts the grains by grid cell (z-major, clamped to the domain box)."""
@@ -334,6 +359,9 @@ class Contacts:
         for name in ("nbr_count", "wall_held", "x_at_build"):
             if getattr(self, name).shape[0]:
                 permute_in_place(getattr(self, name), perm, 1, through)
+        if self.compact:
+            self.need.zero_()  # (no block ran on a cut row since: its rebuild finds the true lengths again)
+            self._lay_out_compact()  # (the rows' widths follow their counts into the new order)
         inverse = self.scratch(wp.int32, n, 2)
         wp.launch(self.kernels.invert_permutation, dim=n, inputs=[perm], outputs=[inverse], device=self.device)
         PackedHistory.unpack(copy, self, perm=perm, inverse=inverse)
@@ -376,9 +404,15 @@ class Contacts:
         if self.half:
             rows = {**rows, **owned_rows(rows)}
         k = rows["partner"].shape[1]
-        self._allocate_rows(k)
         partner = rows["partner"][ids].astype(np.int32)
         count = rows["count"][ids].astype(np.int32)
+        if self.compact:
+            width = count.astype(np.int64) + ROW_SLACK
+            starts = np.concatenate(([0], np.cumsum(width)))
+            self._allocate_rows(int(width.max()) if width.size else ROW_SLACK, starts=starts,
+                                slots=max(int(starts[-1] * COMPACT_GROWTH), 1))
+        else:
+            self._allocate_rows(k)
         index = np.where(np.arange(k)[None, :] < count[:, None], state.order()[partner], 0).astype(np.int32)
         self.nbr_index = self._device_rows(index, wp.int32)
         self.nbr_count = wp.array(count, dtype=wp.int32, device=dev)
@@ -398,24 +432,13 @@ class Contacts:
     def arrays(self) -> dict:
         """The history arrays (and the build counter) by attribute name."""
         return {name: getattr(self, name) for name in
-                ("nbr_index", "nbr_count", "spring_t", "spring_r", "wall_spring_t",
+                ("nbr_start", "nbr_index", "nbr_count", "need", "spring_t", "spring_r", "wall_spring_t",
                  "wall_spring_r", "wall_held", "x_at_build", "_rebuilds")}
 
     def per_grain_arrays(self) -> dict:
         """The history arrays of one entry per grain (and the build counter) by attribute name: what a restore
         point copies whole beside the packed rows and wall springs (:class:`PackedHistory`)."""
         return {name: getattr(self, name) for name in ("nbr_count", "wall_held", "x_at_build", "_rebuilds")}
-
-    def strides_for(self, capacity: int) -> tuple:
-        """:attr:`strides` of rows of ``capacity`` slots."""
-        return (1, self.grain_count) if self.column else (int(capacity), 1)
-
-    def empty_rows(self, capacity: int) -> dict:
-        """New (unfilled) row arrays of ``capacity`` slots: ``nbr_index``, ``spring_t``, ``spring_r``."""
-        size = self.grain_count * int(capacity)
-        return {"nbr_index": wp.zeros(size, dtype=wp.int32, device=self.device),
-                "spring_t": wp.zeros(size, dtype=self.vec3, device=self.device),
-                "spring_r": wp.zeros(size, dtype=self.vec3, device=self.device)}
 
     def memory(self) -> dict:
         """Bytes of the device arrays held [B]: ``contacts`` (rows, springs, walls' springs, flags), ``scratch``
@@ -424,26 +447,17 @@ class Contacts:
         def total(arrays):
             return int(sum(a.capacity for a in arrays if a is not None and a.capacity))
 
-        return {"contacts": total(self.arrays().values()) + total([self.flag, self._count_max]),
+        return {"contacts": total(self.arrays().values()) + total([self.flag, self._count_max, self._lengths]),
                 "scratch": total(self._scratch.values()), "cell_grid": total([self.cell_head, self.cell_next])}
 
     def layout_arrays(self) -> list:
         """Every device array a step may touch (history, flags, the rebuild's scratch), for a captured block's
         key: a graph replays addresses."""
-        return [*self.arrays().values(), self.flag, self._count_max, *self._scratch.values()]
+        return [*self.arrays().values(), self.flag, self._count_max, self._lengths, *self._scratch.values()]
 
     def kernel_list(self) -> list:
         """The kernels a step block may launch (loaded before a capture)."""
         return list(vars(self.kernels).values())
-
-    def restore_rows(self, arrays: dict, capacity: int):
-        """Back to a restore point taken before the rows grew: take its ``arrays`` (by name of :meth:`arrays`) and
-        its ``capacity`` again."""
-        for name, array in arrays.items():
-            setattr(self, name, array)
-        if capacity != self.capacity:
-            self.capacity = capacity
-            self._scratch.clear()
 
 
 def permute_in_place(array, perm, width, scratch, strides=None):

@@ -13,9 +13,12 @@ import numpy as np
 
 from demwarp.kernels.forces import HELD_BITS
 
-#: initial slots per grain; rows grow by this factor over the largest count when they overflow
+#: initial slots per grain; rows of one width grow by this factor over the largest count when they overflow
 MIN_CAPACITY = 8
 GROWTH = 1.25
+#: slots a compact row has beyond its count when it is laid out (before every block): room for the partners the
+#: block's rebuilds add (a row that outgrows it sends the block back to its start, laid out for its true length)
+ROW_SLACK = 2
 
 
 def capacity_for(longest: int) -> int:

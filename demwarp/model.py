@@ -103,10 +103,10 @@ class Model:
         limit_force, tangential_damping, cap_total, keep_separated: runtime switches (docs/physics.md §11).
         skin: Verlet skin [m]; radius_max: largest grain radius [m].
         max_overlap_ratio: δ/min(R) that stops the run as unstable; max_speed [m/s]: a faster body is an explosion.
-        pair_list: ``solver.pair_list``: ``full``, ``half`` or ``auto`` (see :func:`demwarp.contacts.half_list`).
+        pair_list: ``solver.pair_list``: ``full``, ``half`` or ``auto`` (see :func:`demwarp.list_settings.half_list`).
         contact_positions: ``solver.contact_positions`` (see :attr:`residual_contacts`).
-        slot_layout: ``solver.slot_layout``: ``row``, ``column`` or ``auto`` (see
-            :func:`demwarp.contacts.column_slots`).
+        slot_layout: ``solver.slot_layout``: ``row``, ``column``, ``compact`` or ``auto`` (see
+            :func:`demwarp.list_settings.resolved_layout`).
     """
 
     precision: str

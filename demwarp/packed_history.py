@@ -64,33 +64,31 @@ class PackedHistory:
         packed.wall_r = self._buffer("wall_r", vec3, wall_entries, dev)
         if n:
             wp.launch(kernels.pack_history, dim=n,
-                      inputs=[c.nbr_count, *c.strides, c.nbr_index, c.spring_t, c.spring_r, c.wall_held, walls,
+                      inputs=[c.nbr_count, c.nbr_start, c.slot_stride, c.nbr_index, c.spring_t, c.spring_r, c.wall_held, walls,
                               c.wall_spring_t, c.wall_spring_r],
                       outputs=[packed], device=dev)
         return {"packed": packed, "entries": entries, "wall_entries": wall_entries}
 
     @staticmethod
-    def unpack(copy, contacts, *, rows=None, strides=None, perm=None, inverse=None):
+    def unpack(copy, contacts, *, perm=None, inverse=None):
         """Write a :meth:`pack` copy back into ``contacts``' rows and wall springs, whose ``nbr_count`` and
-        ``wall_held`` already hold the copy's (in the target order).
+        ``wall_held`` already hold the copy's (in the target order) and whose rows are wide enough for it (the rows
+        may be laid out anew since the copy: another capacity, other compact starts).
 
-        ``rows`` (``nbr_index``, ``spring_t``, ``spring_r`` by name) and their ``strides`` take the rows instead of
-        the live ones (rows of another capacity). With ``perm`` (perm[i]: the packed grain that becomes grain i) and
-        ``inverse`` (its inverse), the copy goes into the new order and each partner index j becomes inverse[j].
+        With ``perm`` (perm[i]: the packed grain that becomes grain i) and ``inverse`` (its inverse), the copy goes
+        into the new order and each partner index j becomes inverse[j].
         """
         c, dev, n = contacts, contacts.device, contacts.grain_count
         if n == 0:
             return
         kernels = make_packing_kernels(c.scalar)
-        rows = rows or {name: getattr(c, name) for name in ("nbr_index", "spring_t", "spring_r")}
-        strides = strides or c.strides
         permuted = perm is not None
         perm = perm if permuted else c.nbr_count  # (not read unless permuted)
         inverse = inverse if permuted else c.nbr_count
         wp.launch(kernels.unpack_history, dim=n,
-                  inputs=[c.nbr_count, c.wall_held, int(permuted), perm, inverse, *strides, c.wall_count,
-                          copy["packed"]],
-                  outputs=[rows["nbr_index"], rows["spring_t"], rows["spring_r"], c.wall_spring_t, c.wall_spring_r],
+                  inputs=[c.nbr_count, c.wall_held, int(permuted), perm, inverse, c.nbr_start, c.slot_stride,
+                          c.wall_count, copy["packed"]],
+                  outputs=[c.nbr_index, c.spring_t, c.spring_r, c.wall_spring_t, c.wall_spring_r],
                   device=dev)
 
     def arrays(self) -> list:

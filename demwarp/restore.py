@@ -33,21 +33,16 @@ class RestorePoints:
             wp.copy(buffer, a)
             buffers[key] = buffer
         self._buffers = buffers
-        return {"arrays": buffers, "history": self.history.pack(contacts), "capacity": contacts.capacity, **info}
+        return {"arrays": buffers, "history": self.history.pack(contacts), **info}
 
     @staticmethod
-    def copy_back(point, live: dict, contacts) -> dict | None:
-        """Copy a point's arrays back into the ``live`` ones and unpack its history into ``contacts``; returns
-        None, or, when the rows grew since the point, new rows of the point's capacity that hold its history
-        (``nbr_index``, ``spring_t``, ``spring_r``: the contacts take them back with that capacity)."""
+    def copy_back(point, live: dict, contacts):
+        """Copy a point's arrays back into the ``live`` ones and its history into ``contacts``' rows (as wide as
+        they are now, never narrower than at the point; compact rows are laid out anew for the point's counts and
+        the lengths of the rows a build cut since, :meth:`~demwarp.contacts.Contacts.lay_out`)."""
         for key, buffer in point["arrays"].items():
             wp.copy(live[key], buffer)
-        if contacts.capacity == point["capacity"]:
-            PackedHistory.unpack(point["history"], contacts)
-            return None
-        rows = contacts.empty_rows(point["capacity"])
-        PackedHistory.unpack(point["history"], contacts, rows=rows, strides=contacts.strides_for(point["capacity"]))
-        return rows
+        contacts.lay_out(point["history"])
 
     def idle_buffer(self, dtype, length):
         """A buffer of ``dtype`` and ``length`` to use as scratch between blocks (its copy is void then), or None."""

@@ -208,7 +208,7 @@ class Solver:
     def setup(self):
         """Build the neighbour list and evaluate the forces once, with the full-step velocities and without updating
         any history (as LIGGGHTS' `run` starts; docs/physics.md §6)."""
-        self.contacts.rebuild(self.state)
+        self.contacts.rebuild(self.state, packed=self.restore_points.history)
         self._forces(update_history=False, measure=True)
         self.clock.forces_valid = True
         self._raise_on_error(self.error.numpy().copy(), restore=None)
@@ -227,6 +227,7 @@ class Solver:
             self._reorder_if_due()
             self._grow_if_nearly_full()
             restore = self._restore_point() if self.keep_last_good else None
+            self.contacts.lay_out_for_block(restore["history"] if restore else None, self.restore_points.history)
             self.contacts.begin_block()
             self._run_block(block)
             err = self.error.numpy().copy()  # (on the CPU .numpy() is a view)
@@ -236,6 +237,7 @@ class Solver:
                 continue
             left -= block
             self._raise_on_error(err, restore=restore)
+            self.contacts.end_block()
             self.drain_samples()
 
     def _launch_step(self, *, measure: bool, first: bool = True, last: bool = True):
@@ -316,7 +318,7 @@ class Solver:
                 st.t.zero_()
         wp.launch(self.force_kernel, dim=st.grain_count, inputs=[
             st.x, st.x_lo if m.residual_contacts else None, st.v, st.w, st.radius, st.mass, st.material,
-            c.nbr_index, c.nbr_count, *c.strides, self.walls, self._bodies(), self.tables, self.gravity, self.dt,
+            c.nbr_index, c.nbr_count, c.nbr_start, c.slot_stride, self.walls, self._bodies(), self.tables, self.gravity, self.dt,
             switches, int(m.keep_separated), self.scalar(m.max_overlap_ratio), int(measure),
         ], outputs=[
             c.spring_t, c.spring_r, c.wall_spring_t, c.wall_spring_r, c.wall_held, pj.spring_t, pj.spring_r, pj.f,
@@ -347,13 +349,14 @@ class Solver:
             kernel.module.load(self.device)
 
     def _layout_key(self) -> tuple:
-        """What a captured block depends on: the address and length of every array it touches, and the capacity."""
+        """What a captured block depends on: the address and length of every array it touches, and the rows' width
+        (compact rows: 0, their widths are data)."""
         st, c, pj, t, w = self.state, self.contacts, self.projectiles, self.tables, self.walls
         arrays = [getattr(st, name) for name in st.per_grain] + c.layout_arrays() + list(pj.arrays().values())
         arrays += [t.e, t.g, t.beta, t.mu, t.mu_r, w.kind, w.point, w.axis, w.radius, w.material, pj.radius, pj.mass,
                    pj.inv_mass, pj.inv_inertia, pj.material, self.error, self.max_overlap, self.contact_count,
                    self.sampler.buffer]
-        return (c.capacity, st.grain_count) + tuple((a.ptr, a.shape) for a in arrays if a is not None)
+        return (c.uniform_capacity, st.grain_count) + tuple((a.ptr, a.shape) for a in arrays if a is not None)
 
     def _bodies(self):
         """The projectiles' struct, rebuilt only when their arrays were replaced (restore, resume)."""
@@ -372,18 +375,20 @@ class Solver:
         self.reruns += 1
         c = self.contacts
         largest = c.largest_row
-        self._restore(restore)
+        self._restore(restore)  # (compact rows: laid out for the lengths the block's builds found)
         self.error.zero_()
-        c.grow_to_fit(largest)
+        if not c.compact:
+            c.grow_to_fit(largest, copy=restore["history"])
         log.info("neighbour rows grew to %d slots (a row of %d partners); the block runs again", c.capacity, largest)
 
     def _grow_if_nearly_full(self):
-        """Widen the rows before a block when the last block's longest row filled more than :attr:`grow_fill` of
-        them, so that a compacting bed rarely overflows them mid-block (an overflow reruns the whole block)."""
+        """Widen rows of one width before a block when the last block's longest row filled more than
+        :attr:`grow_fill` of them, so that a compacting bed rarely overflows them mid-block (an overflow reruns the
+        whole block). Compact rows get their slack back before every block instead (``lay_out_for_block``)."""
         c = self.contacts
-        largest = c.largest_row
+        largest = 0 if c.compact else c.largest_row
         if largest > self.grow_fill * c.capacity:
-            c.grow_to_fit(largest)
+            c.grow_to_fit(largest, packed=self.restore_points.history)
 
     def _reorder_if_due(self):
         if self.reorder_every and self.contacts.rebuilds - self.clock.rebuilds_at_reorder >= self.reorder_every:
@@ -406,12 +411,12 @@ class Solver:
             permute_in_place(pj.spring_t, perm, pj.count, through)
             permute_in_place(pj.spring_r, perm, pj.count, through)
         if rebuild:
-            c.rebuild(st, overlapping_only=self.model.keep_separated)
+            c.rebuild(st, overlapping_only=self.model.keep_separated, packed=self.restore_points.history)
         self.clock.rebuilds_at_reorder = c.rebuilds
 
     def force_rebuild(self):
         """Rebuild the neighbour list now (tests and callers that moved grains by hand)."""
-        self.contacts.rebuild(self.state, overlapping_only=self.model.keep_separated)
+        self.contacts.rebuild(self.state, overlapping_only=self.model.keep_separated, packed=self.restore_points.history)
 
     # ---------------------------------------------------------------- the stages' controls
     def override_friction(self, friction=None, rolling_friction=None):
@@ -474,9 +479,7 @@ class Solver:
         return self.restore_points.take(self._live_arrays(), self.contacts, step=self.clock.step)
 
     def _restore(self, point):
-        rows = RestorePoints.copy_back(point, self._live_arrays(), self.contacts)
-        if rows is not None:  # the rows grew since the point: the contacts take rows of its capacity back
-            self.contacts.restore_rows(rows, point["capacity"])
+        RestorePoints.copy_back(point, self._live_arrays(), self.contacts)
         self.sampler.void()  # samples past the restore point are void
         self.clock.step = point["step"]
 

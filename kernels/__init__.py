@@ -10,6 +10,6 @@ build 3-7 times longer).
 Modules: ``contact`` (the Hertz-Mindlin law), ``walls`` (plane and cylinder geometry), ``forces`` (force and
 torque on every grain), ``projectile`` (the projectiles' walls, gravity and samples), ``integrate`` (velocity
 Verlet), ``reduce`` (observables), ``cells`` (linked cells, the Verlet list), ``history`` (springs over a
-rebuild), ``reorder`` (spatial reordering, gathers), ``grid`` (the last three in one namespace), ``packing`` (the
-history's packed copy), ``types`` (structs and the error word). A factory returns a namespace of its kernels by name.
+rebuild), ``reorder`` (spatial reordering, gathers), ``grid`` (the last three in one namespace), ``rows`` (where a
+neighbour row lives), ``packing`` (the history's packed copy), ``types`` (structs and the error word). A factory returns a namespace of its kernels by name.
 """

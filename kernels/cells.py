@@ -10,6 +10,7 @@ per grain). A pair is listed when |x_i − x_j| ≤ R_i + R_j + skin (LIGGGHTS' 
 
 import warp as wp
 
+from .rows import row_slots
 from .types import ERROR_CAPACITY, Namespace, make_types
 
 _kernels = {}
@@ -131,24 +132,28 @@ def make_cell_kernels(scalar):
         grain_id: wp.array(dtype=wp.int32),
         skin: scalar,
         half: int,
-        capacity: int,
-        row_stride: int,
+        nbr_start: wp.array(dtype=wp.int32),
         slot_stride: int,
+        capacity: int,
         # outputs
         nbr_index: wp.array(dtype=wp.int32),
         nbr_count: wp.array(dtype=wp.int32),
         count_max: wp.array(dtype=wp.int32),
+        need: wp.array(dtype=wp.int32),
     ):
         """Row i of the list: partners' current indices, sorted by their stable ids (insertion sort); slot k of
-        row i is ``i * row_stride + k * slot_stride``.
+        row i is ``nbr_start[i] + k * slot_stride``, the row has ``row_slots`` slots (``capacity``; 0: compact rows,
+        see :mod:`.rows`).
 
-        A row longer than ``capacity`` is cut there; count_max[0] gets the longest row's true length either way.
+        A row longer than its slots is cut there, count_max[1] is set and, for compact rows, need[i] gets its true
+        length; count_max[0] gets the longest row's true length either way.
         """
         i = wp.tid()
         xi = x[i]
         ri = radius[i]
         id_i = grain_id[i]
-        row = i * row_stride
+        row = nbr_start[i]
+        slots = row_slots(nbr_start, i, capacity)
         # the 27 cells around grain i's (the cell is 2 R_max + skin wide), each once on axes of fewer than 3 cells,
         # less those farther from x_i than any partner can be, R_i + R_max + skin (about a third of them; a
         # partner lies within one cell width, so its cell is one of the 27 and never skipped)
@@ -186,7 +191,7 @@ def make_cell_kernels(scalar):
                         is_listed = listed(i, j, id_i, pid, half, xi, ri, x, radius, skin)
                         if is_listed:
                             total += 1
-                        if is_listed and c < capacity:
+                        if is_listed and c < slots:
                             # insertion: shift larger ids one slot up
                             # (Warp's `and` does not short-circuit, so the bound test is a separate branch)
                             s = row + c * slot_stride
@@ -202,18 +207,22 @@ def make_cell_kernels(scalar):
                         j = cell_next[j]
         nbr_count[i] = c
         wp.atomic_max(count_max, 0, total)
+        if total > slots:
+            count_max[1] = 1
+            if capacity == 0:
+                need[i] = total
 
     @wp.kernel(module="unique", enable_backward=False)
     def finish_build(
         count_max: wp.array(dtype=wp.int32),
-        capacity: int,
         # outputs
         rebuilds: wp.array(dtype=wp.int32),
         error: wp.array(dtype=wp.int32),
     ):
-        """One thread: counts the build and raises error[ERROR_CAPACITY] when a row did not fit its slots."""
+        """One thread: counts the build and raises error[ERROR_CAPACITY] when a row did not fit its slots
+        (count_max[1] set by ``fill_neighbors``)."""
         rebuilds[0] = rebuilds[0] + 1
-        if count_max[0] > capacity:
+        if count_max[1] != 0:
             error[ERROR_CAPACITY] = 1
 
     _kernels[scalar] = Namespace(

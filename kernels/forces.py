@@ -225,7 +225,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         material: wp.array(dtype=wp.int32),
         nbr_index: wp.array(dtype=wp.int32),
         nbr_count: wp.array(dtype=wp.int32),
-        row_stride: int,
+        nbr_start: wp.array(dtype=wp.int32),
         slot_stride: int,
         walls: types.Walls,
         bodies: types.Bodies,
@@ -279,7 +279,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         ti = vec3(zero)
         worst = zero
         touching = int(0)
-        row = i * row_stride  # slot k of row i: row + k * slot_stride (see demwarp.contacts.Contacts.strides)
+        row = nbr_start[i]  # slot k of row i: row + k * slot_stride (see demwarp.kernels.rows)
         for k in range(nbr_count[i]):
             s = row + k * slot_stride
             j = nbr_index[s]

@@ -51,7 +51,7 @@ def make_history_kernels(scalar):
         old_count: wp.array(dtype=wp.int32),
         new_index: wp.array(dtype=wp.int32),
         new_count: wp.array(dtype=wp.int32),
-        row_stride: int,
+        nbr_start: wp.array(dtype=wp.int32),
         slot_stride: int,
         grain_id: wp.array(dtype=wp.int32),
         x: wp.array(dtype=vec3),
@@ -63,7 +63,7 @@ def make_history_kernels(scalar):
     ):
         """Carries each pair's springs from its slot in the old row to its slot in the new one, in place (no
         scratch springs). Both rows are sorted by partner id and hold current indices (a partner's stable id is
-        ``grain_id`` at its index); slot k of row i sits at ``i * row_stride + k * slot_stride`` in both.
+        ``grain_id`` at its index); slot k of row i sits at ``nbr_start[i] + k * slot_stride`` in both.
 
         A pair kept over the rebuild moves from old slot a to new slot b, and b grows with a (both rows are
         sorted), so the pairs that move to an earlier slot (b ≤ a) can go first, in ascending order, and those
@@ -72,7 +72,7 @@ def make_history_kernels(scalar):
         writes row i only.
         """
         i = wp.tid()
-        row = i * row_stride
+        row = nbr_start[i]
         n_old = old_count[i]
         n_new = new_count[i]
         # pairs moving to an earlier slot or staying, ascending

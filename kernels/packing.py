@@ -80,7 +80,7 @@ def make_packing_kernels(scalar):
     @wp.kernel(module="unique", enable_backward=False)
     def pack_history(
         count: wp.array(dtype=wp.int32),
-        row_stride: int,
+        nbr_start: wp.array(dtype=wp.int32),
         slot_stride: int,
         nbr_index: wp.array(dtype=wp.int32),
         spring_t: wp.array(dtype=vec3),
@@ -93,11 +93,11 @@ def make_packing_kernels(scalar):
         packed: Packed,
     ):
         """Row i's used slots to ``packed`` from offset[i], its kept wall springs from wall_offset[i]. Slot k of
-        row i is ``i * row_stride + k * slot_stride``."""
+        row i is ``nbr_start[i] + k * slot_stride``."""
         i = wp.tid()
         o = packed.offset[i]
         for k in range(count[i]):
-            s = i * row_stride + k * slot_stride
+            s = nbr_start[i] + k * slot_stride
             packed.index[o + k] = nbr_index[s]
             packed.spring_t[o + k] = spring_t[s]
             packed.spring_r[o + k] = spring_r[s]
@@ -116,7 +116,7 @@ def make_packing_kernels(scalar):
         permuted: int,
         perm: wp.array(dtype=wp.int32),
         inverse: wp.array(dtype=wp.int32),
-        row_stride: int,
+        nbr_start: wp.array(dtype=wp.int32),
         slot_stride: int,
         wall_count: int,
         packed: Packed,
@@ -137,7 +137,7 @@ def make_packing_kernels(scalar):
             src = perm[i]
         o = packed.offset[src]
         for k in range(count[i]):
-            s = i * row_stride + k * slot_stride
+            s = nbr_start[i] + k * slot_stride
             j = packed.index[o + k]
             if permuted != 0:
                 j = inverse[j]

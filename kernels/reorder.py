@@ -53,9 +53,8 @@ _gathers = {}
 
 
 def make_gather(dtype):
-    """Return the kernels that permute a per-grain array and per-grain rows by ``perm``, and the one that widens
-    rows, as a namespace (``gather``, ``gather_rows``, ``widen_rows``); slot k of row i is
-    ``i * row_stride + k * slot_stride``."""
+    """Return the kernels that permute a per-grain array and per-grain rows of one width by ``perm``, as a
+    namespace (``gather``, ``gather_rows``; slot k of row i is ``i * row_stride + k * slot_stride``)."""
     if dtype in _gathers:
         return _gathers[dtype]
 
@@ -83,20 +82,5 @@ def make_gather(dtype):
         i, k = wp.tid()
         dst[i * row_stride + k * slot_stride] = src[perm[i] * row_stride + k * slot_stride]
 
-    @wp.kernel(module="unique", enable_backward=False)
-    def widen_rows(
-        src: wp.array(dtype=dtype),
-        row_stride: int,
-        slot_stride: int,
-        new_row_stride: int,
-        new_slot_stride: int,
-        # outputs
-        dst: wp.array(dtype=dtype),
-    ):
-        """Row i of src into the first slots of row i of dst, a list with more slots per row (launched over
-        (rows, the old slots))."""
-        i, k = wp.tid()
-        dst[i * new_row_stride + k * new_slot_stride] = src[i * row_stride + k * slot_stride]
-
-    _gathers[dtype] = Namespace(gather=gather, gather_rows=gather_rows, widen_rows=widen_rows)
+    _gathers[dtype] = Namespace(gather=gather, gather_rows=gather_rows)
     return _gathers[dtype]

@@ -75,12 +75,16 @@ def test_graph_replay_equals_eager_launches(impact, device, pair_list):
     assert np.abs(np.array([d for _, _, d in s.samples])[:, 0, 3]).max() > 0  # the projectile hit grains
 
 
+@pytest.mark.parametrize("slot_layout", ["column", "compact"])
 @pytest.mark.parametrize("pair_list", ["full", "half"])
-def test_rows_that_outgrow_their_slots_rerun_the_block(impact, device, pair_list, monkeypatch):
-    """A neighbour row longer than the list's capacity is caught on the device; the block runs again with wider
-    rows and the trajectory equals that of a run whose rows were wide from the start."""
+def test_rows_that_outgrow_their_slots_rerun_the_block(impact, device, pair_list, slot_layout, monkeypatch):
+    """A neighbour row longer than its slots is caught on the device; the block runs again with wider rows (compact
+    rows: that row as wide as the partners found) and the trajectory equals that of a run whose rows were wide
+    from the start."""
     monkeypatch.setattr("demwarp.contacts.MIN_CAPACITY", 2)  # rows as tight as the first build allows
-    wide, narrow = (impact(device, True, squeeze=150.0, pair_list=pair_list) for _ in range(2))
+    monkeypatch.setattr("demwarp.contacts.ROW_SLACK", 0)  # compact rows: no room for a partner a block adds
+    wide = impact(device, True, squeeze=150.0, pair_list=pair_list, slot_layout="column")
+    narrow = impact(device, True, squeeze=150.0, pair_list=pair_list, slot_layout=slot_layout)
     wide.solver.setup()
     wide.contacts.grow(64)
     narrow.solver.setup()
@@ -88,7 +92,7 @@ def test_rows_that_outgrow_their_slots_rerun_the_block(impact, device, pair_list
     start = narrow.contacts.capacity
     for sim in (wide, narrow):
         sim.solver.advance(1000)
-    assert narrow.contacts.capacity > start  # grew on the way
+    assert narrow.contacts.capacity > start or narrow.contacts.compact  # grew on the way
     assert narrow.solver.reruns >= 1
     assert wide.contacts.capacity == 64
     a, b = wide.state.to_host(("x", "v", "w")), narrow.state.to_host(("x", "v", "w"))
@@ -98,15 +102,16 @@ def test_rows_that_outgrow_their_slots_rerun_the_block(impact, device, pair_list
 
 @pytest.mark.parametrize("pair_list", ["full", "half"])
 def test_slot_layouts_give_the_same_run(impact, device, pair_list, monkeypatch):
-    """Row slots (a grain's row side by side) and column slots (slot k of every grain side by side) change the
-    addresses only: with rebuilds, reorderings, rows outgrowing their slots and a history taken out and put back
-    (a checkpoint's path), the runs are the same bit for bit (half list on CUDA: to the last bits, its partner
-    sums use atomics)."""
+    """Row slots (a grain's row side by side), column slots (slot k of every grain side by side) and compact rows
+    (each as wide as its count plus a slack, laid out anew before every block) change the addresses only: with
+    rebuilds, reorderings, rows outgrowing their slots and a history taken out and put back (a checkpoint's path),
+    the runs are the same bit for bit (half list on CUDA: to the last bits, its partner sums use atomics)."""
     monkeypatch.setattr("demwarp.contacts.MIN_CAPACITY", 2)  # the rows grow on the way
+    layouts = ("row", "column", "compact")
     runs = {layout: impact(device, True, squeeze=150.0, pair_list=pair_list, slot_layout=layout)
-            for layout in ("row", "column")}
-    assert runs["column"].contacts.column and not runs["row"].contacts.column
-    assert runs["column"].contacts.strides == (1, runs["column"].state.grain_count)
+            for layout in layouts}
+    assert [runs[layout].contacts.layout for layout in layouts] == list(layouts)
+    assert runs["column"].contacts.slot_stride == runs["column"].state.grain_count
     for sim in runs.values():
         sim.solver.setup()
         sim.solver.grow_fill = float("inf")  # rows grow through the overflow path (the block runs again)
@@ -115,19 +120,28 @@ def test_slot_layouts_give_the_same_run(impact, device, pair_list, monkeypatch):
         rows = c.history_rows(st)  # out and back in, as a checkpoint and a resume do
         c.load_history(st, rows, x_at_build=c.x_at_build.numpy()[st.order()], rebuilds=c.rebuilds)
         sim.solver.advance(500)
-    row, column = runs["row"], runs["column"]
-    assert column.solver.reruns >= 1 and column.contacts.capacity == row.contacts.capacity > 2
-    assert column.contacts.rebuilds == row.contacts.rebuilds > 5
-    assert column.solver.rebuilds_at_reorder > 0
+    row = runs["row"]
+    assert row.solver.reruns >= 1 and runs["column"].contacts.capacity == row.contacts.capacity > 2
+    compact = runs["compact"].contacts
+    assert compact.slots < 0.8 * row.contacts.slots  # (the point of compact rows)
     exact = pair_list == "full" or _moving(device)
-    assert np.array_equal(row.state.grain_id.numpy(), column.state.grain_id.numpy())  # the same memory order
-    a, b = row.state.to_host(("x", "v", "w")), column.state.to_host(("x", "v", "w"))
-    ha, hb = (sim.contacts.history_rows(sim.state) for sim in (row, column))
+    ha = row.contacts.history_rows(row.state)
+    a = row.state.to_host(("x", "v", "w"))
     assert np.abs(ha["spring_t"]).max() > 0
-    for k in ("count", "partner"):
-        assert np.array_equal(ha[k], hb[k]), k
-    for k, x, y in [*((k, a[k], b[k]) for k in a), *((k, ha[k], hb[k]) for k in ("spring_t", "spring_r"))]:
-        _assert_same(x, y, exact, k)
+    for layout in layouts[1:]:
+        other = runs[layout]
+        assert other.contacts.rebuilds == row.contacts.rebuilds > 5 and other.solver.rebuilds_at_reorder > 0
+        assert np.array_equal(row.state.grain_id.numpy(), other.state.grain_id.numpy())  # the same memory order
+        b = other.state.to_host(("x", "v", "w"))
+        hb = other.contacts.history_rows(other.state)
+        width = min(ha["partner"].shape[1], hb["partner"].shape[1])
+        longest = int(ha["count"].max())
+        assert width >= longest and not ha["partner"][:, width:].any() and not hb["partner"][:, width:].any()
+        assert np.array_equal(ha["count"], hb["count"]) and np.array_equal(ha["partner"][:, :width],
+                                                                           hb["partner"][:, :width])
+        for k, x, y in [*((k, a[k], b[k]) for k in a),
+                        *((k, ha[k][:, :width], hb[k][:, :width]) for k in ("spring_t", "spring_r"))]:
+            _assert_same(x, y, exact, (layout, k))
 
 
 def test_block_length_does_not_change_the_run(impact, device):

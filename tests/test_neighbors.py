@@ -63,8 +63,8 @@ def test_a_wrapping_grid_lists_the_same_pairs(bed_simulation, random_bed, device
                                               pair_list):
     """A grid of fewer cells than the domain (capped at ``cells``) folds far cells into one list; the list still
     equals the brute force's, with the walk's skipping (150 cells: every axis ≥ 3) and without (8: axes of 1-4)."""
-    monkeypatch.setattr("demwarp.contacts.MIN_GRID_CELLS", cells)
-    monkeypatch.setattr("demwarp.contacts.GRID_CELLS_PER_GRAIN", 0)
+    monkeypatch.setattr("demwarp.list_settings.MIN_GRID_CELLS", cells)
+    monkeypatch.setattr("demwarp.list_settings.GRID_CELLS_PER_GRAIN", 0)
     g = random_bed(300, d_min=0.6e-3, d_max=1.4e-3, spacing=0.8)
     sim = bed_simulation(tmp_path, g, device, gravity=0.0, extra=[f"solver.pair_list={pair_list}"])
     c = sim.contacts
@@ -77,7 +77,7 @@ def test_a_wrapping_grid_lists_the_same_pairs(bed_simulation, random_bed, device
 def test_grid_cells_follow_the_domain_up_to_a_cap_per_grain():
     """Every cell of the domain up to max(128³, 2 N) cells, whatever one axis's length (a wide bed one tile deep
     keeps one cell per cell width); beyond that every axis shrinks by one factor."""
-    from demwarp.contacts import MIN_GRID_CELLS, grid_dims
+    from demwarp.list_settings import MIN_GRID_CELLS, grid_dims
 
     cell = 1.7e-3
     assert grid_dims([1037 * cell, 1037 * cell, 9.5 * cell], cell, 40_000_000) == [1037, 1037, 10]
@@ -245,10 +245,10 @@ def test_half_rows_mirror_and_cut_exactly():
             assert np.array_equal(again[name][i, :c], half[name][i, :c])
 
 
-@pytest.mark.parametrize("column", [False, True])
-def test_remap_carries_springs_in_place(device, column):
+@pytest.mark.parametrize("layout", ["row", "column", "compact"])
+def test_remap_carries_springs_in_place(device, layout):
     """The rebuild's in-place history remap against a dictionary: rows whose pairs move to earlier and to later
-    slots at once (partners dropped and added on both sides of kept ones), both layouts; kept pairs keep both
+    slots at once (partners dropped and added on both sides of kept ones), every layout; kept pairs keep both
     springs exactly, new pairs start at zero, with keep-until-rebuild only overlapping pairs keep them."""
     import warp as wp
     from demwarp.kernels.grid import make_grid_kernels
@@ -265,13 +265,19 @@ def test_remap_carries_springs_in_place(device, column):
         old_rows.append(old), new_rows.append(new)
     assert any(len(set(o) & set(nw)) > 1 and len(o) != len(nw) for o, nw in zip(old_rows, new_rows))
 
-    def at(i, k):
-        return k * n + i if column else i * width + k
+    if layout == "compact":  # rows as wide as the longer of the two, plus 0-2 slots (the rows' own widths)
+        widths = [max(len(o), len(nw)) + int(rng.integers(0, 3)) for o, nw in zip(old_rows, new_rows)]
+        start, stride = np.concatenate(([0], np.cumsum(widths))), 1
+    else:
+        start, stride = (np.arange(n + 1), n) if layout == "column" else (np.arange(n + 1) * width, 1)
+    slots = int(start[-1]) if layout == "compact" else n * width
 
-    strides = (1, n) if column else (width, 1)
-    old_index = np.zeros(n * width, np.int32)
-    new_index = np.zeros(n * width, np.int32)
-    springs = rng.normal(size=(2, n * width, 3)).astype(np.float32)
+    def at(i, k):
+        return start[i] + k * stride
+
+    old_index = np.zeros(slots, np.int32)
+    new_index = np.zeros(slots, np.int32)
+    springs = rng.normal(size=(2, slots, 3)).astype(np.float32)
     for i in range(n):
         for k, p in enumerate(old_rows[i]):
             old_index[at(i, k)] = index_of[p]
@@ -287,7 +293,7 @@ def test_remap_carries_springs_in_place(device, column):
                                                                       device=device),
                           wp.array(new_index, device=device), wp.array([len(r) for r in new_rows], dtype=wp.int32,
                                                                       device=device),
-                          *strides, wp.array(gid, device=device), wp.array(x, dtype=wp.vec3, device=device),
+                          wp.array(start.astype(np.int32), device=device), stride, wp.array(gid, device=device), wp.array(x, dtype=wp.vec3, device=device),
                           wp.array(radius, device=device), overlapping_only],
                   outputs=arrays, device=device)
         got = [a.numpy() for a in arrays]

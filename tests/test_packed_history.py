@@ -1,5 +1,5 @@
 """The packed copy of the contact history (restore points, reorderings): only the used slots and the held wall
-springs are kept, and they come back exactly, in place, into rows of another capacity, or in a new order."""
+springs are kept, and they come back exactly, in place, into rows laid out anew, or in a new order."""
 
 import numpy as np
 import pytest
@@ -21,11 +21,18 @@ def _bed(bed_simulation, random_bed, tmp_path, device, pair_list, slot_layout, s
 
 
 def _assert_same_history(a, b):
+    """The same history, whatever the rows' widths (compact rows are as wide as the widest row's lay-out): the
+    slots past the narrower one's width are empty."""
+    width = min(a["partner"].shape[1], b["partner"].shape[1])
     for name in HISTORY:
-        assert np.array_equal(a[name], b[name]), name
+        x, y = a[name], b[name]
+        if name in ("partner", "spring_t", "spring_r"):
+            assert not x[:, width:].any() and not y[:, width:].any(), name
+            x, y = x[:, :width], y[:, :width]
+        assert np.array_equal(x, y), name
 
 
-@pytest.mark.parametrize("slot_layout", ["row", "column"])
+@pytest.mark.parametrize("slot_layout", ["row", "column", "compact"])
 @pytest.mark.parametrize("pair_list", ["full", "half"])
 def test_a_packed_copy_gives_the_history_back_exactly(bed_simulation, random_bed, tmp_path, device, pair_list,
                                                        slot_layout):
@@ -50,22 +57,33 @@ def test_a_packed_copy_gives_the_history_back_exactly(bed_simulation, random_bed
     assert not np.abs(c.wall_spring_t.numpy().reshape(-1, c.wall_count, 3)[free]).any()  # released walls: zero
 
 
+@pytest.mark.parametrize("slot_layout", ["column", "compact"])
 @pytest.mark.parametrize("pair_list", ["full", "half"])
-def test_a_packed_copy_fills_rows_of_another_capacity(bed_simulation, random_bed, tmp_path, device, pair_list):
-    """A restore point taken before the rows grew gives its history back in rows of its own capacity."""
-    sim = _bed(bed_simulation, random_bed, tmp_path, device, pair_list, "column")
+def test_rows_laid_out_anew_keep_the_history(bed_simulation, random_bed, tmp_path, device, pair_list, slot_layout):
+    """A packed copy gives its history back into rows laid out anew: 7 slots wider, or compact rows where some must
+    hold far more than their count (a build cut them) and the arrays outgrow their allocation."""
+    sim = _bed(bed_simulation, random_bed, tmp_path, device, pair_list, slot_layout)
     c, st = sim.contacts, sim.state
-    before, capacity = c.history_rows(st), c.capacity
+    before, capacity, slots = c.history_rows(st), c.capacity, c.slots
     copy = PackedHistory().pack(c)
-    c.grow(capacity + 7)
-    rows = c.empty_rows(capacity)
-    PackedHistory.unpack(copy, c, rows=rows, strides=c.strides_for(capacity))
-    c.restore_rows(rows, capacity)
-    assert c.capacity == capacity and c.nbr_index.shape[0] == st.grain_count * capacity
+    if c.compact:
+        need = np.zeros(st.grain_count + 1, np.int32)
+        need[::3] = capacity + 40
+        c.need.assign(need)
+        c.lay_out(copy)
+        width = np.diff(c.nbr_start.numpy())
+        assert (width[::3] == capacity + 42).all() and c.slots > slots
+        assert np.array_equal(c.need.numpy(), need)  # (kept for a rerun's lay-out until a block runs through)
+        c.end_block()
+        assert not c.need.numpy().any()
+        assert (width >= c.nbr_count.numpy() + 2).all()
+    else:
+        c.lay_out(copy, capacity=capacity + 7)
+        assert c.capacity == capacity + 7 and c.slots == st.grain_count * (capacity + 7)
     _assert_same_history(before, c.history_rows(st))
 
 
-@pytest.mark.parametrize("slot_layout", ["row", "column"])
+@pytest.mark.parametrize("slot_layout", ["row", "column", "compact"])
 @pytest.mark.parametrize("pair_list", ["full", "half"])
 def test_a_reordering_moves_the_history_with_the_grains(bed_simulation, random_bed, tmp_path, device, pair_list,
                                                         slot_layout):

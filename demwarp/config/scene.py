@@ -86,8 +86,9 @@ class SolverOptions:
     faster than this is an explosion (stops the run; the impacts of scenarios/paper stay below 5 m/s), and ``pair_list``:
     ``full`` (every pair in both grains' rows), ``half`` (once, the reaction added to the partner) or ``auto``
     (half: the fastest on the CPU and on an H100), and ``slot_layout``: ``row`` (a grain's slots side by side), ``column``
-    (slot k of every grain side by side: a GPU warp reads them in one sweep) or ``auto`` (row on the CPU,
-    column on CUDA), and ``contact_positions`` (the mixed precision only): ``compensated`` (contact distances from
+    (slot k of every grain side by side: a GPU warp reads them in one sweep), ``compact`` (each row as wide as its own
+    count plus 2 slots, laid out anew before every block: the least memory) or ``auto`` (row on the CPU, column on
+    CUDA), and ``contact_positions`` (the mixed precision only): ``compensated`` (contact distances from
     x + x_lo, the positions with their residuals) or ``rounded`` (from the float32 positions alone)."""
 
     skin: float | None = None

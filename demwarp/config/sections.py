@@ -273,7 +273,7 @@ def read_solver(c, top) -> SolverOptions:
                                    lo_open=True),
         max_speed=c.number(sd, "max_speed", "solver", d("max_speed"), lo=0.0, lo_open=True),
         pair_list=c.choice(sd, "pair_list", "solver", d("pair_list"), ("auto", "full", "half")),
-        slot_layout=c.choice(sd, "slot_layout", "solver", d("slot_layout"), ("auto", "row", "column")),
+        slot_layout=c.choice(sd, "slot_layout", "solver", d("slot_layout"), ("auto", "row", "column", "compact")),
         contact_positions=c.choice(sd, "contact_positions", "solver", d("contact_positions"),
                                    ("compensated", "rounded")),
     )
