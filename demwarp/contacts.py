@@ -460,10 +460,9 @@ class Contacts:
         return list(vars(self.kernels).values())
 
 
-def permute_in_place(array, perm, width, scratch, strides=None):
-    """Row i (``width`` slots) of ``array`` becomes its row perm[i], through a buffer of ``scratch(dtype, length)``
-    (the array keeps its memory, so captured graphs stay valid). Slot k of row i is at ``i * strides[0] + k *
-    strides[1]`` (default: rows side by side, ``(width, 1)``)."""
+def permute_in_place(array, perm, width, scratch):
+    """Row i (``width`` slots side by side) of ``array`` becomes its row perm[i], through a buffer of
+    ``scratch(dtype, length)`` (the array keeps its memory, so captured graphs stay valid)."""
     n = perm.shape[0]
     kernels = make_gather(array.dtype)
     gather, gather_rows = kernels.gather, kernels.gather_rows
@@ -471,6 +470,6 @@ def permute_in_place(array, perm, width, scratch, strides=None):
     if width == 1:
         wp.launch(gather, dim=n, inputs=[array, perm], outputs=[buffer], device=array.device)
     else:
-        wp.launch(gather_rows, dim=(n, width), inputs=[array, perm, *(strides or (width, 1))], outputs=[buffer],
+        wp.launch(gather_rows, dim=(n, width), inputs=[array, perm, width, 1], outputs=[buffer],
                   device=array.device)
     wp.copy(array, buffer)
