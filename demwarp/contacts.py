@@ -18,7 +18,7 @@ import numpy as np
 import warp as wp
 
 from demwarp.kernels.grid import make_gather, make_grid_kernels
-from demwarp.kernels.rows import compact_total, compact_widths, compact_widths_back
+from demwarp.kernels.rows import compact_total, compact_widths
 from demwarp.kernels.types import make_types
 
 from .history_rows import MIN_CAPACITY, ROW_SLACK, capacity_for, held_mask, mirrored_rows, owned_rows
@@ -105,14 +105,18 @@ class Contacts:
         """New row arrays: rows of ``capacity`` slots each, or (compact) rows from the host ``starts`` ((N+1,), the
         widest ``capacity``) in arrays of ``slots`` entries (default: what the starts need). The history is not
         kept (see :meth:`lay_out`)."""
-        n, dev = self.grain_count, self.device
+        n = self.grain_count
         self.capacity = int(capacity)
         if starts is None:
             width = 1 if self.layout == "column" else self.capacity
             starts = np.arange(n + 1, dtype=np.int64) * width
             slots = n * self.capacity
-        slots = int(starts[-1]) if slots is None else int(slots)
-        self.nbr_start = wp.array(np.asarray(starts, dtype=np.int32), dtype=wp.int32, device=dev)
+        self.nbr_start = wp.array(np.asarray(starts, dtype=np.int32), dtype=wp.int32, device=self.device)
+        self._allocate_slots(int(starts[-1]) if slots is None else int(slots))
+
+    def _allocate_slots(self, slots: int):
+        """New (zero) row arrays of ``slots`` entries at the current starts; the scratch goes with the old ones."""
+        dev = self.device
         self.nbr_index = wp.zeros(slots, dtype=wp.int32, device=dev)
         self.spring_t = wp.zeros(slots, dtype=self.vec3, device=dev)
         self.spring_r = wp.zeros(slots, dtype=self.vec3, device=dev)
@@ -243,18 +247,15 @@ class Contacts:
         if n == 0:
             return
         self._lengths.zero_()
-        width = self.need  # (the widths replace the needs they are made of, then the starts are scanned from them)
-        wp.launch(compact_widths, dim=n + 1, inputs=[self.nbr_count, self.need, ROW_SLACK, n],
+        _, width = self.refresh_buffers()  # (the rebuild's counts: free between blocks)
+        wp.launch(compact_widths, dim=n, inputs=[self.nbr_count, self.need, ROW_SLACK],
                   outputs=[width, self._lengths], device=dev)
-        wp.utils.array_scan(width, self.nbr_start, inclusive=False)
-        wp.launch(compact_total, dim=1, inputs=[self.nbr_start, n], outputs=[self._lengths], device=dev)
-        wp.launch(compact_widths_back, dim=n + 1, inputs=[self.nbr_start, self.nbr_count, ROW_SLACK, n],
-                  outputs=[self.need], device=dev)
+        wp.utils.array_scan(width, self.nbr_start[:n], inclusive=False)
+        wp.launch(compact_total, dim=1, inputs=[width, n], outputs=[self.nbr_start, self._lengths], device=dev)
         widest, total = (int(v) for v in self._lengths.numpy())
         self.capacity = widest
         if total > self.slots or total * COMPACT_SHRINK < self.slots:
-            starts = wp.clone(self.nbr_start)
-            self._allocate_rows(widest, starts=starts.numpy(), slots=max(int(total * COMPACT_GROWTH), 1))
+            self._allocate_slots(max(int(total * COMPACT_GROWTH), 1))
 
     def refresh(self, state, error, *, overlapping_only=False):
         """Rebuild the list in place at the current capacity and carry every pair's springs over.

@@ -37,12 +37,11 @@ class RestorePoints:
 
     @staticmethod
     def copy_back(point, live: dict, contacts):
-        """Copy a point's arrays back into the ``live`` ones and its history into ``contacts``' rows (as wide as
-        they are now, never narrower than at the point; compact rows are laid out anew for the point's counts and
-        the lengths of the rows a build cut since, :meth:`~demwarp.contacts.Contacts.lay_out`)."""
+        """Copy a point's arrays back into the ``live`` ones and its history into ``contacts``' rows: they are laid
+        out as they were for the point's block (rows grow and compact rows are laid out between blocks only)."""
         for key, buffer in point["arrays"].items():
             wp.copy(live[key], buffer)
-        contacts.lay_out(point["history"])
+        PackedHistory.unpack(point["history"], contacts)
 
     def idle_buffer(self, dtype, length):
         """A buffer of ``dtype`` and ``length`` to use as scratch between blocks (its copy is void then), or None."""

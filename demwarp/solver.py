@@ -375,7 +375,7 @@ class Solver:
         self.reruns += 1
         c = self.contacts
         largest = c.largest_row
-        self._restore(restore)  # (compact rows: laid out for the lengths the block's builds found)
+        self._restore(restore)  # (compact rows: the next block's lay-out widens the rows the builds cut)
         self.error.zero_()
         if not c.compact:
             c.grow_to_fit(largest, copy=restore["history"])

@@ -25,18 +25,13 @@ def compact_widths(
     count: wp.array(dtype=wp.int32),
     need: wp.array(dtype=wp.int32),
     slack: int,
-    grains: int,
     # outputs
     width: wp.array(dtype=wp.int32),
     longest: wp.array(dtype=wp.int32),
 ):
-    """width[i] = max(count[i], need[i]) + ``slack`` slots for each of the ``grains`` rows, 0 past them (launched
-    over grains + 1, so that the exclusive scan's last entry is the total); longest[0] gets the widest. ``need``
+    """width[i] = max(count[i], need[i]) + ``slack`` slots for each row; longest[0] gets the widest. ``need``
     holds the true length of a row a build had to cut (0 else)."""
     i = wp.tid()
-    if i >= grains:
-        width[i] = 0
-        return
     m = wp.max(count[i], need[i]) + slack
     width[i] = m
     wp.atomic_max(longest, 0, m)
@@ -44,32 +39,15 @@ def compact_widths(
 
 @wp.kernel(module="unique", enable_backward=False)
 def compact_total(
-    start: wp.array(dtype=wp.int32),
+    width: wp.array(dtype=wp.int32),
     grains: int,
     # outputs
+    start: wp.array(dtype=wp.int32),
     lengths: wp.array(dtype=wp.int32),
 ):
-    """lengths[1] = start[grains], the slots of every row together (one thread; lengths[0] holds the widest row)."""
-    lengths[1] = start[grains]
+    """start[grains] and lengths[1]: the slots of every row together, after the exclusive scan of the ``grains``
+    widths into start (one thread; lengths[0] holds the widest row)."""
+    total = start[grains - 1] + width[grains - 1]
+    start[grains] = total
+    lengths[1] = total
 
-
-@wp.kernel(module="unique", enable_backward=False)
-def compact_widths_back(
-    start: wp.array(dtype=wp.int32),
-    count: wp.array(dtype=wp.int32),
-    slack: int,
-    grains: int,
-    # outputs
-    need: wp.array(dtype=wp.int32),
-):
-    """need[i] back from the starts scanned over the widths it held (the lay-out scans ``need`` itself into the
-    starts): the row's width less the slack where that is more than its count, else 0."""
-    i = wp.tid()
-    if i >= grains:
-        need[i] = 0
-        return
-    m = start[i + 1] - start[i] - slack
-    if m > count[i]:
-        need[i] = m
-    else:
-        need[i] = 0
