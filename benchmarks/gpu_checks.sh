@@ -27,10 +27,14 @@
 #                                                  # compact rows against column slots at 10^6 (memory, time),
 #                                                  # fixed cost against .device/base_fixed (issue 21, when carried),
 #                                                  # the CUDA tests, then the phi 0.554 study sweep with the time left
+#   bash benchmarks/gpu_checks.sh issue21 OUT [SECONDS] # issue 21 (default 540 s): 10^6 against .device/base_walls (the
+#                                                  # commit before walls moved into the rows), float32, mixed and
+#                                                  # float64 at 10^6, compact against column rows, 10^4 and 10^5
+#                                                  # against .device/base_fixed, the CUDA tests
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e ., or this folder on PYTHONPATH: kernels/ is then linked to demwarp/kernels).
 set -u
-part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle or pending}
+part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending or issue21}
 out=${2:?output directory}
 mkdir -p "$out" && out=$(cd "$out" && pwd)  # (absolute: the ab part runs from another folder too)
 # demwarp.kernels is the top-level kernels/ (pyproject's package-dir); with demwarp on PYTHONPATH and not
@@ -134,6 +138,19 @@ pending)  # each step gets at most its share, and never more than what is left o
   [ "$(left)" -gt 150 ] && [ -d .device/base_fixed ] && AB_SIZES="1e4 1e5" ab .device/base_fixed float32 | tail -4
   [ "$(left)" -gt 30 ] && cuda_tests "$(share 90)" | tail -4
   [ "$(left)" -gt 200 ] && study_slot scenarios/paper/study_phi0554.yaml "$(( $(left) - 40 ))"
+  ;;
+issue21)  # issue 21 within SECONDS (default 540): walls in the rows against .device/base_walls at 10^6, the 10^6
+          # precisions, compact against column rows, the small scenes against .device/base_fixed, the CUDA tests
+  budget=${3:-540}; start=$SECONDS
+  left() { echo $(( budget - (SECONDS - start) )); }
+  share() { local l; l=$(left); [ "$l" -gt "$1" ] && echo "$1" || echo $(( l > 1 ? l : 1 )); }
+  gpu_info
+  [ -d .device/base_walls ] && AB_SIZES=1e6 ab .device/base_walls float32 | tail -4 && mv "$out/ab.log" "$out/ab_walls.log"
+  [ "$(left)" -gt 90 ] && tp _precision "$(share 90)" --sizes 1e6 --precision float32 mixed float64 | grep "^N="
+  [ "$(left)" -gt 110 ] && tp _compact "$(share 70)" --sizes 1e6 --precision float32 --slot-layout column compact \
+    | grep "^N="
+  [ "$(left)" -gt 130 ] && [ -d .device/base_fixed ] && AB_SIZES="1e4 1e5" ab .device/base_fixed float32 | tail -4
+  [ "$(left)" -gt 30 ] && cuda_tests "$(share 100)" | tail -4
   ;;
 ab)
   gpu_info

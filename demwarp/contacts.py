@@ -5,8 +5,9 @@ stable id, with the pair's tangential spring ξ and rolling history M seen from 
 every pair in both rows (each grain sums its own force: no atomics, sums independent of memory
 order); a half list has it in one row only (see :func:`owner_is_first`; each pair evaluated once, the
 reaction added to the partner: half the work, sums in memory order). A rebuild finds every old
-spring again by partner id, so histories survive rebuilds and reordering. Walls keep one spring
-pair per (grain, wall).
+spring again by partner id, so histories survive rebuilds and reordering. The walls within R_i + skin are slots of
+row i too, after its grains (partner index −1 − k for wall k, see :mod:`demwarp.kernels.cells`): only the grains near
+a wall hold wall springs.
 """
 
 from __future__ import annotations
@@ -21,7 +22,8 @@ from demwarp.kernels.grid import make_gather, make_grid_kernels
 from demwarp.kernels.rows import compact_total, compact_widths
 from demwarp.kernels.types import make_types
 
-from .history_rows import MIN_CAPACITY, ROW_SLACK, capacity_for, held_mask, mirrored_rows, owned_rows
+from .history_rows import (MIN_CAPACITY, ROW_SLACK, capacity_for, listed_walls, mirrored_rows, owned_rows,
+                           rows_with_walls, split_walls)
 from .list_settings import grid_dims, half_list, resolved_layout
 from .packed_history import PackedHistory
 
@@ -44,15 +46,14 @@ class Contacts:
         nbr_start, slot_stride: slot k of row i is ``nbr_start[i] + k * slot_stride`` of the row arrays
             (``nbr_index``, ``spring_t``, ``spring_r``); nbr_start is (N+1,) int32 (see :mod:`demwarp.kernels.rows`).
         nbr_index: (slots,) int32, current index of each row's partners (rows sorted by the partners' stable ids,
-            ``state.grain_id`` at these indices; a reordering renumbers them).
-        nbr_count: (N,) int32, partners in each row.
+            ``state.grain_id`` at these indices; a reordering renumbers them), then −1 − k for each wall k within
+            reach.
+        nbr_count: (N,) int32, partners in each row (grains and walls).
         need: (N+1,) int32 for compact rows (else empty): the true length of a row a build had to cut, for the next
             lay-out (zero else).
         spring_t: (slots,) vec3, tangential spring ξ [m] of each pair, grain i's view.
         spring_r: (slots,) vec3, EPSD2 rolling torque history [N m], grain i's view.
-        wall_spring_t, wall_spring_r: (N*W,) vec3, the same for each (grain, wall).
-        wall_held: (N,) int32 (empty without walls), bit k set where grain i's wall-k springs may be non-zero
-            (clear: they are zero, and the force kernel neither reads nor zeroes them; see :func:`held_mask`).
+        walls: the model's walls as the kernels' struct (:func:`wall_struct`).
         x_at_build: (N,) vec3, positions at the last build [m].
         rebuilds: number of builds so far.
     """
@@ -69,6 +70,8 @@ class Contacts:
         self.radius_max = model.radius_max
         self.cell = max(2.0 * model.radius_max + model.skin, 1e-12)
         self.wall_count = len(model.walls)
+        self.wall_list = tuple(model.walls)
+        self.walls = wall_struct(model.walls, self.types, self.scalar, self.vec3, device)
         self.half = half_list(model.pair_list)
         self.layout = resolved_layout(model.slot_layout, device)
         self.compact = self.layout == "compact"
@@ -82,9 +85,6 @@ class Contacts:
         self._lengths = wp.zeros(2, dtype=wp.int32, device=device)  # a compact lay-out's widest row and total
         self._allocate_rows(MIN_CAPACITY)
         self.nbr_count = wp.zeros(n, dtype=wp.int32, device=device)
-        self.wall_spring_t = wp.zeros(n * self.wall_count, dtype=self.vec3, device=device)
-        self.wall_spring_r = wp.zeros(n * self.wall_count, dtype=self.vec3, device=device)
-        self.wall_held = wp.zeros(n if self.wall_count else 0, dtype=wp.int32, device=device)
         self.x_at_build = wp.zeros(n, dtype=self.vec3, device=device)
         self.flag = wp.zeros(1, dtype=wp.int32, device=device)
         self._count_max = wp.zeros(2, dtype=wp.int32, device=device)  # longest row found, a row cut
@@ -290,7 +290,7 @@ class Contacts:
         new_index, new_count = self.refresh_buffers()
         wp.launch(self.kernels.fill_neighbors, dim=self.grain_count,
                   inputs=[self.cell_head, self.cell_next, self._grid_box(), state.x, state.radius, state.grain_id,
-                          self.scalar(self.skin), int(self.half), self.nbr_start, self.slot_stride,
+                          self.walls, self.scalar(self.skin), int(self.half), self.nbr_start, self.slot_stride,
                           self.uniform_capacity],
                   outputs=[new_index, new_count, self._count_max, self.need], device=self.device)
 
@@ -348,7 +348,7 @@ class Contacts:
         """Move the rows of the history with the grains (``perm[i]``: old index of new grain i) and renumber the
         partners' indices into the new order, in place (the list stays valid; no rebuild is needed).
 
-        The rows and wall springs go through a packed copy (``packed``, a :class:`PackedHistory` whose buffers are
+        The rows go through a packed copy (``packed``, a :class:`PackedHistory` whose buffers are
         free now, e.g. the solver's restore point's; None: one for the call), the per-grain arrays through
         :meth:`reorder_buffers` of ``spare``."""
         n = self.grain_count
@@ -357,9 +357,8 @@ class Contacts:
         packed = packed if packed is not None else PackedHistory()
         copy = packed.pack(self)  # (old order)
         through = self.reorder_buffers(spare)
-        for name in ("nbr_count", "wall_held", "x_at_build"):
-            if getattr(self, name).shape[0]:
-                permute_in_place(getattr(self, name), perm, 1, through)
+        for name in ("nbr_count", "x_at_build"):
+            permute_in_place(getattr(self, name), perm, 1, through)
         if self.compact:
             self.need.zero_()  # (no block ran on a cut row since: its rebuild finds the true lengths again)
             self._lay_out_compact()  # (the rows' widths follow their counts into the new order)
@@ -368,29 +367,34 @@ class Contacts:
         PackedHistory.unpack(copy, self, perm=perm, inverse=inverse)
 
     def partner_ids(self, state) -> np.ndarray:
-        """(N, K) int32 on the host, memory order: the stable id of each slot's partner (0 past a row's count)."""
+        """(N, K) int32 on the host, memory order: the stable id of each slot's grain partner, −1 − k for wall k (0
+        past a row's count)."""
         k = self.capacity
         index = self.host_rows(self.nbr_index)
         used = np.arange(k)[None, :] < self.nbr_count.numpy()[:, None]
-        return np.where(used, state.grain_id.numpy()[np.where(used, index, 0)], 0).astype(np.int32)
+        grains = used & (index >= 0)
+        ids = state.grain_id.numpy()[np.where(grains, index, 0)]
+        return np.where(grains, ids, np.where(used, index, 0)).astype(np.int32)
+
+    def pair_counts(self) -> np.ndarray:
+        """(N,) int32 on the host, memory order: the grain partners of each row (its count less the walls listed)."""
+        index = self.host_rows(self.nbr_index)
+        used = np.arange(self.capacity)[None, :] < self.nbr_count.numpy()[:, None]
+        return (used & (index >= 0)).sum(axis=1).astype(np.int32)
 
     def history_rows(self, state) -> dict:
         """The contact history on the host in stable-id order, as a full list whatever :attr:`half` (a half list's
         pairs also appear in the partner's row, with the opposite springs): ``count`` (N,), ``partner`` (N, K)
-        (stable ids), ``spring_t``, ``spring_r`` (N, K, 3), ``wall_spring_t``, ``wall_spring_r`` (N, W, 3)."""
+        (stable ids), ``spring_t``, ``spring_r`` (N, K, 3) of the grain pairs, ``wall_spring_t``, ``wall_spring_r``
+        (N, W, 3) of each (grain, wall) (zero where the wall is not listed)."""
         order = state.order()
-        k, w, n = self.capacity, self.wall_count, self.grain_count
-        walls = {name: (getattr(self, name).numpy().reshape(-1, w, 3)[order] if w else np.zeros((n, 0, 3)))
-                 for name in ("wall_spring_t", "wall_spring_r")}
-        count = self.nbr_count.numpy()[order]
-        used = np.arange(k)[None, :] < count[:, None]  # slots past a row's count hold stale values: written as 0
         partner = self.partner_ids(state)[order]
-        springs = {name: np.where(used[:, :, None], self.host_rows(getattr(self, name))[order], 0)
-                   for name in ("spring_t", "spring_r")}
-        rows = {"count": count, "partner": partner, **springs}
+        count = self.nbr_count.numpy()[order]
+        springs = {name: self.host_rows(getattr(self, name))[order] for name in ("spring_t", "spring_r")}
+        rows, wall_rows = split_walls(count, partner, springs, self.wall_count)
         if self.half:
             rows = mirrored_rows(rows)
-        return {**rows, **walls}
+        return {**rows, **wall_rows}
 
     def load_history(self, state, rows, *, overlapping_only=False, x_at_build=None, rebuilds=None):
         """Install history rows of :meth:`history_rows`'s layout (stable-id order) into the state's memory order.
@@ -398,15 +402,22 @@ class Contacts:
         Without ``x_at_build`` the list is then rebuilt from the current positions (every pair still listed
         finds its springs again). With ``x_at_build`` [m] (stable-id order) and ``rebuilds``, the rows are taken
         as the list itself, exactly as it was: no rebuild, so the rebuild (and reordering) schedule goes on
-        unchanged — what an exact resume needs.
+        unchanged — what an exact resume needs. The walls of a row are those holding a spring and, with
+        ``x_at_build``, those within reach of it (:func:`~demwarp.history_rows.listed_walls`).
         """
         dev = self.device
         ids = state.grain_id.numpy()  # stable id at each memory index
+        n, w = self.grain_count, self.wall_count
         if self.half:
             rows = {**rows, **owned_rows(rows)}
-        k = rows["partner"].shape[1]
-        partner = rows["partner"][ids].astype(np.int32)
-        count = rows["count"][ids].astype(np.int32)
+        x_build = None if x_at_build is None else np.asarray(x_at_build, dtype=np.float64)[ids]
+        wall_t = rows["wall_spring_t"][ids] if w else np.zeros((n, 0, 3))
+        wall_r = rows["wall_spring_r"][ids] if w else np.zeros((n, 0, 3))
+        listed = listed_walls(self.wall_list, x_build, state.radius.numpy(), self.skin, wall_t, wall_r)
+        pairs = {name: rows[name][ids] for name in ("count", "partner", "spring_t", "spring_r")}
+        pairs["partner"] = state.order()[pairs["partner"]]  # (current indices)
+        index, count, springs = rows_with_walls(pairs, listed, wall_t, wall_r)
+        k = index.shape[1]
         if self.compact:
             width = count.astype(np.int64) + ROW_SLACK
             starts = np.concatenate(([0], np.cumsum(width)))
@@ -414,16 +425,10 @@ class Contacts:
                                 slots=max(int(starts[-1] * COMPACT_GROWTH), 1))
         else:
             self._allocate_rows(k)
-        index = np.where(np.arange(k)[None, :] < count[:, None], state.order()[partner], 0).astype(np.int32)
         self.nbr_index = self._device_rows(index, wp.int32)
         self.nbr_count = wp.array(count, dtype=wp.int32, device=dev)
-        for name in ("spring_t", "spring_r"):
-            setattr(self, name, self._device_rows(rows[name][ids], self.vec3))
-        if self.wall_count:
-            for name in ("wall_spring_t", "wall_spring_r"):
-                setattr(self, name, wp.array(rows[name][ids].reshape(-1, 3), dtype=self.vec3, device=dev))
-            held = held_mask(rows["wall_spring_t"][ids], rows["wall_spring_r"][ids])
-            self.wall_held = wp.array(held, dtype=wp.int32, device=dev)
+        for name, value in springs.items():
+            setattr(self, name, self._device_rows(value, self.vec3))
         if x_at_build is None:
             self.rebuild(state, overlapping_only=overlapping_only)
             return
@@ -433,22 +438,22 @@ class Contacts:
     def arrays(self) -> dict:
         """The history arrays (and the build counter) by attribute name."""
         return {name: getattr(self, name) for name in
-                ("nbr_start", "nbr_index", "nbr_count", "need", "spring_t", "spring_r", "wall_spring_t",
-                 "wall_spring_r", "wall_held", "x_at_build", "_rebuilds")}
+                ("nbr_start", "nbr_index", "nbr_count", "need", "spring_t", "spring_r", "x_at_build", "_rebuilds")}
 
     def per_grain_arrays(self) -> dict:
         """The history arrays of one entry per grain (and the build counter) by attribute name: what a restore
-        point copies whole beside the packed rows and wall springs (:class:`PackedHistory`)."""
-        return {name: getattr(self, name) for name in ("nbr_count", "wall_held", "x_at_build", "_rebuilds")}
+        point copies whole beside the packed rows (:class:`PackedHistory`)."""
+        return {name: getattr(self, name) for name in ("nbr_count", "x_at_build", "_rebuilds")}
 
     def memory(self) -> dict:
-        """Bytes of the device arrays held [B]: ``contacts`` (rows, springs, walls' springs, flags), ``scratch``
+        """Bytes of the device arrays held [B]: ``contacts`` (rows, springs, flags, the walls), ``scratch``
         (the rebuild's filled rows, the reordering's buffers) and ``cell_grid`` (a head per cell, a link per grain)."""
 
         def total(arrays):
             return int(sum(a.capacity for a in arrays if a is not None and a.capacity))
 
-        return {"contacts": total(self.arrays().values()) + total([self.flag, self._count_max, self._lengths]),
+        walls = [self.walls.kind, self.walls.point, self.walls.axis, self.walls.radius, self.walls.material]
+        return {"contacts": total([*self.arrays().values(), *walls, self.flag, self._count_max, self._lengths]),
                 "scratch": total(self._scratch.values()), "cell_grid": total([self.cell_head, self.cell_next])}
 
     def layout_arrays(self) -> list:
@@ -459,6 +464,20 @@ class Contacts:
     def kernel_list(self) -> list:
         """The kernels a step block may launch (loaded before a capture)."""
         return list(vars(self.kernels).values())
+
+
+def wall_struct(walls, types, scalar, vec3, device):
+    """The walls (a sequence of :class:`~demwarp.model.Wall`) as the kernels' ``Walls`` struct of ``types`` (arrays in
+    ``scalar``/``vec3`` on ``device``)."""
+    np_s = np.float64 if scalar == wp.float64 else np.float32
+    w = types.Walls()
+    w.kind = wp.array(np.array([int(x.kind) for x in walls], dtype=np.int32), dtype=wp.int32, device=device)
+    w.point = wp.array(np.array([x.point for x in walls], dtype=np_s).reshape(-1, 3), dtype=vec3, device=device)
+    w.axis = wp.array(np.array([x.axis for x in walls], dtype=np_s).reshape(-1, 3), dtype=vec3, device=device)
+    w.radius = wp.array(np.array([x.radius for x in walls], dtype=np_s), dtype=scalar, device=device)
+    w.material = wp.array(np.array([x.material for x in walls], dtype=np.int32), dtype=wp.int32, device=device)
+    w.count = len(walls)
+    return w
 
 
 def permute_in_place(array, perm, width, scratch):

@@ -11,8 +11,6 @@ import math
 
 import numpy as np
 
-from demwarp.kernels.forces import HELD_BITS
-
 #: initial slots per grain; rows of one width grow by this factor over the largest count when they overflow
 MIN_CAPACITY = 8
 GROWTH = 1.25
@@ -26,17 +24,60 @@ def capacity_for(longest: int) -> int:
     return max(MIN_CAPACITY, int(math.ceil(longest * GROWTH)))
 
 
-def held_mask(spring_t, spring_r) -> np.ndarray:
-    """The ``wall_held`` mask of (N, W, 3) wall springs: bit k of grain i set where either spring of wall k is
-    non-zero (walls from ``HELD_BITS`` on are read whatever the mask)."""
-    tracked = min(spring_t.shape[1], int(HELD_BITS))
-    nonzero = (np.any(spring_t != 0, axis=2) | np.any(spring_r != 0, axis=2))[:, :tracked]
-    return (nonzero.astype(np.int64) << np.arange(tracked, dtype=np.int64)).sum(axis=1).astype(np.int32)
+def split_walls(count, partner, springs, wall_count):
+    """Device-layout rows on the host (a row's grains, then its walls: ``partner`` (N, K) stable ids, −1 − k for wall
+    k; ``count`` (N,); ``springs`` (N, K, 3) by name) as (pair rows, wall rows): the rows of the grain pairs
+    (``count``, ``partner``, ``spring_t``, ``spring_r``) and each (grain, wall)'s springs ``wall_spring_t``,
+    ``wall_spring_r`` (N, W, 3), zero where the wall is not listed."""
+    used = np.arange(partner.shape[1])[None, :] < count[:, None]  # (slots past a row's count: stale, written as 0)
+    pairs, walls = used & (partner >= 0), used & (partner < 0)
+    rows = {"count": pairs.sum(axis=1).astype(np.int32), "partner": np.where(pairs, partner, 0)}
+    wall_rows = {}
+    grain, slot = np.nonzero(walls)
+    for name, value in springs.items():
+        rows[name] = np.where(pairs[:, :, None], value, 0)
+        held = np.zeros((count.shape[0], wall_count, 3), dtype=value.dtype)
+        held[grain, -1 - partner[grain, slot]] = value[grain, slot]
+        wall_rows["wall_" + name] = held
+    return rows, wall_rows
+
+
+def listed_walls(walls, x_at_build, radius, skin, wall_t, wall_r) -> np.ndarray:
+    """(N, W) bool: the walls a row lists, those holding a spring (``wall_t``, ``wall_r`` (N, W, 3)) and, with
+    ``x_at_build`` ((N, 3) [m]; None: none), those a build there lists (within R_i + skin of the ``walls``, on the
+    host in float64 with a margin: a wall listed in excess only costs a slot)."""
+    held = np.any(wall_t != 0, axis=2) | np.any(wall_r != 0, axis=2)
+    if x_at_build is None or not len(walls):
+        return held
+    cut = (np.asarray(radius, dtype=np.float64) + skin) * (1 + 1e-6) + 1e-12
+    return held | np.stack([wall.distance(x_at_build) <= cut for wall in walls], axis=1)
+
+
+def rows_with_walls(pairs, listed, wall_t, wall_r):
+    """The inverse of :func:`split_walls`: (index (N, K'), count (N,), springs by name (N, K', 3)) from the pair rows
+    ``pairs`` (``count``, ``partner`` as indices, ``spring_t``, ``spring_r``) and the walls each row lists (``listed``
+    (N, W) bool) with their springs ``wall_t``, ``wall_r`` (N, W, 3), placed after the row's grains in wall order."""
+    n, width = pairs["partner"].shape
+    count = (pairs["count"].astype(np.int64) + listed.sum(axis=1)).astype(np.int32)
+    k = max(width, int(count.max()) if n else 0, 1)
+    is_pair = np.arange(width)[None, :] < pairs["count"][:, None]
+    index = np.zeros((n, k), dtype=np.int32)
+    index[:, :width] = np.where(is_pair, pairs["partner"], 0)
+    springs = {}
+    for name, wall in (("spring_t", wall_t), ("spring_r", wall_r)):
+        springs[name] = np.zeros((n, k, 3), dtype=pairs[name].dtype)
+        springs[name][:, :width] = np.where(is_pair[:, :, None], pairs[name], 0)
+    grain, k_wall = np.nonzero(listed)  # (grain-major, walls in order)
+    at = pairs["count"][grain] + (np.cumsum(listed, axis=1) - 1)[grain, k_wall]
+    index[grain, at] = -1 - k_wall
+    for name, wall in (("spring_t", wall_t), ("spring_r", wall_r)):
+        springs[name][grain, at] = wall[grain, k_wall]
+    return index, count, springs
 
 
 def owner_is_first(id_a, id_b):
     """Whether a half list keeps the pair (id_a, id_b) in id_a's row (the host mirror of ``owns`` in
-    :mod:`demwarp.kernels.grid`): the smaller id's row when the sum is even, the larger's when odd."""
+    :mod:`demwarp.kernels.cells`): the smaller id's row when the sum is even, the larger's when odd."""
     id_a, id_b = np.asarray(id_a), np.asarray(id_b)
     return np.where((id_a + id_b) % 2 == 0, id_a < id_b, id_a > id_b)
 

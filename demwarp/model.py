@@ -55,6 +55,16 @@ class Wall:
     material: int
     name: str
 
+    def distance(self, x) -> np.ndarray:
+        """Distance [m] of the centres x ((N, 3) [m], float64 on the host) to the wall's surface, either side (the
+        host mirror of ``wall_distance`` in :mod:`demwarp.kernels.walls`)."""
+        rel = np.asarray(x, dtype=np.float64) - np.asarray(self.point, dtype=np.float64)
+        axis = np.asarray(self.axis, dtype=np.float64)
+        along = rel @ axis
+        if self.kind == WallKind.PLANE:
+            return np.abs(along)
+        return np.abs(np.linalg.norm(rel - along[:, None] * axis, axis=1) - self.radius)
+
 
 def effective_modulus(e1, nu1, e2, nu2):
     """E* [Pa]: 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ (docs/physics.md §1.2)."""

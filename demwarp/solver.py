@@ -101,7 +101,7 @@ class Solver:
         self.control = Control(model, self._table)
         self.control.override_friction(*friction)
         self.tables = self._pair_tables()
-        self.walls = self._walls()
+        self.walls = self.contacts.walls
         self._switches = {update: self._contact_switches(update) for update in (False, True)}
         self._bodies_key = None
         self.error = wp.zeros(4, dtype=wp.int32, device=device)
@@ -133,17 +133,6 @@ class Solver:
         sw.update_history, sw.limit_force = int(update_history), int(m.limit_force)
         sw.tangential_damping, sw.cap_total = int(m.tangential_damping), int(m.cap_total)
         return sw
-
-    def _walls(self):
-        walls, np_s = self.model.walls, np.float64 if self.scalar == wp.float64 else np.float32
-        w, dev = self.types.Walls(), self.device
-        w.kind = wp.array(np.array([int(x.kind) for x in walls], dtype=np.int32), dtype=wp.int32, device=dev)
-        w.point = wp.array(np.array([x.point for x in walls], dtype=np_s).reshape(-1, 3), dtype=self.vec3, device=dev)
-        w.axis = wp.array(np.array([x.axis for x in walls], dtype=np_s).reshape(-1, 3), dtype=self.vec3, device=dev)
-        w.radius = self._table([x.radius for x in walls])
-        w.material = wp.array(np.array([x.material for x in walls], dtype=np.int32), dtype=wp.int32, device=dev)
-        w.count = len(walls)
-        return w
 
     def add_projectiles(self, projectiles: Projectiles, *, sample_every: int = 1):
         """Put projectiles in the scene (compiles the force-kernel variant with projectile contacts) and sample
@@ -321,7 +310,7 @@ class Solver:
             c.nbr_index, c.nbr_count, c.nbr_start, c.slot_stride, self.walls, self._bodies(), self.tables, self.gravity, self.dt,
             switches, int(m.keep_separated), self.scalar(m.max_overlap_ratio), int(measure),
         ], outputs=[
-            c.spring_t, c.spring_r, c.wall_spring_t, c.wall_spring_r, c.wall_held, pj.spring_t, pj.spring_r, pj.f,
+            c.spring_t, c.spring_r, pj.spring_t, pj.spring_r, pj.f,
             pj.t, st.f, st.t, self.max_overlap, self.contact_count, self.error,
         ], device=self.device)
         if pj.count:

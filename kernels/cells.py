@@ -6,14 +6,33 @@ rows). Each row is sorted by the partner's stable id, so a rebuild or a reorderi
 not change the order of a row's force sum, and the
 history of a pair is found again by merging two sorted rows (DEM-Engine's history mapping, done
 per grain). A pair is listed when |x_i − x_j| ≤ R_i + R_j + skin (LIGGGHTS' criterion with cdf = 1).
+
+The walls within R_i + skin of a grain are slots of its row too (in a full list and a half list alike), after the
+grains, in wall order: partner index −1 − k for wall k, sort key ``WALL_KEY`` + k (above every stable id; see
+:func:`partner_key`). A grain away from the walls then holds no wall springs and its force sum reads no wall, and
+no wall contact can be missed: a grain listed without wall k was farther than R_i + skin from it, and moves less
+than skin/2 before the next build.
 """
 
 import warp as wp
 
 from .rows import row_slots
 from .types import ERROR_CAPACITY, Namespace, make_types
+from .walls import make_wall_geometry
 
 _kernels = {}
+
+#: the sort key of wall k's slot is WALL_KEY + k: after every stable id (ids stay below 2^30)
+WALL_KEY = wp.constant(1 << 30)
+
+
+@wp.func
+def partner_key(index: int, grain_id: wp.array(dtype=wp.int32)) -> int:
+    """The sort key of a row slot holding partner ``index``: the grain's stable id, or ``WALL_KEY`` + k for wall k
+    (index −1 − k)."""
+    if index < 0:
+        return WALL_KEY - 1 - index
+    return grain_id[index]
 
 
 def make_cell_kernels(scalar):
@@ -23,6 +42,7 @@ def make_cell_kernels(scalar):
         return _kernels[scalar]
     vec3 = wp.types.vector(3, scalar)
     types = make_types(scalar)
+    wall_distance = make_wall_geometry(scalar, False)
 
     @wp.func
     def owns(id_i: int, id_j: int) -> bool:
@@ -130,6 +150,7 @@ def make_cell_kernels(scalar):
         x: wp.array(dtype=vec3),
         radius: wp.array(dtype=scalar),
         grain_id: wp.array(dtype=wp.int32),
+        walls: types.Walls,
         skin: scalar,
         half: int,
         nbr_start: wp.array(dtype=wp.int32),
@@ -141,9 +162,9 @@ def make_cell_kernels(scalar):
         count_max: wp.array(dtype=wp.int32),
         need: wp.array(dtype=wp.int32),
     ):
-        """Row i of the list: partners' current indices, sorted by their stable ids (insertion sort); slot k of
-        row i is ``nbr_start[i] + k * slot_stride``, the row has ``row_slots`` slots (``capacity``; 0: compact rows,
-        see :mod:`.rows`).
+        """Row i of the list: partners' current indices, sorted by their stable ids (insertion sort), then the walls
+        within R_i + skin (index −1 − k); slot k of row i is ``nbr_start[i] + k * slot_stride``, the row has
+        ``row_slots`` slots (``capacity``; 0: compact rows, see :mod:`.rows`).
 
         A row longer than its slots is cut there, count_max[1] is set and, for compact rows, need[i] gets its true
         length; count_max[0] gets the longest row's true length either way.
@@ -205,6 +226,13 @@ def make_cell_kernels(scalar):
                             nbr_index[s] = j
                             c += 1
                         j = cell_next[j]
+        for k in range(walls.count):  # (keys above every grain's: appended in order)
+            dw, _normal = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], xi, xi)
+            if dw <= ri + skin:
+                total += 1
+                if c < slots:
+                    nbr_index[row + c * slot_stride] = -1 - k
+                    c += 1
         nbr_count[i] = c
         wp.atomic_max(count_max, 0, total)
         if total > slots:

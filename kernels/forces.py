@@ -33,23 +33,10 @@ _wall_sums = {}
 # missing warps would hide (H100, 10^6 grains: 0.585 -> 0.495 ms per launch; NOTES §14). No effect on the CPU.
 FORCE_KERNEL_REGISTERS = {wp.float32: 80, wp.float64: 128}
 
-HELD_BITS = wp.constant(31)  # walls whose springs a sphere's ``wall_held`` mask tracks (bits of an int32)
-
-
-@wp.func
-def wall_kept(held: int, k: int) -> int:
-    """Whether wall k's springs may be non-zero under a ``wall_held`` mask: bit k set, or k ≥ ``HELD_BITS``
-    (walls the mask does not track are always read)."""
-    if k >= HELD_BITS:
-        return 1
-    if (held & (int(1) << k)) != 0:
-        return 1
-    return 0
-
-
 def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool = False):
-    """Return the ``wp.func`` summing the wall contacts of one sphere (a grain or a projectile); ``compensated``: its
-    centre is x + x_lo (the mixed precision's residual ``lo_i`` enters the distances), else ``lo_i`` is not read."""
+    """Return the ``wp.func`` pair (``wall_contact``, ``wall_sum``): one wall's contact with a sphere, and every wall's
+    on a sphere (a projectile); ``compensated``: the sphere's centre is x + x_lo (the mixed precision's residual
+    ``lo_i`` enters the distances), else ``lo_i`` is not read."""
     key = (scalar, int(rolling_model), bool(friction), bool(compensated))
     if key in _wall_sums:
         return _wall_sums[key]
@@ -57,6 +44,65 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool 
     types = make_types(scalar)
     law = make_contact_law(scalar, rolling_model, friction)
     wall_distance = make_wall_geometry(scalar, compensated)
+
+    @wp.func
+    def wall_contact(
+        k: int,
+        s: int,
+        xi: vec3,
+        lo_i: vec3,
+        vi: vec3,
+        wi: vec3,
+        ri: scalar,
+        mi: scalar,
+        mat_i: int,
+        walls: types.Walls,
+        tables: types.PairTables,
+        dt: scalar,
+        sw: ContactSwitches,
+        spring_t: wp.array(dtype=vec3),
+        spring_r: wp.array(dtype=vec3),
+    ):
+        """Whether wall k touches sphere i (1 or 0), its force [N] and torque [N m] on the sphere, and δ/R_i; the
+        contact's springs are slot ``s`` of ``spring_t``/``spring_r`` (read and written), zeroed on a step without
+        overlap (docs/physics.md §5).
+
+        Walls are partners of infinite radius and mass (R* = R_i, m* = m_i) with their own material; the
+        rolling ω_rel is ω_i (R_i − δ/2)/(R_i − δ) (docs/physics.md §4.0, §5).
+        """
+        zero = scalar(0.0)
+        dw, n = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], xi, lo_i)
+        delta = ri - dw
+        if delta <= zero:
+            if sw.update_history != 0:
+                spring_t[s] = vec3(zero)
+                spring_r[s] = vec3(zero)
+            return int(0), vec3(zero), vec3(zero), zero
+        p = mat_i * tables.count + walls.material[k]
+        lever_i = ri - scalar(0.5) * delta
+        fc, tc, st, sr, _fn = law(
+            n,
+            delta,
+            ri,
+            mi,
+            tables.e[p],
+            tables.g[p],
+            tables.beta[p],
+            tables.mu[p],
+            tables.mu_r[p],
+            vi,
+            lever_i * wi,
+            wi * (lever_i / (ri - delta)),
+            lever_i,
+            spring_t[s],
+            spring_r[s],
+            dt,
+            sw,
+        )
+        if sw.update_history != 0:
+            spring_t[s] = st
+            spring_r[s] = sr
+        return int(1), fc, tc, delta / ri
 
     @wp.func
     def wall_sum(
@@ -74,75 +120,22 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool 
         sw: ContactSwitches,
         wall_spring_t: wp.array(dtype=vec3),
         wall_spring_r: wp.array(dtype=vec3),
-        held: int,
     ):
-        """Force [N] and torque [N m] of every wall on sphere i, max δ/R_i, the number of wall contacts and the
-        new ``held`` mask.
-
-        Walls are partners of infinite radius and mass (R* = R_i, m* = m_i) with their own material; the
-        rolling ω_rel is ω_i (R_i − δ/2)/(R_i − δ) (docs/physics.md §4.0, §5). Springs (row i of
-        ``wall_spring_*``, one slot per wall) are zeroed on the first step without overlap. Bit k of ``held``
-        (k < ``HELD_BITS``) clear means that wall k's springs are zero: they are then neither read nor zeroed
-        again, so a sphere away from the walls moves no spring memory (walls from ``HELD_BITS`` on are always
-        read; ``held = -1`` reads them all).
-        """
+        """Force [N] and torque [N m] of every wall on sphere i (its springs: row i of ``wall_spring_*``, one slot per
+        wall; see ``wall_contact``)."""
         zero = scalar(0.0)
         fi = vec3(zero)
         ti = vec3(zero)
-        worst = zero
-        touching = int(0)
         for k in range(walls.count):
-            s = i * walls.count + k
-            bit = int(0)
-            if k < HELD_BITS:
-                bit = int(1) << k
-            kept = wall_kept(held, k) != 0  # the springs may be non-zero
-            dw, n = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], xi, lo_i)
-            delta = ri - dw
-            if delta <= zero:
-                if sw.update_history != 0 and kept:
-                    wall_spring_t[s] = vec3(zero)
-                    wall_spring_r[s] = vec3(zero)
-                    held = held & ~bit
-                continue
-            old_t = vec3(zero)
-            old_r = vec3(zero)
-            if kept:
-                old_t = wall_spring_t[s]
-                old_r = wall_spring_r[s]
-            p = mat_i * tables.count + walls.material[k]
-            lever_i = ri - scalar(0.5) * delta
-            fc, tc, st, sr, _fn = law(
-                n,
-                delta,
-                ri,
-                mi,
-                tables.e[p],
-                tables.g[p],
-                tables.beta[p],
-                tables.mu[p],
-                tables.mu_r[p],
-                vi,
-                lever_i * wi,
-                wi * (lever_i / (ri - delta)),
-                lever_i,
-                old_t,
-                old_r,
-                dt,
-                sw,
-            )
-            fi = fi + fc
-            ti = ti + tc
-            if sw.update_history != 0:
-                wall_spring_t[s] = st
-                wall_spring_r[s] = sr
-                held = held | bit
-            worst = wp.max(worst, delta / ri)
-            touching += 1
-        return fi, ti, worst, touching, held
+            hit, fc, tc, _ratio = wall_contact(k, i * walls.count + k, xi, lo_i, vi, wi, ri, mi, mat_i, walls, tables,
+                                               dt, sw, wall_spring_t, wall_spring_r)
+            if hit != 0:
+                fi = fi + fc
+                ti = ti + tc
+        return fi, ti
 
-    _wall_sums[key] = wall_sum
-    return wall_sum
+    _wall_sums[key] = (wall_contact, wall_sum)
+    return _wall_sums[key]
 
 
 def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: bool, projectiles: bool = False,
@@ -168,7 +161,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
     vec3 = wp.types.vector(3, scalar)
     types = make_types(scalar)
     law = make_contact_law(scalar, rolling_model, friction)
-    wall_sum = make_wall_sum(scalar, rolling_model, friction, compensated)
+    wall_contact, _wall_sum = make_wall_sum(scalar, rolling_model, friction, compensated)
     has_walls = bool(walls)
     has_residual = bool(compensated)
     # the residuals change a distance by at most √3·2⁻²⁴ ≈ 1.03e-7 per metre of |x_i|∞ + |x_j|∞ ≤ 2|x_i|∞ + reach
@@ -239,9 +232,6 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         # outputs (springs are read and written)
         spring_t: wp.array(dtype=vec3),
         spring_r: wp.array(dtype=vec3),
-        wall_spring_t: wp.array(dtype=vec3),
-        wall_spring_r: wp.array(dtype=vec3),
-        wall_held: wp.array(dtype=wp.int32),
         proj_spring_t: wp.array(dtype=vec3),
         proj_spring_r: wp.array(dtype=vec3),
         proj_f: wp.array(dtype=vec3),
@@ -257,8 +247,10 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         ``tables`` holds the pair coefficients (E*, G*, β, μ, μ_r; docs/physics.md §1.2), ``walls`` the walls and
         ``bodies`` the projectiles (see :mod:`demwarp.kernels.types`).
         Springs of pairs that no longer overlap are zeroed unless ``keep_separated`` (LIGGGHTS keeps
-        them until the next rebuild, docs/physics.md §7.2); wall springs are zeroed at once (§5). ``wall_held[i]`` marks
-        the walls whose springs grain i may hold non-zero (see ``wall_sum``; a set bit is always safe).
+        them until the next rebuild, docs/physics.md §7.2). A wall within reach is a slot of the row too, its partner
+        index −1 − k for wall k (after the grains: see :mod:`demwarp.kernels.cells`), its springs the slot's; they are
+        zeroed at once when apart (§5). The walls' force is summed apart and added after the pairs', in wall order
+        (``post_force``, docs/physics.md §6.2).
         With ``measure``, ``max_overlap_ratio`` gets max δ/min(R_i, R_j) and ``contact_count`` the number of
         touching pairs and wall contacts; error[ERROR_OVERLAP] is set above ``overlap_limit`` on every step.
         """
@@ -280,9 +272,21 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         worst = zero
         touching = int(0)
         row = nbr_start[i]  # slot k of row i: row + k * slot_stride (see demwarp.kernels.rows)
+        fw = vec3(zero)
+        tw = vec3(zero)
         for k in range(nbr_count[i]):
             s = row + k * slot_stride
             j = nbr_index[s]
+            if wp.static(has_walls):
+                if j < 0:  # wall −1 − j
+                    hit, fc, tc, ratio = wall_contact(-1 - j, s, xi, lo_i, vi, wi, ri, mi, mat_i, walls, tables, dt,
+                                                      sw, spring_t, spring_r)
+                    if hit != 0:
+                        fw = fw + fc
+                        tw = tw + tc
+                        worst = wp.max(worst, ratio)
+                        touching += 1
+                    continue
             d = xi - x[j]
             rj = radius[j]
             reach = ri + rj
@@ -327,16 +331,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
             elif i < j:
                 touching += 1
         if wp.static(has_walls):
-            held = wall_held[i]
-            fw, tw, worst_w, touching_w, held_now = wall_sum(
-                i, xi, lo_i, vi, wi, ri, mi, mat_i, walls, tables, dt, sw, wall_spring_t, wall_spring_r, held,
-            )
-            if held_now != held:
-                wall_held[i] = held_now
             fi = fi + fw
             ti = ti + tw
-            worst = wp.max(worst, worst_w)
-            touching += touching_w
         if wp.static(has_projectiles):
             for k in range(bodies.count):
                 s = i * bodies.count + k

@@ -1,11 +1,13 @@
 """Contact history over a rebuild: each pair's springs carried from its old slot to its new one, in place
 (DEM-Engine's history mapping, done per grain; docs/physics.md §7).
 
-Both rows are sorted by the partner's stable id, so a pair's history is found again by merging the two rows.
+Both rows are sorted by the partner's stable id (a wall's slot by its key after them, see
+:func:`demwarp.kernels.cells.partner_key`), so a pair's history is found again by merging the two rows.
 """
 
 import warp as wp
 
+from .cells import partner_key
 from .types import Namespace
 
 _kernels = {}
@@ -20,8 +22,8 @@ def make_history_kernels(scalar):
     @wp.func
     def partner_id(index: wp.array(dtype=wp.int32), grain_id: wp.array(dtype=wp.int32), row: int, slot: int,
                    slot_stride: int) -> int:
-        """The stable id of the partner in ``slot`` of the row starting at ``row``."""
-        return grain_id[index[row + slot * slot_stride]]
+        """The sort key of the partner in ``slot`` of the row starting at ``row``: its stable id (a wall's key)."""
+        return partner_key(index[row + slot * slot_stride], grain_id)
 
     @wp.func
     def carry_springs(spring_t: wp.array(dtype=vec3), spring_r: wp.array(dtype=vec3), source: int, target: int,
@@ -38,8 +40,9 @@ def make_history_kernels(scalar):
     def keeps_history(i: int, j: int, x: wp.array(dtype=vec3), radius: wp.array(dtype=scalar),
                       overlapping_only: int) -> int:
         """Whether a listed pair keeps its springs over a rebuild: always, or with ``overlapping_only`` (LIGGGHTS'
-        keep-until-rebuild emulation, docs/physics.md §7.2) only while it overlaps."""
-        if overlapping_only != 0:
+        keep-until-rebuild emulation, docs/physics.md §7.2) only while it overlaps. A wall's springs (j < 0) are
+        always kept: the force kernel zeroes them at once when apart (docs/physics.md §5)."""
+        if overlapping_only != 0 and j >= 0:
             d = x[i] - x[j]
             if wp.length(d) >= radius[i] + radius[j]:
                 return 0

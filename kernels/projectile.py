@@ -24,7 +24,7 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensa
         return _kernels[key]
     vec3 = wp.types.vector(3, scalar)
     types = make_types(scalar)
-    wall_sum = make_wall_sum(scalar, rolling_model, friction, residual_contacts)
+    _wall_contact, wall_sum = make_wall_sum(scalar, rolling_model, friction, residual_contacts)
 
     @wp.kernel(module="unique", enable_backward=False)
     def projectile_walls_gravity(
@@ -48,10 +48,9 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensa
         lo = vec3(scalar(0.0))
         if wp.static(residual_contacts):
             lo = bodies.x_lo[k]
-        fw, tw, _worst, _touching, _held = wall_sum(
+        fw, tw = wall_sum(
             k, bodies.x[k], lo, bodies.v[k], bodies.w[k], bodies.radius[k], bodies.mass[k], bodies.material[k], walls,
             tables, dt, sw, wall_spring_t, wall_spring_r,
-            -1,  # (every wall's springs read: a few projectiles)
         )
         contact_f[k] = f[k]
         contact_t[k] = t[k]

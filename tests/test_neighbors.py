@@ -395,35 +395,33 @@ def test_pair_history_after_separation(build, scene, device, mode):
     assert spring() == 0
 
 
-def test_wall_held_mask_changes_nothing(bed_simulation, random_bed, device, tmp_path):
-    """The force kernel skips the wall springs of a grain whose ``wall_held`` bit is clear (they are zero): grains
-    hitting and leaving the box's walls follow the same trajectory, with the same springs, bit for bit, as a run
-    whose mask is set to "every wall held" before each step; a clear bit never hides a non-zero spring."""
-    from demwarp.history_rows import held_mask
-
+def test_walls_listed_within_reach_are_all_the_walls_that_act(bed_simulation, random_bed, device, tmp_path):
+    """A row lists the walls within R_i + skin of its grain: grains hitting and leaving the box's walls follow the
+    same trajectory, with the same wall springs, bit for bit, as a run whose skin lists every wall (and every pair) in
+    every row. The full list sums in partner order and a wall listed apart adds nothing, so the skin changes no bit."""
     g = random_bed(343, speed=0.8, seed=3)
     box = "{shape: box, size: [0.011, 0.011], material: steel}"
-    runs, masks = [], []
-    for every_step_held in (False, True):
-        sim = bed_simulation(tmp_path, g, device, precision="float32", container=box)
+    runs, listed, held = [], [], []
+    for skin in (None, 0.012):  # (0.012 m: every wall and every grain within reach of every grain)
+        extra = ["solver.pair_list=full"] + ([f"solver.skin={skin}"] if skin else [])
+        sim = bed_simulation(tmp_path, g, device, precision="float32", container=box, extra=extra)
         s, c = sim.solver, sim.contacts
         s.setup()
-        for step in range(600):
-            if every_step_held:
-                c.wall_held.fill_(-1)
-            s.advance(1)
-            if not every_step_held and step % 20 == 0:
-                w = c.wall_count
-                t, r = (a.numpy().reshape(-1, w, 3) for a in (c.wall_spring_t, c.wall_spring_r))
-                held = c.wall_held.numpy()
-                assert np.all(held_mask(t, r) & ~held == 0), "a non-zero wall spring behind a clear bit"
-                masks.append(held.copy())
-        runs.append({k: a.numpy() for k, a in (("x", sim.state.x), ("w", sim.state.w),
-                                                ("wall_spring_t", c.wall_spring_t),
-                                                ("wall_spring_r", c.wall_spring_r))})
-    masks = np.array(masks)
-    side = 0b11110  # the box's side walls (wall 0 is the floor)
-    assert np.any(masks & 1) and np.any(masks & side), "grains must touch the floor and the sides"
-    assert np.any(masks[:-1] & ~masks[1:]), "some wall contacts must end"
+        for step in range(30):
+            s.advance(20)
+            partner = c.partner_ids(sim.state)
+            walls = [(partner == -1 - k).any(axis=1) for k in range(c.wall_count)]
+            listed.append((skin, np.array(walls)))
+            if skin is None:
+                held.append(np.abs(c.history_rows(sim.state)["wall_spring_t"]).sum(axis=2).max(axis=0) > 0)
+        runs.append({"x": sim.state.x.numpy()[sim.state.order()], "w": sim.state.w.numpy()[sim.state.order()],
+                     **{k: v for k, v in c.history_rows(sim.state).items() if k.startswith("wall_")}})
+    near = np.array([w for skin, w in listed if skin is None])  # (samples, walls, grains)
+    assert not near.all(), "the default skin lists only the walls near a grain"
+    assert near[:, 0].any() and near[:, 1:].any(), "grains must come near the floor and the sides"
+    assert np.array([w for skin, w in listed if skin]).all(), "the wide skin lists every wall in every row"
+    held = np.array(held)  # (samples, walls): a wall holding a spring somewhere
+    assert held[:, 0].any() and held[:, 1:].any(), "grains must touch the floor and the sides"
+    assert (held[:-1] & ~held[1:]).any(), "some wall contacts must end"
     for k in runs[0]:
         assert np.array_equal(runs[0][k], runs[1][k]), k

@@ -1,5 +1,5 @@
-"""The packed copy of the contact history (restore points, reorderings): only the used slots and the held wall
-springs are kept, and they come back exactly, in place, into rows laid out anew, or in a new order."""
+"""The packed copy of the contact history (restore points, reorderings): only the used slots (grains' and walls') are
+kept, and they come back exactly, in place, into rows laid out anew, or in a new order."""
 
 import numpy as np
 import pytest
@@ -40,21 +40,18 @@ def test_a_packed_copy_gives_the_history_back_exactly(bed_simulation, random_bed
     c, st = sim.contacts, sim.state
     before = c.history_rows(st)
     count = c.nbr_count.numpy()
-    held = c.wall_held.numpy()
     # the bed exercises what the copy must keep: listed pairs with springs, and walls holding springs
     assert np.abs(before["spring_t"]).max() > 0 and np.abs(before["wall_spring_t"]).max() > 0
+    assert (c.partner_ids(st) < 0).any()  # (walls listed in the rows)
     assert 0 < count.sum() < 0.8 * count.size * c.capacity  # rows with empty slots, which the copy leaves out
     copy = PackedHistory().pack(c)
     assert copy["entries"] == count.sum()
-    assert copy["wall_entries"] == sum(int(h).bit_count() for h in held)
-    # spoil every live slot and wall spring, then unpack
-    for name in ("spring_t", "spring_r", "wall_spring_t", "wall_spring_r"):
+    # spoil every live slot, then unpack
+    for name in ("spring_t", "spring_r"):
         getattr(c, name).fill_(1.0)
     c.nbr_index.fill_(0)
     PackedHistory.unpack(copy, c)
     _assert_same_history(before, c.history_rows(st))
-    free = (held[:, None] >> np.arange(c.wall_count)[None, :]) & 1 == 0
-    assert not np.abs(c.wall_spring_t.numpy().reshape(-1, c.wall_count, 3)[free]).any()  # released walls: zero
 
 
 @pytest.mark.parametrize("slot_layout", ["column", "compact"])
