@@ -1,5 +1,5 @@
-"""A packed copy of a contact list's history: the used slots of its rows side by side, grains' and walls' (see
-:mod:`demwarp.kernels.packing`).
+"""A packed copy of a contact list's history: the used slots of its rows side by side, grains' and walls', with the
+springs that are not zero (see :mod:`demwarp.kernels.packing`).
 
 Restore points keep the history this way (about a third of the rows' bytes in a settled bed), and a reordering
 moves the rows through it (packed in the old order, unpacked in the new one with the partners renumbered), so
@@ -32,27 +32,34 @@ class PackedHistory:
         return buffer
 
     def pack(self, contacts) -> dict:
-        """Pack ``contacts``' rows (its ``nbr_count`` says which slots are used); returns the copy: the packed arrays (a
-        ``Packed`` struct of :mod:`demwarp.kernels.packing`) and the entries (one host read, for the length)."""
+        """Pack ``contacts``' rows (its ``nbr_count`` says which slots are used; only the springs that are not zero are
+        kept); returns the copy: the packed arrays (a ``Packed`` struct of :mod:`demwarp.kernels.packing`), the
+        ``entries`` (partners) and the ``springs`` kept (one host read, for the lengths)."""
         c, dev, n = contacts, contacts.device, contacts.grain_count
         kernels = make_packing_kernels(c.scalar)
         offset = self._buffer("offset", wp.int32, n, dev)
-        entries = 0
+        spring_offset = self._buffer("spring_offset", wp.int32, n, dev)
+        entries = springs = 0
         if n:
+            held = c.refresh_buffers()[1]  # (the rebuild's counts: free whenever a copy is taken)
+            wp.launch(kernels.count_held, dim=n, inputs=[c.nbr_count, c.nbr_start, c.slot_stride, c.spring_t, c.spring_r],
+                      outputs=[held], device=dev)
             wp.utils.array_scan(c.nbr_count, offset[:n], inclusive=False)
-            length = self._buffer("length", wp.int32, 1, dev)
-            wp.launch(kernels.packed_length, dim=1, inputs=[c.nbr_count, offset, n - 1], outputs=[length], device=dev)
-            entries = int(length.numpy()[0])
+            wp.utils.array_scan(held, spring_offset[:n], inclusive=False)
+            lengths = self._buffer("lengths", wp.int32, 2, dev)
+            wp.launch(kernels.packed_lengths, dim=1, inputs=[c.nbr_count, offset, held, spring_offset, n - 1],
+                      outputs=[lengths], device=dev)
+            entries, springs = (int(v) for v in lengths.numpy()[:2])
         packed = kernels.Packed()
-        packed.offset = offset
+        packed.offset, packed.spring_offset = offset, spring_offset
         packed.index = self._buffer("index", wp.int32, entries, dev)
-        packed.spring_t = self._buffer("spring_t", c.vec3, entries, dev)
-        packed.spring_r = self._buffer("spring_r", c.vec3, entries, dev)
+        packed.spring_t = self._buffer("spring_t", c.vec3, springs, dev)
+        packed.spring_r = self._buffer("spring_r", c.vec3, springs, dev)
         if n:
             wp.launch(kernels.pack_history, dim=n,
                       inputs=[c.nbr_count, c.nbr_start, c.slot_stride, c.nbr_index, c.spring_t, c.spring_r],
                       outputs=[packed], device=dev)
-        return {"packed": packed, "entries": entries}
+        return {"packed": packed, "entries": entries, "springs": springs}
 
     @staticmethod
     def unpack(copy, contacts, *, perm=None, inverse=None):

@@ -277,8 +277,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         for k in range(nbr_count[i]):
             s = row + k * slot_stride
             j = nbr_index[s]
-            if wp.static(has_walls):
-                if j < 0:  # wall −1 − j
+            if j < 0:  # wall −1 − j (a variant without walls skips it: benchmarks time the pairs alone)
+                if wp.static(has_walls):
                     hit, fc, tc, ratio = wall_contact(-1 - j, s, xi, lo_i, vi, wi, ri, mi, mat_i, walls, tables, dt,
                                                       sw, spring_t, spring_r)
                     if hit != 0:
@@ -286,7 +286,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                         tw = tw + tc
                         worst = wp.max(worst, ratio)
                         touching += 1
-                    continue
+                continue
             d = xi - x[j]
             rj = radius[j]
             reach = ri + rj

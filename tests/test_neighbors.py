@@ -178,7 +178,11 @@ def test_no_spring_sized_scratch_stays_allocated(bed_simulation, random_bed, dev
     listed = int(c.nbr_count.numpy().sum())
     assert listed < 0.8 * spring_rows  # (rows with room to spare: a packed copy is smaller)
     packed = sum(b.capacity for b in sim.solver.restore_points.history.arrays())
-    assert 28 * listed <= packed < 28 * spring_rows
+    t, r = (c.host_rows(a) for a in (c.spring_t, c.spring_r))
+    used = np.arange(c.capacity)[None, :] < c.nbr_count.numpy()[:, None]
+    held = int((used & ((t != 0).any(axis=2) | (r != 0).any(axis=2))).sum())
+    assert held < 0.8 * listed  # (listed pairs apart: their zero springs are not packed)
+    assert 4 * listed <= packed < 4 * listed + 24 * held + 8 * n + 28 * 0.25 * listed
     moving = sum(getattr(sim.state, name).capacity for name in sim.state.moving)
     assert (census["restore_point"] - packed >= moving) == keep_last_good  # the state's copy beside it
     assert wp.get_device(device).is_cuda == ("device_pool" in census)

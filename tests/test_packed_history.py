@@ -46,6 +46,9 @@ def test_a_packed_copy_gives_the_history_back_exactly(bed_simulation, random_bed
     assert 0 < count.sum() < 0.8 * count.size * c.capacity  # rows with empty slots, which the copy leaves out
     copy = PackedHistory().pack(c)
     assert copy["entries"] == count.sum()
+    used = np.arange(c.capacity)[None, :] < count[:, None]
+    t, r = (c.host_rows(a) for a in (c.spring_t, c.spring_r))
+    assert copy["springs"] == (used & ((t != 0).any(axis=2) | (r != 0).any(axis=2))).sum() < count.sum()
     # spoil every live slot, then unpack
     for name in ("spring_t", "spring_r"):
         getattr(c, name).fill_(1.0)
