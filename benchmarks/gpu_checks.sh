@@ -31,10 +31,12 @@
 #                                                  # commit before walls moved into the rows), float32, mixed and
 #                                                  # float64 at 10^6, compact against column rows, 10^4 and 10^5
 #                                                  # against .device/base_fixed, the CUDA tests
+#   bash benchmarks/gpu_checks.sh scale OUT        # issue 21: compact rows in float32 at 10^5, 10^6, 10^7, 4·10^7 and
+#                                                  # 10^8 grains (~10 min)
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e ., or this folder on PYTHONPATH: kernels/ is then linked to demwarp/kernels).
 set -u
-part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending or issue21}
+part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21 or scale}
 out=${2:?output directory}
 mkdir -p "$out" && out=$(cd "$out" && pwd)  # (absolute: the ab part runs from another folder too)
 # demwarp.kernels is the top-level kernels/ (pyproject's package-dir); with demwarp on PYTHONPATH and not
@@ -152,12 +154,18 @@ issue21)  # issue 21 within SECONDS (default 540): walls in the rows against .de
   [ "$(left)" -gt 130 ] && [ -d .device/base_fixed ] && AB_SIZES="1e4 1e5" ab .device/base_fixed float32 | tail -4
   [ "$(left)" -gt 30 ] && cuda_tests "$(share 100)" | tail -4
   ;;
+scale)  # issue 21 item 2: compact rows, float32, 10^5 to 10^7, then 4·10^7 and 10^8 (the cost per grain, the CUDA pool)
+  gpu_info
+  tp _scale 150 --sizes 1e5 1e6 1e7 --precision float32 --slot-layout compact --steps 1000 | grep "^N="
+  tp _scale_4e7 190 --sizes 4e7 --precision float32 --slot-layout compact --steps 500 --block 250 | grep "^N="
+  tp _scale_1e8 240 --sizes 1e8 --precision float32 --slot-layout compact --steps 300 --block 150 | grep "^N="
+  ;;
 ab)
   gpu_info
   ab "${3:?BASE: an older copy of demwarp/, kernels/ and benchmarks/}" "${@:4}"
   ;;
 *)
-  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle or pending)" >&2
+  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21 or scale)" >&2
   exit 2
   ;;
 esac
