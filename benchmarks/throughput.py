@@ -136,11 +136,12 @@ def build(n_target, device, precision, friction, skin, block, graph, tile_path, 
     return sim
 
 
-def step_bytes(sim, contacts_listed: float, touching: float) -> float:
+def step_bytes(sim, contacts_listed: float, touching: float, walls_listed: float = 0.0) -> float:
     """The least a step must move through device memory [bytes per grain], counted kernel by kernel.
 
-    ``contacts_listed`` is the mean row length of the list in use, ``touching`` the touching pairs (and wall
-    contacts) per grain, each counted once. Integration (two kicks, a drift and the skin check in one
+    ``contacts_listed`` is the mean row length of the list in use (``walls_listed`` of its slots are walls: an
+    index read, no partner gathered), ``touching`` the touching pairs (and wall contacts) per grain, each counted
+    once. Integration (two kicks, a drift and the skin check in one
     pass): x, v, w, f, t, 1/m, 1/I and x_at_build read, x, v, w written (and x_lo read and written in the mixed
     precision); the force kernel reads the grain's own data, every
     listed partner's index, position, velocity, spin, radius and material (gathers, counted in full, no cache
@@ -161,7 +162,7 @@ def step_bytes(sim, contacts_listed: float, touching: float) -> float:
     touching_slots = min(contacts_listed, touching if half else 2 * touching)
     springs = 2 * 2 * vec * touching_slots + 2 * vec * (contacts_listed - touching_slots)
     scatter = (2 * vec + 2 * 2 * vec * touching) if half else 0.0  # zero f, t; partner's f, t read and written
-    forces = own + contacts_listed * partner + springs + 2 * vec + scatter
+    forces = own + (contacts_listed - walls_listed) * partner + 4 * walls_listed + springs + 2 * vec + scatter
     return integrate + forces
 
 
@@ -250,6 +251,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     n_act = sim.state.grain_count
     touching = obs.contacts / n_act
     listed = float(counts.mean())
+    walls_listed = listed - float(sim.contacts.pair_counts().mean())
     ph = phases(sim, repeat=20 if n_act <= 2e5 else 10)
     per_step = {
         "integration": ph["integration"],  # with the skin check (one kernel)
@@ -263,7 +265,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     s.reorder()  # (a run reorders every few thousand steps: its buffers count in the census)
     memory = sim.device_memory()
     pool = memory.pop("device_pool", None)  # (CUDA: Warp's own buffers too; the census is demwarp's arrays)
-    bytes_step = step_bytes(sim, listed, touching)
+    bytes_step = step_bytes(sim, listed, touching, walls_listed)
     ms = wall / steps * 1e3
     record = {
         "grains": n_act, "device": str(s.device), "precision": precision, "friction": friction, "graph": s.use_graph,
@@ -271,6 +273,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
         "steps": steps, "blocks_timed": len(timed_blocks), "blocks_replayed": replayed,
         "wall_s": wall, "ms_per_step": ms, "grain_steps_per_s": n_act * steps / wall,
         "rebuilds_per_1000_steps": 1000 * rebuilds / steps, "listed_per_grain": listed,
+        "walls_listed_per_grain": walls_listed,
         "contacts_per_grain": touching, "capacity": sim.contacts.capacity,
         "phase_ms_per_step": {k: v * 1e3 for k, v in per_step.items()},
         "phase_share": {k: v / total for k, v in per_step.items()},
