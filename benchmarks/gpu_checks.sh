@@ -31,12 +31,14 @@
 #                                                  # commit before walls moved into the rows), float32, mixed and
 #                                                  # float64 at 10^6, compact against column rows, 10^4 and 10^5
 #                                                  # against .device/base_fixed, the CUDA tests
+#   bash benchmarks/gpu_checks.sh quick OUT [SECONDS] # a short slot (default 300 s): the CUDA tests, 10^6 against
+#                                                  # .device/base_walls (one round), compact against column rows
 #   bash benchmarks/gpu_checks.sh scale OUT        # issue 21: compact rows in float32 at 10^5, 10^6, 10^7, 4·10^7 and
 #                                                  # 10^8 grains (~10 min)
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e ., or this folder on PYTHONPATH: kernels/ is then linked to demwarp/kernels).
 set -u
-part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21 or scale}
+part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, quick or scale}
 out=${2:?output directory}
 mkdir -p "$out" && out=$(cd "$out" && pwd)  # (absolute: the ab part runs from another folder too)
 # demwarp.kernels is the top-level kernels/ (pyproject's package-dir); with demwarp on PYTHONPATH and not
@@ -68,7 +70,7 @@ ab() {  # before and after: BASE ($1) and this tree alternately, two rounds, for
   base=$(cd "$1" && pwd)
   precs=("${@:2}"); [ ${#precs[@]} -gt 0 ] || precs=(float32 mixed)
   [ -e "$base/demwarp/kernels" ] || ln -sfn "$base/kernels" "$base/demwarp/kernels"  # (BASE is never installed)
-  for round in 1 2; do
+  for round in $(seq 1 "${AB_ROUNDS:-2}"); do
     for prec in "${precs[@]}"; do
       tp "_head_${prec}_$round" 60 --sizes ${AB_SIZES:-1e6} --precision "$prec" | grep "^N=" | sed "s/^/head /" \
         >> "$out/ab.log"
@@ -154,6 +156,15 @@ issue21)  # issue 21 within SECONDS (default 540): walls in the rows against .de
   [ "$(left)" -gt 130 ] && [ -d .device/base_fixed ] && AB_SIZES="1e4 1e5" ab .device/base_fixed float32 | tail -4
   [ "$(left)" -gt 30 ] && cuda_tests "$(share 100)" | tail -4
   ;;
+quick)  # issue 21 in a short slot (SECONDS, default 300): the CUDA tests, then 10^6 against .device/base_walls (one
+        # round) and compact against column rows with the time left
+  budget=${3:-300}; start=$SECONDS
+  left() { echo $(( budget - (SECONDS - start) )); }
+  gpu_info
+  cuda_tests 110 | tail -4
+  [ "$(left)" -gt 80 ] && [ -d .device/base_walls ] && AB_ROUNDS=1 AB_SIZES=1e6 ab .device/base_walls float32 | tail -2
+  [ "$(left)" -gt 60 ] && tp _compact 55 --sizes 1e6 --precision float32 --slot-layout column compact | grep "^N="
+  ;;
 scale)  # issue 21 item 2: compact rows, float32, 10^5 to 10^7, then 4·10^7 and 10^8 (the cost per grain, the CUDA pool)
   gpu_info
   tp _scale 150 --sizes 1e5 1e6 1e7 --precision float32 --slot-layout compact --steps 1000 | grep "^N="
@@ -165,7 +176,7 @@ ab)
   ab "${3:?BASE: an older copy of demwarp/, kernels/ and benchmarks/}" "${@:4}"
   ;;
 *)
-  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21 or scale)" >&2
+  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, quick or scale)" >&2
   exit 2
   ;;
 esac
