@@ -130,7 +130,7 @@ def build(n_target, device, precision, friction, skin, block, graph, tile_path, 
     v_p = math.sqrt(2 * 9.81 * DROP_HEIGHT)
     steel = sim.model.material_names.index("steel")
     pj = Projectiles([[0.0, 0.0, z_c]], [[0.0, 0.0, -v_p]], [[0.0, 0.0, 0.0]], [r_p], [steel], [7865.0],
-                     sim.state.grain_count, len(sim.model.walls), sim.state.scalar, sim.device,
+                     len(sim.model.walls), sim.state.scalar, sim.device,
                      compensated=sim.state.compensated)
     sim.solver.add_projectiles(pj, sample_every=1)
     return sim

@@ -6,8 +6,8 @@ every pair in both rows (each grain sums its own force: no atomics, sums indepen
 order); a half list has it in one row only (see :func:`owner_is_first`; each pair evaluated once, the
 reaction added to the partner: half the work, sums in memory order). A rebuild finds every old
 spring again by partner id, so histories survive rebuilds and reordering. The walls within R_i + skin are slots of
-row i too, after its grains (partner index −1 − k for wall k, see :mod:`demwarp.kernels.cells`): only the grains near
-a wall hold wall springs.
+row i too, after its grains (partner index −1 − k for wall k, see :mod:`demwarp.kernels.cells`), and so are the
+projectiles within R_i + R_p + skin (−1 − W − p): only the grains near a wall or a projectile hold its springs.
 """
 
 from __future__ import annotations
@@ -18,14 +18,16 @@ import math
 import numpy as np
 import warp as wp
 
-from demwarp.kernels.grid import make_gather, make_grid_kernels
+from demwarp.kernels.grid import make_grid_kernels
 from demwarp.kernels.rows import compact_total, compact_widths
 from demwarp.kernels.types import make_types
 
-from .history_rows import (MIN_CAPACITY, ROW_SLACK, capacity_for, listed_walls, mirrored_rows, owned_rows,
-                           rows_with_walls, split_walls)
+from .history_rows import (MIN_CAPACITY, ROW_SLACK, capacity_for, listed_others, mirrored_rows, owned_rows,
+                           rows_with_others, split_walls)
 from .list_settings import grid_dims, half_list, resolved_layout
 from .packed_history import PackedHistory
+from .projectile import Projectiles
+from .state import permute_in_place
 
 #: compact rows' arrays are allocated this factor above the slots their rows need, and again when they outgrow that
 #: (or shrink below 1/SHRINK of it: after a trim, a settle's loose start)
@@ -54,6 +56,8 @@ class Contacts:
         spring_t: (slots,) vec3, tangential spring ξ [m] of each pair, grain i's view.
         spring_r: (slots,) vec3, EPSD2 rolling torque history [N m], grain i's view.
         walls: the model's walls as the kernels' struct (:func:`wall_struct`).
+        projectiles: the :class:`~demwarp.projectile.Projectiles` the rows list (:meth:`use_projectiles`; none at
+            first), ``bodies`` their struct.
         x_at_build: (N,) vec3, positions at the last build [m].
         rebuilds: number of builds so far.
     """
@@ -72,6 +76,7 @@ class Contacts:
         self.wall_count = len(model.walls)
         self.wall_list = tuple(model.walls)
         self.walls = wall_struct(model.walls, self.types, self.scalar, self.vec3, device)
+        self.use_projectiles(Projectiles.empty(self.scalar, device))
         self.half = half_list(model.pair_list)
         self.layout = resolved_layout(model.slot_layout, device)
         self.compact = self.layout == "compact"
@@ -100,6 +105,12 @@ class Contacts:
         # linked-cell grid (cells of 2 R_max + skin, wrapping): the first grain of each cell, the next of each grain
         self.cell_head = wp.zeros(math.prod(self.dims), dtype=wp.int32, device=device)
         self.cell_next = wp.zeros(max(n, 1), dtype=wp.int32, device=device)
+
+    def use_projectiles(self, projectiles):
+        """List ``projectiles`` in the rows from the next build on (their position at each build goes to their
+        ``x_at_build``)."""
+        self.projectiles = projectiles
+        self.bodies = projectiles.struct(self.types)
 
     def _allocate_rows(self, capacity: int, starts=None, slots=None):
         """New row arrays: rows of ``capacity`` slots each, or (compact) rows from the host ``starts`` ((N+1,), the
@@ -290,7 +301,7 @@ class Contacts:
         new_index, new_count = self.refresh_buffers()
         wp.launch(self.kernels.fill_neighbors, dim=self.grain_count,
                   inputs=[self.cell_head, self.cell_next, self._grid_box(), state.x, state.radius, state.grain_id,
-                          self.walls, self.scalar(self.skin), int(self.half), self.nbr_start, self.slot_stride,
+                          self.walls, self.bodies, self.scalar(self.skin), int(self.half), self.nbr_start, self.slot_stride,
                           self.uniform_capacity],
                   outputs=[new_index, new_count, self._count_max, self.need], device=self.device)
 
@@ -303,8 +314,11 @@ class Contacts:
                   inputs=[self.nbr_index, self.nbr_count, new_index, new_count, self.nbr_start, self.slot_stride,
                           state.grain_id, state.x, state.radius, int(overlapping_only)],
                   outputs=[self.spring_t, self.spring_r], device=self.device)
-        for live, new in ((self.nbr_index, new_index), (self.nbr_count, new_count), (self.x_at_build, state.x)):
-            wp.copy(live, new)
+        pj = self.projectiles
+        for live, new in ((self.nbr_index, new_index), (self.nbr_count, new_count), (self.x_at_build, state.x),
+                          (pj.x_at_build, pj.x)):
+            if live.shape[0]:
+                wp.copy(live, new)
         wp.launch(k.finish_build, dim=1, inputs=[self._count_max], outputs=[self._rebuilds, error],
                   device=self.device)
 
@@ -386,37 +400,43 @@ class Contacts:
         """The contact history on the host in stable-id order, as a full list whatever :attr:`half` (a half list's
         pairs also appear in the partner's row, with the opposite springs): ``count`` (N,), ``partner`` (N, K)
         (stable ids), ``spring_t``, ``spring_r`` (N, K, 3) of the grain pairs, ``wall_spring_t``, ``wall_spring_r``
-        (N, W, 3) of each (grain, wall) (zero where the wall is not listed)."""
+        (N, W, 3) of each (grain, wall) and ``projectile_spring_t``, ``projectile_spring_r`` (N, P, 3) of each (grain,
+        projectile) (zero where the partner is not listed)."""
         order = state.order()
         partner = self.partner_ids(state)[order]
         count = self.nbr_count.numpy()[order]
         springs = {name: self.host_rows(getattr(self, name))[order] for name in ("spring_t", "spring_r")}
-        rows, wall_rows = split_walls(count, partner, springs, self.wall_count)
+        rows, wall_rows = split_walls(count, partner, springs, self.wall_count, self.projectiles.count)
         if self.half:
             rows = mirrored_rows(rows)
         return {**rows, **wall_rows}
 
-    def load_history(self, state, rows, *, overlapping_only=False, x_at_build=None, rebuilds=None):
+    def load_history(self, state, rows, *, overlapping_only=False, x_at_build=None, rebuilds=None, projectiles=None):
         """Install history rows of :meth:`history_rows`'s layout (stable-id order) into the state's memory order.
 
         Without ``x_at_build`` the list is then rebuilt from the current positions (every pair still listed
         finds its springs again). With ``x_at_build`` [m] (stable-id order) and ``rebuilds``, the rows are taken
         as the list itself, exactly as it was: no rebuild, so the rebuild (and reordering) schedule goes on
-        unchanged — what an exact resume needs. The walls of a row are those holding a spring and, with
-        ``x_at_build``, those within reach of it (:func:`~demwarp.history_rows.listed_walls`).
+        unchanged — what an exact resume needs. The walls and ``projectiles`` (listed from now on; their
+        ``x_at_build`` is their build's) of a row are those holding a spring and, with ``x_at_build``, those within
+        reach of it (:func:`~demwarp.history_rows.listed_others`).
         """
+        if projectiles is not None:
+            self.use_projectiles(projectiles)
         dev = self.device
         ids = state.grain_id.numpy()  # stable id at each memory index
-        n, w = self.grain_count, self.wall_count
+        n, pj = self.grain_count, self.projectiles
         if self.half:
             rows = {**rows, **owned_rows(rows)}
         x_build = None if x_at_build is None else np.asarray(x_at_build, dtype=np.float64)[ids]
-        wall_t = rows["wall_spring_t"][ids] if w else np.zeros((n, 0, 3))
-        wall_r = rows["wall_spring_r"][ids] if w else np.zeros((n, 0, 3))
-        listed = listed_walls(self.wall_list, x_build, state.radius.numpy(), self.skin, wall_t, wall_r)
+        held_t, held_r = (np.concatenate([rows.get(f"{who}_{name}", np.zeros((len(ids), count, 3)))[ids]
+                                          for who, count in (("wall", self.wall_count), ("projectile", pj.count))],
+                                         axis=1) for name in ("spring_t", "spring_r"))
+        bodies = (pj.x_at_build.numpy(), pj.radius.numpy())
+        listed = listed_others(self.wall_list, bodies, x_build, state.radius.numpy(), self.skin, held_t, held_r)
         pairs = {name: rows[name][ids] for name in ("count", "partner", "spring_t", "spring_r")}
         pairs["partner"] = state.order()[pairs["partner"]]  # (current indices)
-        index, count, springs = rows_with_walls(pairs, listed, wall_t, wall_r)
+        index, count, springs = rows_with_others(pairs, listed, held_t, held_r)
         k = index.shape[1]
         if self.compact:
             width = count.astype(np.int64) + ROW_SLACK
@@ -478,18 +498,3 @@ def wall_struct(walls, types, scalar, vec3, device):
     w.material = wp.array(np.array([x.material for x in walls], dtype=np.int32), dtype=wp.int32, device=device)
     w.count = len(walls)
     return w
-
-
-def permute_in_place(array, perm, width, scratch):
-    """Row i (``width`` slots side by side) of ``array`` becomes its row perm[i], through a buffer of
-    ``scratch(dtype, length)`` (the array keeps its memory, so captured graphs stay valid)."""
-    n = perm.shape[0]
-    kernels = make_gather(array.dtype)
-    gather, gather_rows = kernels.gather, kernels.gather_rows
-    buffer = scratch(array.dtype, array.shape[0])
-    if width == 1:
-        wp.launch(gather, dim=n, inputs=[array, perm], outputs=[buffer], device=array.device)
-    else:
-        wp.launch(gather_rows, dim=(n, width), inputs=[array, perm, width, 1], outputs=[buffer],
-                  device=array.device)
-    wp.copy(array, buffer)

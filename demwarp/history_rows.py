@@ -24,54 +24,61 @@ def capacity_for(longest: int) -> int:
     return max(MIN_CAPACITY, int(math.ceil(longest * GROWTH)))
 
 
-def split_walls(count, partner, springs, wall_count):
-    """Device-layout rows on the host (a row's grains, then its walls: ``partner`` (N, K) stable ids, −1 − k for wall
-    k; ``count`` (N,); ``springs`` (N, K, 3) by name) as (pair rows, wall rows): the rows of the grain pairs
-    (``count``, ``partner``, ``spring_t``, ``spring_r``) and each (grain, wall)'s springs ``wall_spring_t``,
-    ``wall_spring_r`` (N, W, 3), zero where the wall is not listed."""
+def split_walls(count, partner, springs, wall_count, body_count=0):
+    """Device-layout rows on the host (a row's grains, then its walls and projectiles: ``partner`` (N, K) stable ids,
+    −1 − k for wall k, −1 − W − p for projectile p; ``count`` (N,); ``springs`` (N, K, 3) by name) as (pair rows,
+    other rows): the rows of the grain pairs (``count``, ``partner``, ``spring_t``, ``spring_r``) and each (grain,
+    wall)'s springs ``wall_spring_t``, ``wall_spring_r`` (N, W, 3) and each (grain, projectile)'s
+    ``projectile_spring_t``, ``projectile_spring_r`` (N, P, 3), zero where the partner is not listed."""
     used = np.arange(partner.shape[1])[None, :] < count[:, None]  # (slots past a row's count: stale, written as 0)
-    pairs, walls = used & (partner >= 0), used & (partner < 0)
+    pairs, others = used & (partner >= 0), used & (partner < 0)
     rows = {"count": pairs.sum(axis=1).astype(np.int32), "partner": np.where(pairs, partner, 0)}
-    wall_rows = {}
-    grain, slot = np.nonzero(walls)
+    other_rows = {}
+    grain, slot = np.nonzero(others)
     for name, value in springs.items():
         rows[name] = np.where(pairs[:, :, None], value, 0)
-        held = np.zeros((count.shape[0], wall_count, 3), dtype=value.dtype)
+        held = np.zeros((count.shape[0], wall_count + body_count, 3), dtype=value.dtype)
         held[grain, -1 - partner[grain, slot]] = value[grain, slot]
-        wall_rows["wall_" + name] = held
-    return rows, wall_rows
+        other_rows["wall_" + name], other_rows["projectile_" + name] = held[:, :wall_count], held[:, wall_count:]
+    return rows, other_rows
 
 
-def listed_walls(walls, x_at_build, radius, skin, wall_t, wall_r) -> np.ndarray:
-    """(N, W) bool: the walls a row lists, those holding a spring (``wall_t``, ``wall_r`` (N, W, 3)) and, with
-    ``x_at_build`` ((N, 3) [m]; None: none), those a build there lists (within R_i + skin of the ``walls``, on the
-    host in float64 with a margin: a wall listed in excess only costs a slot)."""
-    held = np.any(wall_t != 0, axis=2) | np.any(wall_r != 0, axis=2)
-    if x_at_build is None or not len(walls):
+def listed_others(walls, bodies, x_at_build, radius, skin, held_t, held_r) -> np.ndarray:
+    """(N, W + P) bool: the walls and projectiles a row lists, those holding a spring (``held_t``, ``held_r``
+    (N, W + P, 3)) and, with ``x_at_build`` ((N, 3) [m]; None: none), those a build there lists: the ``walls`` within
+    R_i + skin, and the ``bodies`` ((positions at their build (P, 3) [m], radii (P,) [m])) within R_i + R_p + skin;
+    on the host in float64 with a margin (a partner listed in excess only costs a slot)."""
+    held = np.any(held_t != 0, axis=2) | np.any(held_r != 0, axis=2)
+    if x_at_build is None or not held.shape[1]:
         return held
-    cut = (np.asarray(radius, dtype=np.float64) + skin) * (1 + 1e-6) + 1e-12
-    return held | np.stack([wall.distance(x_at_build) <= cut for wall in walls], axis=1)
+    x = np.asarray(x_at_build, dtype=np.float64)
+    r = np.asarray(radius, dtype=np.float64)
+    margin = lambda cut: cut * (1 + 1e-6) + 1e-12  # noqa: E731
+    near = [wall.distance(x) <= margin(r + skin) for wall in walls]
+    near += [np.linalg.norm(x - np.asarray(xb, dtype=np.float64), axis=1) <= margin(r + float(rb) + skin)
+             for xb, rb in zip(*bodies)]
+    return held | np.stack(near, axis=1)
 
 
-def rows_with_walls(pairs, listed, wall_t, wall_r):
+def rows_with_others(pairs, listed, held_t, held_r):
     """The inverse of :func:`split_walls`: (index (N, K'), count (N,), springs by name (N, K', 3)) from the pair rows
-    ``pairs`` (``count``, ``partner`` as indices, ``spring_t``, ``spring_r``) and the walls each row lists (``listed``
-    (N, W) bool) with their springs ``wall_t``, ``wall_r`` (N, W, 3), placed after the row's grains in wall order."""
+    ``pairs`` (``count``, ``partner`` as indices, ``spring_t``, ``spring_r``) and the walls and projectiles each row
+    lists (``listed`` (N, W + P) bool) with their springs ``held_t``, ``held_r`` (N, W + P, 3), placed after the row's
+    grains in order (partner index −1 − m for column m)."""
     n, width = pairs["partner"].shape
     count = (pairs["count"].astype(np.int64) + listed.sum(axis=1)).astype(np.int32)
     k = max(width, int(count.max()) if n else 0, 1)
     is_pair = np.arange(width)[None, :] < pairs["count"][:, None]
     index = np.zeros((n, k), dtype=np.int32)
     index[:, :width] = np.where(is_pair, pairs["partner"], 0)
+    grain, m = np.nonzero(listed)  # (grain-major, in order)
+    at = pairs["count"][grain] + (np.cumsum(listed, axis=1) - 1)[grain, m]
+    index[grain, at] = -1 - m
     springs = {}
-    for name, wall in (("spring_t", wall_t), ("spring_r", wall_r)):
+    for name, held in (("spring_t", held_t), ("spring_r", held_r)):
         springs[name] = np.zeros((n, k, 3), dtype=pairs[name].dtype)
         springs[name][:, :width] = np.where(is_pair[:, :, None], pairs[name], 0)
-    grain, k_wall = np.nonzero(listed)  # (grain-major, walls in order)
-    at = pairs["count"][grain] + (np.cumsum(listed, axis=1) - 1)[grain, k_wall]
-    index[grain, at] = -1 - k_wall
-    for name, wall in (("spring_t", wall_t), ("spring_r", wall_r)):
-        springs[name][grain, at] = wall[grain, k_wall]
+        springs[name][grain, at] = held[grain, m]
     return index, count, springs
 
 

@@ -1,7 +1,8 @@
 """Large projectiles on the device (docs/design.md §3): spheres 10-25 grain diameters wide, outside the grains' grid.
 
-:class:`Projectiles` holds their state and the per-grain springs of their contacts; the solver
-advances them with the grains (:meth:`demwarp.solver.Solver.add_projectiles`).
+:class:`Projectiles` holds their state; their contacts with the grains are slots of the grains' neighbour rows
+(:mod:`demwarp.kernels.cells`), which hold those springs. The solver advances them with the grains
+(:meth:`demwarp.solver.Solver.add_projectiles`).
 """
 
 from __future__ import annotations
@@ -21,12 +22,13 @@ class Projectiles:
         f, t: total force [N] and torque [N m] of the last evaluation (grains, walls, gravity), (P,) vec3.
         contact_f, contact_t: the grains' part of f and t (gravity and walls excluded), (P,) vec3.
         radius [m], mass [kg], inv_mass, inv_inertia (I = 0.4 m R²): (P,); material: (P,) int32.
-        spring_t, spring_r: (N*P,) vec3, springs of each (grain, projectile) contact, the grain's view.
+        x_at_build: (P,) vec3, positions at the last neighbour build [m] (a projectile that moved farther than skin/2
+            since calls for a rebuild, as a grain does).
         wall_spring_t, wall_spring_r: (P*W,) vec3, springs of each (projectile, wall) contact.
     """
 
-    def __init__(self, positions, velocities, angular_velocities, radii, materials, densities, grain_count,
-                 wall_count, scalar, device, compensated=False):
+    def __init__(self, positions, velocities, angular_velocities, radii, materials, densities, wall_count, scalar,
+                 device, compensated=False):
         from .state import split_positions
 
         self.device = device
@@ -52,19 +54,18 @@ class Projectiles:
         self.radius, self.mass = sca(r), sca(mass)
         self.inv_mass, self.inv_inertia = sca(1.0 / mass), sca(1.0 / (0.4 * mass * r * r))
         self.material = wp.array(np.asarray(materials, dtype=np.int32), dtype=wp.int32, device=device)
-        self.spring_t = wp.zeros(grain_count * p, dtype=self.vec3, device=device)
-        self.spring_r = wp.zeros(grain_count * p, dtype=self.vec3, device=device)
+        self.x_at_build = vec(x)
         self.wall_spring_t = wp.zeros(p * wall_count, dtype=self.vec3, device=device)
         self.wall_spring_r = wp.zeros(p * wall_count, dtype=self.vec3, device=device)
 
     @classmethod
     def empty(cls, scalar, device):
         """No projectile (zero-length arrays for the kernels' arguments)."""
-        return cls(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3)), [], [], [], 0, 0, scalar, device)
+        return cls(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3)), [], [], [], 0, scalar, device)
 
     def arrays(self) -> dict:
         """Every device array a step changes, by name (for checkpoints and restore points)."""
-        names = ("x", "v", "w", "f", "t", "contact_f", "contact_t", "spring_t", "spring_r", "wall_spring_t",
+        names = ("x", "v", "w", "f", "t", "contact_f", "contact_t", "x_at_build", "wall_spring_t",
                  "wall_spring_r") + (("x_lo",) if self.x_lo is not None else ())
         return {k: getattr(self, k) for k in names}
 
@@ -72,3 +73,12 @@ class Projectiles:
         """The projectiles' positions [m] on the host, (P, 3) float64 (x + x_lo with compensated positions)."""
         x = self.x.numpy().astype(np.float64)
         return x + self.x_lo.numpy() if self.x_lo is not None else x
+
+    def struct(self, types):
+        """The kernels' ``Bodies`` struct of ``types`` over these arrays (x_lo: x where there is no residual; it is
+        read only with the residuals in the contacts)."""
+        b = types.Bodies()
+        b.x, b.v, b.w, b.radius, b.mass, b.material, b.count = (self.x, self.v, self.w, self.radius, self.mass,
+                                                                self.material, self.count)
+        b.x_lo = self.x_lo if self.x_lo is not None else self.x
+        return b

@@ -215,10 +215,10 @@ def assemble(scene, grains, device, *, model=None, grid=None, history=None, cloc
         origin, extent = domain_box(scene, grains, model)
         grid = Grid(origin=origin, extent=extent)
     contacts = Contacts(model, state, dev, origin=grid.origin, extent=grid.extent, dims=grid.dims)
+    pj, every = projectiles if projectiles is not None else (None, 1)
     if history is not None:
         contacts.load_history(state, history.rows, overlapping_only=model.keep_separated,
-                              x_at_build=history.x_at_build, rebuilds=history.rebuilds)
-    pj, every = projectiles if projectiles is not None else (None, 1)
+                              x_at_build=history.x_at_build, rebuilds=history.rebuilds, projectiles=pj)
     solver = Solver(model, state, contacts, dev, reorder_every=scene.solver.reorder_every,
                     block_steps=scene.solver.block_steps, clock=clock, friction=friction, projectiles=pj,
                     sample_every=every)

@@ -29,13 +29,13 @@ from demwarp.kernels.types import (
     make_types,
 )
 
-from .contacts import permute_in_place
 from .control import Control
 from .instability import diagnose, instability
 from .observables import Observables
 from .projectile import Projectiles
 from .restore import RestorePoints
 from .sampling import ProjectileSampler
+from .state import permute_in_place
 from .step_graphs import StepGraphs
 
 log = logging.getLogger(__name__)
@@ -141,6 +141,7 @@ class Solver:
         if self.state.compensated and projectiles.x_lo is None:  # (built without compensated=True: no residual yet)
             projectiles.x_lo = wp.zeros_like(projectiles.x)
         self.projectiles = projectiles
+        self.contacts.use_projectiles(projectiles)  # (the next build lists them: the setup's)
         self.force_kernel = self._force_kernel(projectiles=True)
         self.projectile_kernels = make_projectile_kernels(self.scalar, int(m.rolling_model), m.friction,
                                                           self.state.compensated, m.residual_contacts)
@@ -247,9 +248,10 @@ class Solver:
                               c.displacement_limit_sq],
                       outputs=[st.x, st.x_lo, st.v, st.w, c.flag], device=dev)
         if pj.count:
-            wp.launch(self.integrate_initial, dim=pj.count,
-                      inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, self.dt, 1, None, self.scalar(-1.0)],
-                      outputs=[pj.x, pj.x_lo, pj.v, pj.w, None], device=dev)
+            wp.launch(self.integrate_initial, dim=pj.count,  # (a projectile's skin test, as a grain's)
+                      inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, self.dt, 1, pj.x_at_build,
+                              c.displacement_limit_sq],
+                      outputs=[pj.x, pj.x_lo, pj.v, pj.w, c.flag], device=dev)
         wp.capture_if(c.flag, on_true=self._rebuild)  # (the rebuild zeroes the flag)
         # 3-5. pair forces, walls, projectile contacts, gravity (with the half-step velocities)
         self._forces(update_history=True, measure=measure, zeroed=True)
@@ -310,7 +312,7 @@ class Solver:
             c.nbr_index, c.nbr_count, c.nbr_start, c.slot_stride, self.walls, self._bodies(), self.tables, self.gravity, self.dt,
             switches, int(m.keep_separated), self.scalar(m.max_overlap_ratio), int(measure),
         ], outputs=[
-            c.spring_t, c.spring_r, pj.spring_t, pj.spring_r, pj.f,
+            c.spring_t, c.spring_r, pj.f,
             pj.t, st.f, st.t, self.max_overlap, self.contact_count, self.error,
         ], device=self.device)
         if pj.count:
@@ -352,11 +354,7 @@ class Solver:
         pj = self.projectiles
         key = tuple(id(a) for a in (pj.x, pj.x_lo, pj.v, pj.w, pj.radius, pj.mass, pj.material))
         if key != self._bodies_key:
-            b = self._bodies_struct = self.types.Bodies()
-            b.x, b.v, b.w, b.radius, b.mass, b.material, b.count = (pj.x, pj.v, pj.w, pj.radius, pj.mass,
-                                                                    pj.material, pj.count)
-            b.x_lo = pj.x_lo if pj.x_lo is not None else pj.x  # (read only with the residuals in the contacts)
-            self._bodies_key = key
+            self._bodies_struct, self._bodies_key = pj.struct(self.types), key
         return self._bodies_struct
 
     # ---------------------------------------------------------------- between blocks
@@ -395,10 +393,6 @@ class Solver:
         for name in st.per_grain:
             permute_in_place(getattr(st, name), perm, 1, through)
         c.permute(perm, spare=spare, packed=self.restore_points.history)
-        pj = self.projectiles
-        if pj.count:
-            permute_in_place(pj.spring_t, perm, pj.count, through)
-            permute_in_place(pj.spring_r, perm, pj.count, through)
         if rebuild:
             c.rebuild(st, overlapping_only=self.model.keep_separated, packed=self.restore_points.history)
         self.clock.rebuilds_at_reorder = c.rebuilds

@@ -152,7 +152,7 @@ def place_projectile(runner, spec):
     m = names.index(spec.material)
     down = np.asarray(sim.model.gravity) / g if g > 0 else np.array([0.0, 0.0, -1.0])
     return Projectiles([[x0, y0, z_c]], [v_p * down], [omega], [r_p], [m], [scene.materials[spec.material].density],
-                       sim.state.grain_count, len(sim.model.walls), sim.state.scalar, sim.device,
+                       len(sim.model.walls), sim.state.scalar, sim.device,
                        compensated=sim.state.compensated), v_p, omega
 
 

@@ -11,6 +11,8 @@ import math
 import numpy as np
 import warp as wp
 
+from demwarp.kernels.grid import make_gather
+
 # per-grain arrays permuted together when grains are reordered (and ``x_lo`` in the mixed precision)
 PER_GRAIN = ("x", "v", "w", "f", "t", "radius", "mass", "inv_mass", "inv_inertia", "material", "grain_id")
 # the per-grain arrays a step changes (the rest change only when grains are reordered, between step blocks)
@@ -116,3 +118,18 @@ class State:
             b[ids] = a
             out[name] = b
         return out
+
+
+def permute_in_place(array, perm, width, scratch):
+    """Row i (``width`` slots side by side) of ``array`` becomes its row perm[i], through a buffer of
+    ``scratch(dtype, length)`` (the array keeps its memory, so captured graphs stay valid)."""
+    n = perm.shape[0]
+    kernels = make_gather(array.dtype)
+    gather, gather_rows = kernels.gather, kernels.gather_rows
+    buffer = scratch(array.dtype, array.shape[0])
+    if width == 1:
+        wp.launch(gather, dim=n, inputs=[array, perm], outputs=[buffer], device=array.device)
+    else:
+        wp.launch(gather_rows, dim=(n, width), inputs=[array, perm, width, 1], outputs=[buffer],
+                  device=array.device)
+    wp.copy(array, buffer)

@@ -9,9 +9,11 @@ per grain). A pair is listed when |x_i − x_j| ≤ R_i + R_j + skin (LIGGGHTS' 
 
 The walls within R_i + skin of a grain are slots of its row too (in a full list and a half list alike), after the
 grains, in wall order: partner index −1 − k for wall k, sort key ``WALL_KEY`` + k (above every stable id; see
-:func:`partner_key`). A grain away from the walls then holds no wall springs and its force sum reads no wall, and
-no wall contact can be missed: a grain listed without wall k was farther than R_i + skin from it, and moves less
-than skin/2 before the next build.
+:func:`partner_key`); then the projectiles within R_i + R_p + skin, index −1 − W − p for projectile p of W walls.
+A grain away from the walls and the projectiles then holds no springs of theirs and its force sum reads none of
+them, and no contact can be missed: a grain listed without wall k was farther than R_i + skin from it, and moves
+less than skin/2 before the next build; a projectile triggers a build as a grain does, when it moved more than
+skin/2.
 """
 
 import warp as wp
@@ -22,14 +24,15 @@ from .walls import make_wall_geometry
 
 _kernels = {}
 
-#: the sort key of wall k's slot is WALL_KEY + k: after every stable id (ids stay below 2^30)
+#: the sort key of wall k's slot is WALL_KEY + k, of projectile p's WALL_KEY + W + p: after every stable id (ids stay
+#: below 2^30)
 WALL_KEY = wp.constant(1 << 30)
 
 
 @wp.func
 def partner_key(index: int, grain_id: wp.array(dtype=wp.int32)) -> int:
     """The sort key of a row slot holding partner ``index``: the grain's stable id, or ``WALL_KEY`` + k for wall k
-    (index −1 − k)."""
+    (index −1 − k; a projectile's index continues the walls')."""
     if index < 0:
         return WALL_KEY - 1 - index
     return grain_id[index]
@@ -151,6 +154,7 @@ def make_cell_kernels(scalar):
         radius: wp.array(dtype=scalar),
         grain_id: wp.array(dtype=wp.int32),
         walls: types.Walls,
+        bodies: types.Bodies,
         skin: scalar,
         half: int,
         nbr_start: wp.array(dtype=wp.int32),
@@ -163,7 +167,7 @@ def make_cell_kernels(scalar):
         need: wp.array(dtype=wp.int32),
     ):
         """Row i of the list: partners' current indices, sorted by their stable ids (insertion sort), then the walls
-        within R_i + skin (index −1 − k); slot k of row i is ``nbr_start[i] + k * slot_stride``, the row has
+        within R_i + skin (index −1 − k) and the projectiles within R_i + R_p + skin (−1 − W − p); slot k of row i is ``nbr_start[i] + k * slot_stride``, the row has
         ``row_slots`` slots (``capacity``; 0: compact rows, see :mod:`.rows`).
 
         A row longer than its slots is cut there, count_max[1] is set and, for compact rows, need[i] gets its true
@@ -232,6 +236,14 @@ def make_cell_kernels(scalar):
                 total += 1
                 if c < slots:
                     nbr_index[row + c * slot_stride] = -1 - k
+                    c += 1
+        for p in range(bodies.count):
+            cut = ri + bodies.radius[p] + skin
+            d = xi - bodies.x[p]
+            if wp.dot(d, d) <= cut * cut:
+                total += 1
+                if c < slots:
+                    nbr_index[row + c * slot_stride] = -1 - walls.count - p
                     c += 1
         nbr_count[i] = c
         wp.atomic_max(count_max, 0, total)

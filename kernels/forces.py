@@ -14,8 +14,8 @@ Two variants of the pair loop (``solver.pair_list``):
 
 Order of the sum as LIGGGHTS (docs/physics.md §6.2): pair forces, then walls (`post_force`), then the
 projectiles' contacts, then gravity. A projectile (10-25 grain diameters) is not in the grains' cell
-list: each grain tests its distance to each projectile, and the reaction is summed on the projectile
-with atomics (deterministic on the CPU, order-dependent in the last bits on CUDA).
+grid: each grain's row lists it when within reach (see demwarp.kernels.cells), and the reaction is summed on the
+projectile with atomics (deterministic on the CPU, order-dependent in the last bits on CUDA).
 """
 
 import warp as wp
@@ -147,8 +147,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         rolling_model: a ``ROLLING_*`` constant of :mod:`demwarp.kernels.contact`.
         friction: compile the tangential force and its spring.
         walls: compile the wall loop.
-        projectiles: compile the contacts with the large projectiles (one distance test per grain and
-            projectile; the reaction is summed on the projectile with atomics).
+        projectiles: compile the contacts with the large projectiles (slots of the rows that list them; the
+            reaction is summed on the projectile with atomics).
         half: the scatter loop over a half list (each pair once, the reaction added to the partner with
             atomics; ``f`` and ``t`` must be zero before the launch), else the gather loop over a full list.
         compensated: positions are x + x_lo (the mixed precision): every contact distance takes the residuals in,
@@ -207,6 +207,56 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         )
         return n, lever_i, lever_j, fc, tc, st, sr
 
+    @wp.func
+    def body_contact(
+        k: int,
+        s: int,
+        xi: vec3,
+        lo_i: vec3,
+        vi: vec3,
+        wi: vec3,
+        ri: scalar,
+        mi: scalar,
+        mat_i: int,
+        bodies: types.Bodies,
+        tables: types.PairTables,
+        dt: scalar,
+        sw: ContactSwitches,
+        spring_t: wp.array(dtype=vec3),
+        spring_r: wp.array(dtype=vec3),
+        proj_f: wp.array(dtype=vec3),
+        proj_t: wp.array(dtype=vec3),
+    ):
+        """Whether projectile k touches grain i (1 or 0), its force [N] and torque [N m] on the grain and
+        δ/min(R_i, R_p); the springs are slot ``s`` (zeroed on a step apart), the reaction is added to proj_f and
+        proj_t (docs/physics.md §3.4, §4.0)."""
+        zero = scalar(0.0)
+        rp = bodies.radius[k]
+        d = xi - bodies.x[k]
+        if wp.static(has_residual):
+            d = d + (lo_i - bodies.x_lo[k])
+        dist = wp.length(d)
+        delta = ri + rp - dist
+        if delta <= zero:
+            if sw.update_history != 0:
+                spring_t[s] = vec3(zero)
+                spring_r[s] = vec3(zero)
+            return int(0), vec3(zero), vec3(zero), zero
+        n, lever_i, lever_p, fc, tc, st, sr = sphere_pair(
+            d, dist, delta, ri, rp, mi, bodies.mass[k], vi, bodies.v[k], wi, bodies.w[k],
+            mat_i * tables.count + bodies.material[k], tables, spring_t[s], spring_r[s], dt, sw,
+        )
+        if sw.update_history != 0:
+            spring_t[s] = st
+            spring_r[s] = sr
+        # reaction on the projectile: −F; torque −cr_p (n × F_t) + M, with F_t and the rolling torque M recovered
+        # from the force and torque on the grain
+        f_t = fc - wp.dot(fc, n) * n
+        m_roll = -tc - lever_i * wp.cross(n, f_t)
+        wp.atomic_add(proj_f, k, -fc)
+        wp.atomic_add(proj_t, k, m_roll - lever_p * wp.cross(n, f_t))
+        return int(1), fc, tc, delta / wp.min(ri, rp)
+
     @wp.kernel(module="unique", enable_backward=False, cuda_max_registers=FORCE_KERNEL_REGISTERS[scalar])
     def grain_forces(
         x: wp.array(dtype=vec3),
@@ -232,8 +282,6 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         # outputs (springs are read and written)
         spring_t: wp.array(dtype=vec3),
         spring_r: wp.array(dtype=vec3),
-        proj_spring_t: wp.array(dtype=vec3),
-        proj_spring_r: wp.array(dtype=vec3),
         proj_f: wp.array(dtype=vec3),
         proj_t: wp.array(dtype=vec3),
         f: wp.array(dtype=vec3),
@@ -249,8 +297,9 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         Springs of pairs that no longer overlap are zeroed unless ``keep_separated`` (LIGGGHTS keeps
         them until the next rebuild, docs/physics.md §7.2). A wall within reach is a slot of the row too, its partner
         index −1 − k for wall k (after the grains: see :mod:`demwarp.kernels.cells`), its springs the slot's; they are
-        zeroed at once when apart (§5). The walls' force is summed apart and added after the pairs', in wall order
-        (``post_force``, docs/physics.md §6.2).
+        zeroed at once when apart (§5); so is a projectile within reach (index −1 − W − p, see ``body_contact``).
+        The walls' force is summed apart and added after the pairs', in wall order (``post_force``, docs/physics.md
+        §6.2), the projectiles' after the walls'.
         With ``measure``, ``max_overlap_ratio`` gets max δ/min(R_i, R_j) and ``contact_count`` the number of
         touching pairs and wall contacts; error[ERROR_OVERLAP] is set above ``overlap_limit`` on every step.
         """
@@ -272,18 +321,31 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         worst = zero
         touching = int(0)
         row = nbr_start[i]  # slot k of row i: row + k * slot_stride (see demwarp.kernels.rows)
-        fw = vec3(zero)
+        fw = vec3(zero)  # the walls' and the projectiles' sums, added after the pairs' (docs/physics.md §6.2)
         tw = vec3(zero)
+        fp = vec3(zero)
+        tp = vec3(zero)
         for k in range(nbr_count[i]):
             s = row + k * slot_stride
             j = nbr_index[s]
-            if j < 0:  # wall −1 − j (a variant without walls skips it: benchmarks time the pairs alone)
-                if wp.static(has_walls):
-                    hit, fc, tc, ratio = wall_contact(-1 - j, s, xi, lo_i, vi, wi, ri, mi, mat_i, walls, tables, dt,
-                                                      sw, spring_t, spring_r)
+            if j < 0:  # wall −1 − j, or projectile −1 − j − W (a variant without them skips it: benchmarks time
+                # the pairs alone)
+                k_w = -1 - j
+                if k_w < walls.count:
+                    if wp.static(has_walls):
+                        hit, fc, tc, ratio = wall_contact(k_w, s, xi, lo_i, vi, wi, ri, mi, mat_i, walls, tables, dt,
+                                                          sw, spring_t, spring_r)
+                        if hit != 0:
+                            fw = fw + fc
+                            tw = tw + tc
+                            worst = wp.max(worst, ratio)
+                            touching += 1
+                elif wp.static(has_projectiles):
+                    hit, fc, tc, ratio = body_contact(k_w - walls.count, s, xi, lo_i, vi, wi, ri, mi, mat_i, bodies,
+                                                      tables, dt, sw, spring_t, spring_r, proj_f, proj_t)
                     if hit != 0:
-                        fw = fw + fc
-                        tw = tw + tc
+                        fp = fp + fc
+                        tp = tp + tc
                         worst = wp.max(worst, ratio)
                         touching += 1
                 continue
@@ -334,38 +396,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
             fi = fi + fw
             ti = ti + tw
         if wp.static(has_projectiles):
-            for k in range(bodies.count):
-                s = i * bodies.count + k
-                xp = bodies.x[k]
-                rp = bodies.radius[k]
-                d = xi - xp
-                if wp.static(has_residual):
-                    d = d + (lo_i - bodies.x_lo[k])
-                dist = wp.length(d)
-                delta = ri + rp - dist
-                if delta <= zero:
-                    if sw.update_history != 0:
-                        proj_spring_t[s] = vec3(zero)
-                        proj_spring_r[s] = vec3(zero)
-                    continue
-                n, lever_i, lever_p, fc, tc, st, sr = sphere_pair(
-                    d, dist, delta, ri, rp, mi, bodies.mass[k], vi, bodies.v[k], wi, bodies.w[k],
-                    mat_i * tables.count + bodies.material[k], tables, proj_spring_t[s], proj_spring_r[s], dt,
-                    sw,
-                )
-                fi = fi + fc
-                ti = ti + tc
-                if sw.update_history != 0:
-                    proj_spring_t[s] = st
-                    proj_spring_r[s] = sr
-                # reaction on the projectile (docs/physics.md §3.4, §4.0): −F; torque −cr_p (n × F_t) + M,
-                # with F_t and the rolling torque M recovered from the force and torque on the grain
-                f_t = fc - wp.dot(fc, n) * n
-                m_roll = -tc - lever_i * wp.cross(n, f_t)
-                wp.atomic_add(proj_f, k, -fc)
-                wp.atomic_add(proj_t, k, m_roll - lever_p * wp.cross(n, f_t))
-                worst = wp.max(worst, delta / wp.min(ri, rp))
-                touching += 1
+            fi = fi + fp
+            ti = ti + tp
         fi = fi + mi * gravity
         if wp.static(scatter):
             wp.atomic_add(f, i, fi)

@@ -48,7 +48,7 @@ def _impact(tmp_path, random_bed, bed_simulation, device, graph, squeeze=0.0, pa
     moving = _moving(device)
     pj = Projectiles([[0.0, 0.0, top + (0.004 if moving else 0.0031)]], [[0.0, 0.0, -2.0 if moving else 0.0]],
                      [[0.0, 30.0 if moving else 0.0, 0.0]], [0.003], [1], [7865.0 if moving else 1.0e30],
-                     sim.state.grain_count, len(sim.model.walls), sim.state.scalar, sim.device)
+                     len(sim.model.walls), sim.state.scalar, sim.device)
     sim.solver.add_projectiles(pj, sample_every=3)
     return sim
 

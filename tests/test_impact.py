@@ -13,7 +13,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _with_projectile(sim, x, v, w, radius=0.004, density=7865.0):
-    pj = Projectiles([x], [v], [w], [radius], [1], [density], sim.state.grain_count, len(sim.model.walls),
+    pj = Projectiles([x], [v], [w], [radius], [1], [density], len(sim.model.walls),
                      sim.state.scalar, sim.device)
     sim.solver.add_projectiles(pj, sample_every=1)
     return pj
@@ -30,8 +30,7 @@ def test_projectile_contacts_equal_brute_force(bed_simulation, random_bed, devic
     h = sim.state.to_host(("x", "radius"))
     gap = np.linalg.norm(h["x"] - pj.x.numpy()[0], axis=1) - (h["radius"] + 0.01)
     expected = set(np.nonzero(gap < 0)[0].tolist())
-    order = sim.state.order()
-    spring = pj.spring_t.numpy()[order]
+    spring = sim.contacts.history_rows(sim.state)["projectile_spring_t"][:, 0]  # (stable-id order)
     found = set(np.nonzero(np.linalg.norm(spring, axis=1) > 0)[0].tolist())
     assert len(expected) > 5
     assert found == expected

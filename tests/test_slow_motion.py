@@ -56,7 +56,7 @@ def _simulation(tmp_path, device, precision):
     scene = load_scene_text(text, source=str(tmp_path / "scene.yaml"), base_dir=str(tmp_path))
     sim = Simulation.from_scene(scene, device=device)
     pj = Projectiles([X0 + [0.0, 0.05, 0.0]], [V0], [[0.0, 0.0, 0.0]], [0.0075], [1], [7865.0],
-                     sim.state.grain_count, 0, sim.state.scalar, sim.device, compensated=sim.state.compensated)
+                     0, sim.state.scalar, sim.device, compensated=sim.state.compensated)
     sim.solver.add_projectiles(pj, sample_every=10)
     return sim
 

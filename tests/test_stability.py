@@ -55,7 +55,7 @@ def test_fast_impact_stays_stable(bed_simulation, random_bed, device, tmp_path, 
                          extra=["time_step={rayleigh_fraction: 0.1}", "materials.sand.youngs_modulus=7.0e10"])
     top = float((g.position[:, 2] + g.radius).max())
     pj = Projectiles([[0.0, 0.0, top + 0.003]], [[0.0, 0.0, -speed]], [[0.0, 0.0, 0.0]], [0.003], [1], [7865.0],
-                     sim.state.grain_count, len(sim.model.walls), sim.state.scalar, sim.device)
+                     len(sim.model.walls), sim.state.scalar, sim.device)
     sim.solver.add_projectiles(pj, sample_every=10)
     dt = sim.model.time_step
     steps = int(0.004 / speed / dt)  # 4 mm of travel

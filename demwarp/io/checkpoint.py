@@ -23,9 +23,10 @@ from ..version import __version__
 FORMAT = 1
 #: per-grain arrays stored exactly (everything of State but the stable id, which is the row)
 GRAIN_ARRAYS = ("x", "v", "w", "f", "t", "radius", "mass", "inv_mass", "inv_inertia", "material")
-#: a projectile's arrays stored exactly (but its springs with the grains, stored in stable-id order)
+#: a projectile's arrays stored exactly (but its springs with the grains, stored in stable-id order; ``x_at_build``,
+#: its position at the last build, is absent from checkpoints written before it was listed in the grains' rows)
 PROJECTILE_ARRAYS = ("x", "v", "w", "f", "t", "contact_f", "contact_t", "radius", "mass", "inv_mass", "inv_inertia",
-                     "material", "wall_spring_t", "wall_spring_r")
+                     "material", "wall_spring_t", "wall_spring_r", "x_at_build")
 
 
 def grain_arrays(state) -> tuple:
@@ -114,8 +115,10 @@ def _write(tmp, sim, *, stage_index, stage_steps, scene_yaml, run_id):
         h.attrs["grid_origin"] = c.origin
         h.attrs["grid_dims"] = np.asarray(c.dims)
         h.attrs["rebuilds_at_reorder"] = s.rebuilds_at_reorder
-        for name, rows in c.history_rows(st).items():
-            h.create_dataset(name, data=rows)
+        rows = c.history_rows(st)
+        projectile_springs = {name: rows.pop("projectile_" + name) for name in ("spring_t", "spring_r")}
+        for name, value in rows.items():
+            h.create_dataset(name, data=value)
         h.create_dataset("x_at_build", data=c.x_at_build.numpy()[order])
         pj = s.projectiles
         if pj.count:
@@ -123,8 +126,8 @@ def _write(tmp, sim, *, stage_index, stage_steps, scene_yaml, run_id):
             q.attrs["sample_every"] = s.sampler.every
             for name in projectile_arrays(pj):
                 q.create_dataset(name, data=getattr(pj, name).numpy())
-            q.create_dataset("spring_t", data=pj.spring_t.numpy().reshape(-1, pj.count, 3)[order])
-            q.create_dataset("spring_r", data=pj.spring_r.numpy().reshape(-1, pj.count, 3)[order])
+            for name, value in projectile_springs.items():  # ((N, P, 3), stable-id order)
+                q.create_dataset(name, data=value)
 
 
 def read_checkpoint(path):
@@ -183,16 +186,15 @@ def restore_simulation(scene, data, device):
     h, ha = data["contacts"], data["contacts_attrs"]
     projectiles = None
     if "projectiles" in data:
-        q, scalar, vec3 = data["projectiles"], scalar_type(model.precision), None
+        q, scalar = data["projectiles"], scalar_type(model.precision)
         p = len(q["radius"])
-        pj = Projectiles(q["x"], q["v"], q["w"], q["radius"], q["material"], np.zeros(p) + 1.0, grains.count,
+        pj = Projectiles(q["x"], q["v"], q["w"], q["radius"], q["material"], np.zeros(p) + 1.0,
                          len(model.walls), scalar, dev, compensated=compensated(model.precision))
         for name in projectile_arrays(pj):
             dst = getattr(pj, name)
-            dst.assign(wp.array(q[name], dtype=dst.dtype, device=dev))
-        vec3 = pj.vec3
-        pj.spring_t = wp.array(q["spring_t"][memory].reshape(-1, 3), dtype=vec3, device=dev)
-        pj.spring_r = wp.array(q["spring_r"][memory].reshape(-1, 3), dtype=vec3, device=dev)
+            if name in q:  # (x_at_build: the position itself in an older checkpoint)
+                dst.assign(wp.array(q[name], dtype=dst.dtype, device=dev))
+        h = {**h, "projectile_spring_t": q["spring_t"], "projectile_spring_r": q["spring_r"]}
         projectiles = (pj, int(data["projectiles_attrs"]["sample_every"]))
     clock = Clock(step=int(a["step"]), time_origin=float(a["time_origin"]),
                   rebuilds_at_reorder=int(ha["rebuilds_at_reorder"]), forces_valid=bool(a["forces_valid"]))
