@@ -23,7 +23,7 @@ from demwarp.kernels.rows import compact_total, compact_widths
 from demwarp.kernels.types import make_types
 
 from .history_rows import (MIN_CAPACITY, ROW_SLACK, capacity_for, listed_others, mirrored_rows, owned_rows,
-                           rows_with_others, split_walls)
+                           rows_with_others, split_others)
 from .list_settings import grid_dims, half_list, resolved_layout
 from .packed_history import PackedHistory
 from .projectile import Projectiles
@@ -406,7 +406,7 @@ class Contacts:
         partner = self.partner_ids(state)[order]
         count = self.nbr_count.numpy()[order]
         springs = {name: self.host_rows(getattr(self, name))[order] for name in ("spring_t", "spring_r")}
-        rows, wall_rows = split_walls(count, partner, springs, self.wall_count, self.projectiles.count)
+        rows, wall_rows = split_others(count, partner, springs, self.wall_count, self.projectiles.count)
         if self.half:
             rows = mirrored_rows(rows)
         return {**rows, **wall_rows}

@@ -24,7 +24,7 @@ def capacity_for(longest: int) -> int:
     return max(MIN_CAPACITY, int(math.ceil(longest * GROWTH)))
 
 
-def split_walls(count, partner, springs, wall_count, body_count=0):
+def split_others(count, partner, springs, wall_count, body_count=0):
     """Device-layout rows on the host (a row's grains, then its walls and projectiles: ``partner`` (N, K) stable ids,
     −1 − k for wall k, −1 − W − p for projectile p; ``count`` (N,); ``springs`` (N, K, 3) by name) as (pair rows,
     other rows): the rows of the grain pairs (``count``, ``partner``, ``spring_t``, ``spring_r``) and each (grain,
@@ -52,16 +52,16 @@ def listed_others(walls, bodies, x_at_build, radius, skin, held_t, held_r) -> np
     if x_at_build is None or not held.shape[1]:
         return held
     x = np.asarray(x_at_build, dtype=np.float64)
-    r = np.asarray(radius, dtype=np.float64)
-    margin = lambda cut: cut * (1 + 1e-6) + 1e-12  # noqa: E731
-    near = [wall.distance(x) <= margin(r + skin) for wall in walls]
-    near += [np.linalg.norm(x - np.asarray(xb, dtype=np.float64), axis=1) <= margin(r + float(rb) + skin)
+    cut = np.asarray(radius, dtype=np.float64) + skin
+    slack = 1e-6 * cut + 1e-12
+    near = [wall.distance(x) <= cut + slack for wall in walls]
+    near += [np.linalg.norm(x - np.asarray(xb, dtype=np.float64), axis=1) <= (cut + float(rb)) * (1 + 1e-6) + 1e-12
              for xb, rb in zip(*bodies)]
     return held | np.stack(near, axis=1)
 
 
 def rows_with_others(pairs, listed, held_t, held_r):
-    """The inverse of :func:`split_walls`: (index (N, K'), count (N,), springs by name (N, K', 3)) from the pair rows
+    """The inverse of :func:`split_others`: (index (N, K'), count (N,), springs by name (N, K', 3)) from the pair rows
     ``pairs`` (``count``, ``partner`` as indices, ``spring_t``, ``spring_r``) and the walls and projectiles each row
     lists (``listed`` (N, W + P) bool) with their springs ``held_t``, ``held_r`` (N, W + P, 3), placed after the row's
     grains in order (partner index −1 − m for column m)."""

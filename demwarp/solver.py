@@ -447,9 +447,9 @@ class Solver:
                            max_displacement=float(self._displacement.numpy()[0]), rebuilds=self.contacts.rebuilds)
 
     def _live_arrays(self) -> dict:
-        """What a block changes, less the contacts' rows and wall springs (packed apart): the moving state, the
-        contacts' per-grain arrays, the projectiles (the grains' radius, mass, material and ids change only by a
-        reordering, which happens between blocks)."""
+        """What a block changes, less the contacts' rows (packed apart, the walls' and projectiles' slots with them):
+        the moving state, the contacts' per-grain arrays, the projectiles (the grains' radius, mass, material and ids
+        change only by a reordering, which happens between blocks)."""
         st, c, pj = self.state, self.contacts, self.projectiles
         arrays = {("state", name): getattr(st, name) for name in st.moving}
         arrays.update({("contacts", name): a for name, a in c.per_grain_arrays().items()})

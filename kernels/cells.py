@@ -167,8 +167,9 @@ def make_cell_kernels(scalar):
         need: wp.array(dtype=wp.int32),
     ):
         """Row i of the list: partners' current indices, sorted by their stable ids (insertion sort), then the walls
-        within R_i + skin (index −1 − k) and the projectiles within R_i + R_p + skin (−1 − W − p); slot k of row i is ``nbr_start[i] + k * slot_stride``, the row has
-        ``row_slots`` slots (``capacity``; 0: compact rows, see :mod:`.rows`).
+        within R_i + skin (index −1 − k) and the projectiles within R_i + R_p + skin (−1 − W − p); slot k of row i
+        is ``nbr_start[i] + k * slot_stride``, the row has ``row_slots`` slots (``capacity``; 0: compact rows, see
+        :mod:`.rows`).
 
         A row longer than its slots is cut there, count_max[1] is set and, for compact rows, need[i] gets its true
         length; count_max[0] gets the longest row's true length either way.

@@ -40,8 +40,8 @@ def make_history_kernels(scalar):
     def keeps_history(i: int, j: int, x: wp.array(dtype=vec3), radius: wp.array(dtype=scalar),
                       overlapping_only: int) -> int:
         """Whether a listed pair keeps its springs over a rebuild: always, or with ``overlapping_only`` (LIGGGHTS'
-        keep-until-rebuild emulation, docs/physics.md §7.2) only while it overlaps. A wall's springs (j < 0) are
-        always kept: the force kernel zeroes them at once when apart (docs/physics.md §5)."""
+        keep-until-rebuild emulation, docs/physics.md §7.2) only while it overlaps. A wall's or a projectile's springs
+        (j < 0) are always kept: the force kernel zeroes them at once when apart (docs/physics.md §5)."""
         if overlapping_only != 0 and j >= 0:
             d = x[i] - x[j]
             if wp.length(d) >= radius[i] + radius[j]:

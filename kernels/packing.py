@@ -1,5 +1,5 @@
 """Packed contact history: the used slots of every neighbour row side by side (a compressed-row copy), for restore
-points and reorderings (docs/design.md §5).
+points and reorderings (docs/design.md §4).
 
 A row of K slots holds ``count[i]`` partners (grains, then the walls within reach), 4.8 on average against K = 15 in
 a settled bed, and only the pairs that touch hold springs (2.1 of them). The copy keeps every used slot's partner and

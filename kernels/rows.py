@@ -1,4 +1,4 @@
-"""Where a neighbour row lives (docs/design.md §5): slot k of grain i's row is ``start[i] + k * slot_stride`` of the
+"""Where a neighbour row lives (docs/design.md §4): slot k of grain i's row is ``start[i] + k * slot_stride`` of the
 row arrays (partner index, springs), for every ``solver.slot_layout``:
 
 - ``row``: rows of K slots side by side, start[i] = i K, stride 1;

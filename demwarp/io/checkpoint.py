@@ -3,7 +3,8 @@
 ``checkpoint.h5`` holds, in stable-id order and in the run's own precision: positions, velocities,
 spins, the forces and torques of the last evaluation (so that a resumed run continues the
 velocity-Verlet step exactly), radii and materials; every pair's springs keyed by the partners'
-stable ids; the wall springs; the step count, the time origin, the stage being run and the steps
+stable ids; each (grain, wall) and (grain, projectile) contact's springs, and the projectiles' positions at the
+last neighbour build; the step count, the time origin, the stage being run and the steps
 done in it; the resolved scene and the versions. It is written to a temporary file and renamed,
 so a crash never leaves half a checkpoint. Running N steps straight equals N/2 + checkpoint + N/2,
 bit for bit on the CPU.
