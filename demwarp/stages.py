@@ -125,6 +125,16 @@ def _surface_height(runner):
     return z_s
 
 
+def clear_height(x, radius, r_p, x0, y0) -> float:
+    """The centre height [m] of a sphere of radius ``r_p`` [m] above (``x0``, ``y0``) [m] that touches none of the
+    grains at ``x`` (N, 3) [m] with ``radius`` (N,) [m]: the lowest clear height plus a gap of 1 % of the smallest
+    radius (``r_p`` above z = 0 where no grain lies under it)."""
+    rho = np.hypot(x[:, 0] - x0, x[:, 1] - y0)
+    under = rho < r_p + radius
+    z_c = float(np.max(x[under, 2] + np.sqrt((r_p + radius[under]) ** 2 - rho[under] ** 2))) if under.any() else r_p
+    return z_c + 0.01 * float(np.min(radius))
+
+
 def place_projectile(runner, spec):
     """A :class:`demwarp.projectile.Projectiles` of one sphere above the impact point ``spec.position`` (the axis by
     default), just clear of every grain, moving down at V_p = sqrt(2 g h) with the asked spin
@@ -135,13 +145,8 @@ def place_projectile(runner, spec):
     scene = sim.scene
     r_p = 0.5 * spec.diameter
     h = sim.state.to_host(("x", "radius"))
-    x, r = h["x"], h["radius"]
     x0, y0 = spec.position
-    rho = np.hypot(x[:, 0] - x0, x[:, 1] - y0)
-    under = rho < r_p + r
-    # lowest centre height at which the sphere touches no grain, plus a gap of 1 % of the smallest radius
-    z_c = float(np.max(x[under, 2] + np.sqrt((r_p + r[under]) ** 2 - rho[under] ** 2))) if under.any() else r_p
-    z_c += 0.01 * float(np.min(r))
+    z_c = clear_height(h["x"], h["radius"], r_p, x0, y0)
     g = float(np.linalg.norm(sim.model.gravity))
     v_p = float(np.sqrt(2 * g * spec.drop_height))
     if spec.spin_ratio is not None:
