@@ -1,0 +1,411 @@
+"""The study's claims at reduced scale, demwarp and LIGGGHTS 3.8 side by side on the CPU (issue 33).
+
+One bed, both engines, the same cases, the same analysis:
+
+    python -m demwarp.scenario scenarios/reduced/bed.yaml                 # the bed (demwarp's settle, trim, relax)
+    python -m demwarp.sweep scenarios/reduced/study_reduced.yaml --scheduler serial --max-time 3000 \\
+        --skip-done docs/study/reduced/demwarp.csv                       # demwarp's impacts, in slots
+    python benchmarks/reduced_study.py liggghts --max-time 3000           # LIGGGHTS' impacts, the same list, in slots
+    python benchmarks/reduced_study.py table                              # both engines' runs measured alike
+    python benchmarks/reduced_study.py claims                             # docs/study/reduced/claims.md, figures
+
+**The LIGGGHTS twin.** Each run of the sweep (its run id, its overrides) becomes one LIGGGHTS run of the deck
+``benchmarks/liggghts/reduced/impact.in``: the bed's grains as they are in ``runs/reduced/bed/result.h5`` (no
+contact history, as demwarp's impact scene reads them), the projectile just above the surface at the point, with
+V_p = sqrt(2 g h) and the spin the run asks, held while the bed relaxes as long as demwarp's relax stage, then the
+impact window of demwarp's stage (a fixed 60 ms), the projectile dumped every as many steps as demwarp samples
+it. What stays of a run: ``benchmarks/liggghts/reduced/runs/<run>/`` with the LIGGGHTS log (the thermo lines),
+the projectile's series (``projectile.npz``) and the final grains' positions (``grains.npz``, float32).
+
+**The analysis** (:func:`measure`), the same for both engines: the measures of
+:func:`demwarp.analysis.projectile_metrics` (δ, rebound, the stopping times, the peak deceleration) from the
+projectile's samples, the surface height of the bed file (:func:`demwarp.analysis.flat_surface_height`), the
+crater diameter from the final grains (:func:`demwarp.analysis.crater_profile`), the instant the speed stays below
+1 % of V_p, and the projectile's horizontal speed from 15 to 50 ms after contact (mean and largest).
+Tables: ``docs/study/reduced/demwarp.csv`` and ``benchmarks/liggghts/reduced/results.csv``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime
+import json
+import math
+import pathlib
+import shutil
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parent
+try:
+    import demwarp.kernels  # noqa: F401
+except ImportError:
+    sys.path.insert(0, str(ROOT))
+
+SWEEP = ROOT / "scenarios" / "reduced" / "study_reduced.yaml"
+BED = ROOT / "runs" / "reduced" / "bed" / "result.h5"
+LIG = ROOT / "benchmarks" / "liggghts" / "reduced"
+DECK = LIG / "impact.in"
+DOCS = ROOT / "docs" / "study" / "reduced"
+DEMWARP_TABLE = DOCS / "demwarp.csv"
+LIGGGHTS_TABLE = LIG / "results.csv"
+#: the window of the projectile's horizontal speed, from the first contact [s]
+LATERAL_WINDOW = (0.015, 0.05)
+#: LIGGGHTS atom types: grains, the projectile (walls are type 3 in the deck)
+SAND, STEEL = 1, 2
+
+
+# ------------------------------------------------------------------------------------------------ the cases
+def cases(sweep_path=None):
+    """The sweep's impact runs as dicts: ``run`` (the sweep's run id), ``overrides``, ``scene`` (validated)."""
+    from demwarp.config import validate
+    from demwarp.sweep import load_sweep, plan
+
+    sweep_path = pathlib.Path(sweep_path or SWEEP)
+    sweep = load_sweep(sweep_path)
+    _beds, jobs = plan(sweep)
+    out = []
+    for job in jobs:
+        if job.get("status") == "invalid":
+            raise SystemExit(f"error: run {job['id']} of {sweep_path}: {job['error']}")
+        scene = validate(job["scene"], source=str(sweep_path), base_dir=str(sweep_path.parent))
+        out.append({"run": job["id"], "overrides": job["overrides"], "scene": scene, "dir": job["dir"]})
+    return out
+
+
+def _stage(scene, kind):
+    return next(s for s in scene.stages if s.kind == kind)
+
+
+def _friction(scene, a, b):
+    pair = next(i for i in scene.interactions if set(i.between) == {a, b})
+    return pair.friction, pair.rolling_friction
+
+
+def describe(case) -> dict:
+    """A case's columns for the tables: h, the point, the spin ratio, the grain-grain and grain-steel friction."""
+    spec = _stage(case["scene"], "impact").projectile
+    mu_gg, mur_gg = _friction(case["scene"], "sand", "sand")
+    mu_gs, _ = _friction(case["scene"], "sand", "steel")
+    return {"run": case["run"], "drop_height": spec.drop_height, "impact_x": spec.position[0],
+            "impact_y": spec.position[1], "spin_ratio": spec.spin_ratio or 0.0, "friction_sand_sand": mu_gg,
+            "rolling_friction_sand_sand": mur_gg, "friction_sand_steel": mu_gs}
+
+
+def read_bed(path=BED) -> dict:
+    """The bed's grains (the last frame of its result.h5): x, v, w (N, 3) [m, m/s, rad/s], radius (N,) [m],
+    density [kg/m³], container, and its surface height [m] (:func:`surface_height`)."""
+    from demwarp.results import open_result
+
+    if not pathlib.Path(path).is_file():
+        raise SystemExit(f"error: no bed at {path}: run python -m demwarp.scenario scenarios/reduced/bed.yaml first")
+    with open_result(path) as r:
+        f = r.frame(-1)
+        bed = {"x": f["x"], "v": f["v"], "w": f["w"], "radius": f["radius"], "density": r.grain_density(),
+               "container": r.container, "grains": len(f["radius"]),
+               "packing_fraction": r.results.get("packing_fraction", math.nan),
+               "packing_fraction_core": r.results.get("packing_fraction_core", math.nan)}
+    bed["surface"] = surface_height(bed["x"], bed["radius"], bed["container"])
+    return bed
+
+
+def surface_height(x, radius, container) -> float:
+    """z_s [m] of a bed, as demwarp's impact stage measures it on a bed without a trim."""
+    from demwarp import analysis
+
+    d_max = 2 * float(np.max(radius))
+    return analysis.flat_surface_height(x, radius, container, 2 * d_max, d_max)
+
+
+# ------------------------------------------------------------------------------------------------ the analysis
+def measure(time, position, velocity, contact_force, *, surface, radius, mass, gravity, rest_speed,
+            grains_x, grains_radius, container, centre) -> dict:
+    """The reduced campaign's measures of one impact (SI), the same for both engines (the module's docstring)."""
+    from demwarp import analysis
+
+    time, position, velocity = (np.asarray(a, dtype=float) for a in (time, position, velocity))
+    out = analysis.projectile_metrics(time, position, velocity, contact_force, surface_height=surface,
+                                      radius=radius, mass=mass, gravity=gravity, rest_speed=rest_speed)
+    k0 = int(np.nonzero(np.linalg.norm(contact_force, axis=1) > 0)[0][0])
+    t, v = time[k0:] - time[k0], velocity[k0:]
+    speed = np.linalg.norm(v, axis=1)
+    fast = np.nonzero(speed >= analysis.STOP_FRACTION * speed[0])[0]
+    out["slow_time"] = float(t[fast[-1] + 1]) if fast.size and fast[-1] + 1 < t.size else math.nan
+    w = (t >= LATERAL_WINDOW[0]) & (t <= LATERAL_WINDOW[1])
+    lateral = np.hypot(v[w, 0], v[w, 1])
+    out["lateral_speed_mean"] = float(lateral.mean()) if lateral.size else math.nan
+    out["lateral_speed_max"] = float(lateral.max()) if lateral.size else math.nan
+    out["lateral_drift"] = float(np.hypot(*(position[-1, :2] - position[k0, :2])))
+    d_max = 2 * float(np.max(grains_radius))
+    r, prof = analysis.crater_profile(grains_x, grains_radius, container, cell=d_max, margin=d_max,
+                                      bin_width=d_max, centre=centre)
+    out["crater_diameter"] = analysis.crater_diameter(r, prof)
+    out["surface_height"] = surface
+    out["impact_speed"] = float(speed[0])
+    out["window"] = float(time[-1] - time[k0])
+    return out
+
+
+def _write_table(path, rows):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    keys = list(dict.fromkeys(k for row in rows for k in row))
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+
+
+def read_table(path) -> list:
+    if not pathlib.Path(path).is_file():
+        return []
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+# ------------------------------------------------------------------------------------------------ LIGGGHTS
+def write_data(path, bed, proj):
+    """A LIGGGHTS data file (atom_style granular) of the bed's grains and, last, the projectile ``proj`` (a dict:
+    x (3,), v (3,), w (3,), diameter, density); the grains' density is ``bed["density"]``."""
+    x, r = bed["x"], bed["radius"]
+    rc = 0.5 * bed["container"].diameter
+    top = float(np.max(x[:, 2] + r))
+    n = len(r)
+    def f(a):
+        return " ".join(repr(float(c)) for c in a)
+
+    lines = ["demwarp reduced bed and projectile", "", f"{n + 1} atoms", "3 atom types", "",
+             f"{-rc - 0.001} {rc + 0.001} xlo xhi", f"{-rc - 0.001} {rc + 0.001} ylo yhi",
+             f"-0.001 {2 * top + 0.05} zlo zhi", "", "Atoms", ""]
+    lines += [f"{k + 1} {SAND} {float(2 * r[k])!r} {float(bed['density'])!r} {f(x[k])}" for k in range(n)]
+    lines.append(f"{n + 1} {STEEL} {float(proj['diameter'])!r} {float(proj['density'])!r} {f(proj['x'])}")
+    lines += ["", "Velocities", ""]
+    lines += [f"{k + 1} {f(bed['v'][k])} {f(bed['w'][k])}" for k in range(n)]
+    lines.append(f"{n + 1} {f(proj['v'])} {f(proj['w'])}")
+    pathlib.Path(path).write_text("\n".join(lines) + "\n")
+
+
+def liggghts_vars(case, bed) -> tuple:
+    """The deck's variables for ``case`` and the projectile it places (demwarp's placement and spin)."""
+    from demwarp import analysis
+    from demwarp.stages import clear_height
+
+    scene = case["scene"]
+    relax, impact = _stage(scene, "relax"), _stage(scene, "impact")
+    spec = impact.projectile
+    g = float(np.linalg.norm(scene.gravity))
+    v_p = math.sqrt(2 * g * spec.drop_height)
+    if spec.spin_ratio:
+        w = analysis.spin_for_ratio(spec.spin_ratio, v_p, spec.diameter) * np.asarray(spec.spin_axis, dtype=float)
+    else:
+        w = np.asarray(spec.spin, dtype=float)
+    x0, y0 = spec.position
+    z_c = clear_height(bed["x"], bed["radius"], 0.5 * spec.diameter, x0, y0)
+    proj = {"x": (x0, y0, z_c), "v": (0.0, 0.0, -v_p), "w": tuple(w), "diameter": spec.diameter,
+            "density": scene.materials[spec.material].density}
+    dt = scene.time_step.seconds
+    if dt is None:
+        raise SystemExit("error: the reduced campaign's scene must give time_step in seconds (LIGGGHTS' deck takes it)")
+    mu = {k: _friction(scene, *pair) for k, pair in
+          {"GG": ("sand", "sand"), "GS": ("sand", "steel"), "GW": ("sand", "wall"), "SW": ("steel", "wall")}.items()}
+    var = {"DT": dt, "SKIN": scene.solver.skin, "RC": 0.5 * scene.container.diameter,
+           "RELAX": int(round(relax.time / dt)), "IMPACT": int(round(impact.duration / dt)),
+           "EVERY": scene.output.projectile_every}
+    for k, (m, mr) in mu.items():
+        var[f"MU_{k}"], var[f"MUR_{k}"] = m, mr
+    return var, proj
+
+
+def run_liggghts(case, bed, work) -> dict:
+    """One LIGGGHTS run of ``case`` in the folder ``work``; keeps its log and series under LIG/runs/<run>/."""
+    var, proj = liggghts_vars(case, bed)
+    work.mkdir(parents=True, exist_ok=True)
+    write_data(work / "run.data", bed, proj)
+    var.update(DATA="run.data", DUMP="traj.dump", FINAL="final.dump")
+    cmd = ["liggghts", "-in", str(DECK), "-log", "log.liggghts"]
+    for k, v in var.items():
+        cmd += ["-var", k, str(v)]
+    t0 = time.perf_counter()
+    r = subprocess.run(cmd, cwd=work, capture_output=True, text=True, check=False)
+    wall = time.perf_counter() - t0
+    if r.returncode != 0 or not (work / "final.dump").is_file():
+        errors = [line for line in r.stdout.splitlines() if "ERROR" in line] or r.stdout.splitlines()[-5:]
+        raise RuntimeError(f"LIGGGHTS failed (exit {r.returncode}): {' | '.join(errors)} (in {work})")
+    series = read_dump(work / "traj.dump", var["DT"])
+    grains = read_final(work / "final.dump")
+    keep = LIG / "runs" / case["run"]
+    keep.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(keep / "projectile.npz", **series)
+    np.savez_compressed(keep / "grains.npz", x=grains["x"].astype(np.float32), radius=grains["radius"])
+    log = (work / "log.liggghts").read_text().splitlines()
+    (keep / "log.liggghts").write_text("\n".join(line for line in log if "WARNING" not in line) + "\n")
+    meta = {"run": case["run"], "overrides": case["overrides"], "variables": var, "projectile": proj,
+            "wall_s": wall, "date": datetime.date.today().isoformat(), "engine": "LIGGGHTS 3.8 (Debian), 1 core"}
+    (keep / "run.json").write_text(json.dumps(meta, indent=1, default=float))
+    return meta
+
+
+def read_dump(path, dt) -> dict:
+    """The projectile's series from the deck's dump: time from the relax's start [s] (demwarp's clock), x, v, f
+    (gravity in), w."""
+    steps, rows = [], []
+    with open(path) as fh:
+        lines = fh.read().split("ITEM: TIMESTEP\n")[1:]
+    for block in lines:
+        parts = block.split("\n")
+        steps.append(int(parts[0]))
+        k = next(i for i, p in enumerate(parts) if p.startswith("ITEM: ATOMS"))
+        rows.append([float(c) for c in parts[k + 1].split()])
+    a = np.asarray(rows)
+    return {"time": np.asarray(steps) * dt, "position": a[:, 1:4], "velocity": a[:, 4:7],
+            "force_total": a[:, 7:10], "angular_velocity": a[:, 10:13]}
+
+
+def read_final(path) -> dict:
+    """The grains (type 1) at the end: x (N, 3), radius (N,)."""
+    rows = []
+    with open(path) as fh:
+        lines = fh.read().split("ITEM: ATOMS")[1].split("\n")[1:]
+    rows = np.asarray([[float(c) for c in line.split()] for line in lines if line.strip()])
+    sand = rows[:, 1] == SAND
+    return {"x": rows[sand, 2:5], "radius": rows[sand, 5]}
+
+
+def liggghts_measures(case, bed) -> dict:
+    """:func:`measure` of a kept LIGGGHTS run."""
+    keep = LIG / "runs" / case["run"]
+    s = np.load(keep / "projectile.npz")
+    grains = np.load(keep / "grains.npz")
+    meta = json.loads((keep / "run.json").read_text())
+    proj = meta["projectile"]
+    scene = case["scene"]
+    gravity = float(np.linalg.norm(scene.gravity))
+    mass = proj["density"] * math.pi / 6 * proj["diameter"] ** 3
+    contact = s["force_total"] - mass * np.asarray(scene.gravity)
+    contact[np.linalg.norm(contact, axis=1) < 1e-6 * mass * gravity] = 0.0
+    out = measure(s["time"], s["position"], s["velocity"], contact, surface=bed["surface"],
+                  radius=0.5 * proj["diameter"], mass=mass, gravity=gravity,
+                  rest_speed=_stage(scene, "impact").rest_speed, grains_x=grains["x"].astype(float),
+                  grains_radius=grains["radius"], container=scene.container,
+                  centre=_stage(scene, "impact").projectile.position)
+    out.update(wall_s=meta["wall_s"], date=meta["date"])
+    return out
+
+
+def demwarp_measures(case, bed) -> dict | None:
+    """:func:`measure` of a finished demwarp run of the sweep (its result.h5), or None."""
+    from demwarp.results import open_result
+
+    path = pathlib.Path(case["dir"]) / "result.h5"
+    if not path.is_file():
+        return None
+    with open_result(path) as r:
+        if "final_depth" not in r.results:
+            return None
+        s = r.projectile_series()
+        f = r.frame(-1)
+        mass, gravity = r.projectile_mass(), r.gravity
+        wall = sum(float(a.get("wall_seconds", math.nan)) for a in r.stages.values())
+    scene = case["scene"]
+    impact = _stage(scene, "impact")
+    out = measure(s["time"], s["position"], s["velocity"], s["force"], surface=bed["surface"],
+                  radius=0.5 * impact.projectile.diameter, mass=mass, gravity=gravity, rest_speed=impact.rest_speed,
+                  grains_x=f["x"], grains_radius=f["radius"], container=scene.container,
+                  centre=impact.projectile.position)
+    out.update(wall_s=float(wall), date=datetime.date.fromtimestamp(path.stat().st_mtime).isoformat())
+    return out
+
+
+def _save_series(dest, s, every=10):
+    """A decimated copy of a projectile series (every ``every`` samples) for the figures."""
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(dest, **{k: np.asarray(v)[::every] for k, v in s.items()})
+
+
+# ------------------------------------------------------------------------------------------------ commands
+def cmd_liggghts(args):
+    """LIGGGHTS' runs of the sweep, in its order, the ones already kept left out, within ``--max-time`` s."""
+    if shutil.which("liggghts") is None:
+        raise SystemExit("error: no liggghts executable (Debian: apt-get install liggghts)")
+    bed = read_bed(args.bed)
+    todo = [c for c in cases() if not (LIG / "runs" / c["run"] / "run.json").is_file()]
+    if args.runs:
+        todo = [c for c in todo if c["run"] in args.runs]
+    t0 = time.perf_counter()
+    print(f"LIGGGHTS: {len(todo)} run(s) to do on the bed {args.bed} ({bed['grains']} grains)", flush=True)
+    for case in todo:
+        left = args.max_time - (time.perf_counter() - t0) if args.max_time else None
+        if left is not None and left < args.min_left:
+            print(f"stopping: {left:.0f} s left of --max-time", flush=True)
+            break
+        work = pathlib.Path(args.work) / case["run"]
+        try:
+            meta = run_liggghts(case, bed, work)
+        except RuntimeError as exc:  # (the scratch folder stays, for its log)
+            print(f"  {case['run']} {case['overrides']}: failed: {exc}", flush=True)
+            continue
+        shutil.rmtree(work, ignore_errors=True)
+        print(f"  {case['run']}: done in {meta['wall_s']:.0f} s  {case['overrides']}", flush=True)
+    cmd_table(args)
+
+
+def cmd_table(args):
+    """Both engines' finished runs measured alike: DEMWARP_TABLE and LIGGGHTS_TABLE, decimated series."""
+    bed = read_bed(args.bed)
+    rows = {"demwarp": [], "liggghts": []}
+    for case in cases():
+        base = {**describe(case), "status": "ok", "grains": bed["grains"],
+                "packing_fraction": bed["packing_fraction"], "packing_fraction_core": bed["packing_fraction_core"]}
+        d = demwarp_measures(case, bed)
+        if d is not None:
+            rows["demwarp"].append({**base, **d})
+        if (LIG / "runs" / case["run"] / "run.json").is_file():
+            rows["liggghts"].append({**base, **liggghts_measures(case, bed)})
+    _write_table(DEMWARP_TABLE, rows["demwarp"])
+    _write_table(LIGGGHTS_TABLE, rows["liggghts"])
+    for case in cases():  # the demwarp series for the figures (LIGGGHTS' are kept whole under LIG/runs/)
+        path = pathlib.Path(case["dir"]) / "result.h5"
+        dest = DOCS / "traj" / f"{case['run']}.npz"
+        if any(r["run"] == case["run"] for r in rows["demwarp"]) and not dest.is_file():
+            from demwarp.results import open_result
+
+            with open_result(path) as r:
+                s = r.projectile_series()
+            _save_series(dest, {k: s[k] for k in ("time", "position", "velocity", "force", "angular_velocity")})
+    print(f"demwarp: {len(rows['demwarp'])} run(s) -> {DEMWARP_TABLE.name}; LIGGGHTS: "
+          f"{len(rows['liggghts'])} -> {LIGGGHTS_TABLE.name}")
+
+
+def main(argv=None):
+    global SWEEP, LIG, DOCS, DEMWARP_TABLE, LIGGGHTS_TABLE
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--bed", default=str(BED), help="the bed's result.h5 (default: runs/reduced/bed/result.h5)")
+    ap.add_argument("--sweep", default=str(SWEEP), help="the sweep (default: scenarios/reduced/study_reduced.yaml)")
+    ap.add_argument("--keep", default=str(LIG), help="where LIGGGHTS' runs and table go (default: "
+                                                     "benchmarks/liggghts/reduced)")
+    ap.add_argument("--docs", default=str(DOCS), help="where demwarp's table and the claims go (default: "
+                                                      "docs/study/reduced)")
+    sub = ap.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("liggghts", help="LIGGGHTS' runs of the sweep, in slots")
+    p.add_argument("--max-time", type=float, help="start no run after this many seconds")
+    p.add_argument("--min-left", type=float, default=900.0,
+                   help="start no run with fewer seconds left of --max-time (default 900: a run's length)")
+    p.add_argument("--runs", nargs="*", help="only these run ids")
+    p.add_argument("--work", default="/tmp/demwarp_reduced_liggghts", help="scratch folder (data, dumps)")
+    p.set_defaults(func=cmd_liggghts)
+    p = sub.add_parser("table", help="both engines' runs measured alike")
+    p.set_defaults(func=cmd_table)
+    p = sub.add_parser("claims", help="the claims table and figures (docs/study/reduced/)")
+    p.set_defaults(func=lambda a: __import__("reduced_claims").main(a))
+    args = ap.parse_args(argv)
+    SWEEP, LIG, DOCS = (pathlib.Path(p).resolve() for p in (args.sweep, args.keep, args.docs))
+    DEMWARP_TABLE, LIGGGHTS_TABLE = DOCS / "demwarp.csv", LIG / "results.csv"
+    args.func(args)
+
+
+if __name__ == "__main__":
+    main()
