@@ -22,8 +22,16 @@ from demwarp.kernels.grid import make_grid_kernels
 from demwarp.kernels.rows import compact_total, compact_widths
 from demwarp.kernels.types import make_types
 
-from .history_rows import (MIN_CAPACITY, ROW_SLACK, capacity_for, listed_others, mirrored_rows, owned_rows,
-                           rows_with_others, split_others)
+from .history_rows import (
+    MIN_CAPACITY,
+    ROW_SLACK,
+    capacity_for,
+    listed_others,
+    mirrored_rows,
+    owned_rows,
+    rows_with_others,
+    split_others,
+)
 from .list_settings import grid_dims, half_list, resolved_layout
 from .packed_history import PackedHistory
 from .projectile import Projectiles
@@ -425,7 +433,7 @@ class Contacts:
             self.use_projectiles(projectiles)
         dev = self.device
         ids = state.grain_id.numpy()  # stable id at each memory index
-        n, pj = self.grain_count, self.projectiles
+        pj = self.projectiles
         if self.half:
             rows = {**rows, **owned_rows(rows)}
         x_build = None if x_at_build is None else np.asarray(x_at_build, dtype=np.float64)[ids]
