@@ -12,6 +12,10 @@ import numpy as np
 from demwarp.kernels.types import ERROR_NONFINITE, ERROR_OVERLAP, ERROR_SPEED
 
 from .errors import InstabilityError
+from .model import floor_gap
+
+#: an overlap under the projectile counts as pressed against the floor within this many grain diameters of it
+FLOOR_CHAIN_DIAMETERS = 3.0
 
 
 def diagnose(solver) -> dict:
@@ -26,6 +30,7 @@ def diagnose(solver) -> dict:
         vp = np.linalg.norm(pj.v.numpy().astype(np.float64), axis=1)
         if float(vp.max()) > out["speed"]:
             out.update(speed=float(vp.max()), fastest="the projectile")
+        out.update(_floor_chain(st, pj, m))
     mats = st.material.numpy()
     radius, mass = st.radius.numpy().astype(np.float64), st.mass.numpy().astype(np.float64)
     e_min = min((m.pair_e[a, a], a) for a in {int(x) for x in mats}) if len(mats) else (math.inf, 0)
@@ -36,6 +41,44 @@ def diagnose(solver) -> dict:
         delta = (15.0 * m_eff * v_hit**2 / (16.0 * e_min[0] * math.sqrt(r_eff))) ** 0.4
         out["hertz_overlap"] = delta / radius[grain]
         out["softest"] = m.material_names[e_min[1]]
+    return out
+
+
+def _worst_grain(x, radius, walls):
+    """The grain [index] of the deepest overlap δ/min(R_i, R_j) with another grain or a wall, and that ratio."""
+    from scipy.spatial import cKDTree
+
+    worst, ratio = -1, -math.inf
+    if len(x) > 1:
+        pairs = cKDTree(x).query_pairs(2.0 * float(radius.max()), output_type="ndarray")
+        if len(pairs):
+            i, j = pairs[:, 0], pairs[:, 1]
+            over = (radius[i] + radius[j] - np.linalg.norm(x[i] - x[j], axis=1)) / np.minimum(radius[i], radius[j])
+            k = int(np.argmax(over))
+            worst, ratio = int(i[k] if radius[i[k]] <= radius[j[k]] else j[k]), float(over[k])
+    for w in walls:
+        over = (radius - w.distance(x)) / radius
+        k = int(np.argmax(over))
+        if over[k] > ratio:
+            worst, ratio = k, float(over[k])
+    return worst, ratio
+
+
+def _floor_chain(st, pj, m) -> dict:
+    """The projectile's gap to the floor [m] and whether the deepest overlap lies in the grains under it, between it
+    and the floor (``under_projectile``): a projectile that presses grains against the floor of a thin bed."""
+    p = pj.x.numpy().astype(np.float64)
+    r_p = pj.radius.numpy().astype(np.float64)
+    gap = floor_gap(m.walls, p, r_p)
+    if not np.isfinite(gap).any():
+        return {}
+    k = int(np.nanargmin(gap))
+    out = {"floor_gap": float(gap[k]), "grain_diameter": 2.0 * m.radius_max}
+    x, radius = st.x.numpy().astype(np.float64), st.radius.numpy().astype(np.float64)
+    worst, _ratio = _worst_grain(x, radius, m.walls)
+    if worst >= 0:
+        rho = float(np.hypot(*(x[worst, :2] - p[k, :2])))
+        out["under_projectile"] = bool(rho < r_p[k] + radius[worst] and x[worst, 2] < p[k, 2])
     return out
 
 
@@ -51,6 +94,15 @@ def instability(err, model, bad_step: int, kept: str, capacity: int, found=None)
         head = (f"an overlap above solver.max_overlap_ratio = {model.max_overlap_ratio:g} of a grain radius by step "
                 f"{bad_step}")
         hertz = found.get("hertz_overlap", 0.0)
+        d = found.get("grain_diameter", 0.0)
+        if found.get("floor_gap", math.inf) < d or (found.get("under_projectile")
+                                                   and found["floor_gap"] < FLOOR_CHAIN_DIAMETERS * d):
+            return InstabilityError(
+                f"{head}: the projectile reached the container's floor through the grains (its gap to the floor "
+                f"{1e3 * found['floor_gap']:.3g} mm, {found['floor_gap'] / d:.2g} grain diameters of "
+                f"{1e3 * d:.3g} mm, the deepest overlap in the grains between them) — the bed is too thin for this "
+                f"impact; {kept}; make the bed deeper (grains.count) or lower the drop height (a smaller time_step "
+                f"does not help)")
         if hertz > model.max_overlap_ratio:
             return InstabilityError(
                 f"{head}: a physical overlap, not a numerical one — {found['fastest']} at {found['speed']:.3g} m/s "

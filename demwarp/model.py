@@ -66,6 +66,16 @@ class Wall:
         return np.abs(np.linalg.norm(rel - along[:, None] * axis, axis=1) - self.radius)
 
 
+def floor_gap(walls, centres, radius) -> np.ndarray:
+    """The gap [m] between spheres at ``centres`` ((N, 3) [m]) of ``radius`` [m] (scalar or (N,)) and the container's
+    floor (the wall named ``floor``): negative where one presses into it; +inf for every sphere without a floor."""
+    x = np.atleast_2d(np.asarray(centres, dtype=np.float64))
+    floors = [w for w in walls if w.name == "floor"]
+    if not floors:
+        return np.full(len(x), np.inf)
+    return floors[0].distance(x) - np.asarray(radius, dtype=np.float64)
+
+
 def effective_modulus(e1, nu1, e2, nu2):
     """E* [Pa]: 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ (docs/physics.md §1.2)."""
     return 1.0 / ((1 - nu1 * nu1) / e1 + (1 - nu2 * nu2) / e2)

@@ -13,6 +13,7 @@ import numpy as np
 from . import analysis
 from .errors import ConfigError
 from .io import schema
+from .model import floor_gap
 from .simulation import remove_grains
 
 log = logging.getLogger(__name__)
@@ -174,13 +175,21 @@ def stage_impact(runner, stage, index):
         log.info("impact: %.4g m projectile at %.4g m/s, spin %s rad/s, surface at %.5g m", spec.diameter, v_p,
                  np.round(omega, 3).tolist(), z_s)
     dt = sim.model.time_step
-    state = {"touched": False, "rest_since": None}
+    state = {"touched": False, "rest_since": None, "warned": False}
+    d_grain = 2 * sim.model.radius_max
 
     def at_rest(obs):
         last = solver.last_sample()
         if last is None:
             return False
         _step, t, sample = last
+        if not state["warned"]:
+            gap = float(floor_gap(sim.model.walls, sample[0, 0], 0.5 * spec.diameter)[0])
+            if gap < d_grain:
+                state["warned"] = True
+                log.warning("impact: the projectile came within %.3g mm of the container's floor (less than a grain "
+                            "diameter, %.3g mm) at t = %.4g s: the bed is too thin for this impact, and its depth "
+                            "and crater feel the floor", 1e3 * gap, 1e3 * d_grain, t)
         if np.linalg.norm(sample[0, 3]) > 0:
             state["touched"] = True
         if not state["touched"]:
@@ -214,6 +223,9 @@ def impact_results(runner, spec, z_s, rest_speed) -> dict:
                                       bin_width=d_max, centre=spec.position)
     out["crater_diameter"] = analysis.crater_diameter(r, prof)
     out["surface_height"] = z_s
+    gap = float(np.min(floor_gap(sim.model.walls, series["position"], 0.5 * spec.diameter), initial=np.inf))
+    out["floor_gap"] = gap if np.isfinite(gap) else float("nan")
+    out["reached_floor"] = float(gap < d_max)
     return out
 
 
