@@ -1,8 +1,8 @@
 # A small polydisperse sand bed: generated, settled with low friction, trimmed flat and relaxed.
 # Grain sizes twice the study's (1.2-2.8 mm, Table I proportions) and sand softened to E = 1e7 Pa,
 # so that the Rayleigh step (0.1 T_R = 5.3e-6 s) is 6.6x the study's.
-# The settle takes ~0.12 s simulated (23k steps); packing fraction about 0.55. Its run time: the README's
-# Current figures.
+# The settle takes ~0.12 s simulated (23k steps); packing fraction about 0.55. Its run time:
+# docs/figures.md.
 name: bed-small
 precision: mixed
 seed: 3

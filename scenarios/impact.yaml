@@ -2,7 +2,7 @@
 # grains (Table I proportions at twice the study's sizes: 1.2-2.8 mm) in a 60 mm steel cylinder;
 # settle (low friction, as the study did to pack the bed) -> trim -> relax -> impact.
 # Sand is softened to E = 1e7 Pa (the study: 1e8) so the Rayleigh step 0.1 T_R is 5.3e-6 s.
-# Its run time: the README's Current figures (a first run compiles Warp's kernels for about 30 s more).
+# Its run time: docs/figures.md (a first run compiles Warp's kernels for about 30 s more).
 # Full-scale: scenarios/paper/.
 # Measured (mixed precision, CPU, 2026-12-17): 9901 grains after trim, surface at 25.8 mm, bulk packing
 # fraction 0.600 (core 0.630), penetration 3.53 mm, peak deceleration 431 m/s^2, crater diameter 34.7 mm. The

@@ -1,7 +1,7 @@
 # A small CPU sweep (the test suite runs it on a local Dask cluster): one bed of ~1500 grains (the default scene's
 # sizes, a 30 mm cylinder), impacts of a 6 mm sphere from three drop heights, and listed runs: a frictionless
 # one and two spins (K_w/K_v = 1 about the vertical and a horizontal axis).
-# Run it with  python -m demwarp.sweep scenarios/sweep_small.yaml  (its run time: the README's Current figures).
+# Run it with  python -m demwarp.sweep scenarios/sweep_small.yaml  (its run time: docs/figures.md).
 base: sweep_small_base.yaml
 out: ../runs/sweep-small
 device: cpu
