@@ -1,4 +1,4 @@
-"""The study campaign's table, figures and claims (benchmarks/study_campaign.py) on small synthetic tables: CI
+"""The study campaign's table, figures and claims (tools/study_campaign.py) on small synthetic tables: CI
 checks the figure and claim code; the full-scale runs themselves are GPU work outside CI."""
 
 import csv
@@ -11,7 +11,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
-sys.path.insert(0, str(ROOT / "benchmarks"))
+sys.path.insert(0, str(ROOT / "tools"))
 import study_campaign
 
 G = 9.81

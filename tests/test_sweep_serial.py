@@ -41,7 +41,7 @@ def test_serial_sweep_in_slots_and_from_an_earlier_table(tmp_path, capsys):
     assert all(float(r["penetration_depth"]) > 0 and r["device_name"] == "CPU" and r["date"] for r in rows)
     assert "one at a time" in capsys.readouterr().out
     # the campaign's pack (on the GPU machine) and ingest (here): rows and trajectories into a study folder
-    sys.path.insert(0, str(ROOT / "benchmarks"))
+    sys.path.insert(0, str(ROOT / "tools"))
     import study_campaign
 
     study_campaign.pack(out, tmp_path / "packed")

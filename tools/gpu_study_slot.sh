@@ -3,10 +3,10 @@
 #   bash tools/gpu_study_slot.sh OUT SWEEP SECONDS
 # The machine's first call unpacks Warp from /tmp/wp (the parts of ../shared/tools/warp-device-parts.sh, copied
 # there by the calls before) into /tmp/site and runs a CUDA smoke test (the default scene, at most 120 s); every
-# call then runs the sweep SWEEP (scenarios/paper/study_*.yaml) for SECONDS (benchmarks/gpu_checks.sh study: the
+# call then runs the sweep SWEEP (scenarios/paper/study_*.yaml) for SECONDS (tools/gpu_checks.sh study: the
 # bed once per machine under /tmp/demwarp_study, then as many impacts as fit, the one running at the end
 # checkpointed for the next call) and packs the slot's table, trajectories and logs into OUT/slot.tgz, for
-# `python benchmarks/study_campaign.py ingest` here.
+# `python tools/study_campaign.py ingest` here.
 set -u
 out=${1:?OUT}; sweep=${2:?SWEEP}; secs=${3:?SECONDS}
 export PYTHONUNBUFFERED=1 PYTHONPATH=/tmp/site:$PWD
@@ -24,5 +24,5 @@ if [ ! -f /tmp/demwarp_smoke_done ]; then
   echo "smoke exit $?" >> "$out/slot/smoke.log"; touch /tmp/demwarp_smoke_done
   tail -4 "$out/slot/smoke.log"
 fi
-bash benchmarks/gpu_checks.sh study "$out/slot" "$sweep" "$secs"
+bash tools/gpu_checks.sh study "$out/slot" "$sweep" "$secs"
 tar czf "$out/slot.tgz" -C "$out" slot && rm -rf "$out/slot"

@@ -8,7 +8,7 @@
 # A GPU sweep in slots (each call of a lent machine: the bed, then as many impacts as fit):
 #   python -m demwarp.sweep scenarios/paper/study_phi0554.yaml --scheduler serial --max-time 540 \
 #       --skip-done docs/study/runs.csv --out /tmp/study
-# (benchmarks/study_campaign.py packs a slot's table and trajectories and merges them into docs/study/).
+# (tools/study_campaign.py packs a slot's table and trajectories and merges them into docs/study/).
 base: impact_phi0554.yaml
 out: ../../runs/paper/study-phi0554
 device: cuda

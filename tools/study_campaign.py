@@ -2,10 +2,10 @@
 figures and claims redrawn from them.
 
     # on the GPU machine, after a slot of a study sweep (scenarios/paper/study_*.yaml):
-    python benchmarks/study_campaign.py pack /tmp/study $OUT
+    python tools/study_campaign.py pack /tmp/study $OUT
     # here, with what came back:
-    python benchmarks/study_campaign.py ingest DIR            # merge into docs/study/runs.csv and docs/study/traj/
-    python benchmarks/study_campaign.py figures               # docs/study/fig*.png and docs/study/claims.md
+    python tools/study_campaign.py ingest DIR            # merge into docs/study/runs.csv and docs/study/traj/
+    python tools/study_campaign.py figures               # docs/study/fig*.png and docs/study/claims.md
 
 ``docs/study/runs.csv`` holds one row per finished full-scale run: the run id (a digest of the sweep overrides,
 what ``python -m demwarp.sweep --skip-done docs/study/runs.csv`` leaves out), its overrides, φ, h, δ, D_c, the
@@ -447,7 +447,7 @@ def figures(study=STUDY):
         save(fig, "fig8_spin.png", f"h = 0.1 m, spin about y, {len(spin)} run(s) (asked: K_ω/K_v 0, 0.1, 0.5, 1, 2)")
     table = claims(rows, traj)
     lines = ["# The study's claims against demwarp's full-scale runs", "",
-             f"Drawn by `python benchmarks/study_campaign.py figures` from `runs.csv` ({len(rows)} runs). A claim",
+             f"Drawn by `python tools/study_campaign.py figures` from `runs.csv` ({len(rows)} runs). A claim",
              "with too few runs says so. Figures: " + ", ".join(f"[{n}]({n})" for n in written) + ".", "",
              "| fig. | the study's claim | the study's value | demwarp's value | holds? |",
              "| --- | --- | --- | --- | --- |"]
