@@ -197,12 +197,7 @@ def liggghts_vars(case, bed) -> tuple:
     scene = case["scene"]
     relax, impact = _stage(scene, "relax"), _stage(scene, "impact")
     spec = impact.projectile
-    g = float(np.linalg.norm(scene.gravity))
-    v_p = math.sqrt(2 * g * spec.drop_height)
-    if spec.spin_ratio:
-        w = analysis.spin_for_ratio(spec.spin_ratio, v_p, spec.diameter) * np.asarray(spec.spin_axis, dtype=float)
-    else:
-        w = np.asarray(spec.spin, dtype=float)
+    v_p, w = analysis.impact_velocity(spec, float(np.linalg.norm(scene.gravity)))
     x0, y0 = spec.position
     z_c = clear_height(bed["x"], bed["radius"], 0.5 * spec.diameter, x0, y0)
     proj = {"x": (x0, y0, z_c), "v": (0.0, 0.0, -v_p), "w": tuple(w), "diameter": spec.diameter,

@@ -22,16 +22,7 @@ from demwarp.kernels.grid import make_grid_kernels
 from demwarp.kernels.rows import compact_total, compact_widths
 from demwarp.kernels.types import make_types
 
-from .history_rows import (
-    MIN_CAPACITY,
-    ROW_SLACK,
-    capacity_for,
-    listed_others,
-    mirrored_rows,
-    owned_rows,
-    rows_with_others,
-    split_others,
-)
+from . import history_rows as rows_host
 from .list_settings import grid_dims, half_list, resolved_layout
 from .packed_history import PackedHistory
 from .projectile import Projectiles
@@ -96,7 +87,7 @@ class Contacts:
         self.nbr_index = self.spring_t = self.spring_r = self.nbr_start = None
         self.need = wp.zeros(n + 1 if self.compact else 0, dtype=wp.int32, device=device)
         self._lengths = wp.zeros(2, dtype=wp.int32, device=device)  # a compact lay-out's widest row and total
-        self._allocate_rows(MIN_CAPACITY)
+        self._allocate_rows(rows_host.MIN_CAPACITY)
         self.nbr_count = wp.zeros(n, dtype=wp.int32, device=device)
         self.x_at_build = wp.zeros(n, dtype=self.vec3, device=device)
         self.flag = wp.zeros(1, dtype=wp.int32, device=device)
@@ -240,12 +231,12 @@ class Contacts:
 
     def grow_to_fit(self, longest: int, packed=None, copy=None):
         """Make room for the rows a build had to cut: rows of one width grow to hold a row of ``longest`` partners
-        with room to spare (:func:`capacity_for`); compact rows are laid out anew, each as wide as its true length
-        (:attr:`need`) plus the slack. The history comes from ``copy`` (a :meth:`PackedHistory.pack` copy of this
+        with room to spare (:func:`~demwarp.history_rows.capacity_for`); compact rows are laid out anew, each as
+        wide as its true length (:attr:`need`) plus the slack. The history comes from ``copy`` (a :meth:`PackedHistory.pack` copy of this
         list as it stands), else it is packed into ``packed`` (free buffers; None: one for the call)."""
         if copy is None:
             copy = (packed if packed is not None else PackedHistory()).pack(self)
-        self.lay_out(copy, capacity=None if self.compact else max(self.capacity, capacity_for(longest)))
+        self.lay_out(copy, capacity=None if self.compact else max(self.capacity, rows_host.capacity_for(longest)))
 
     def lay_out(self, copy, capacity=None):
         """Lay the rows out anew and unpack ``copy`` (a :class:`PackedHistory` copy whose counts and wall masks are
@@ -267,7 +258,7 @@ class Contacts:
             return
         self._lengths.zero_()
         _, width = self.refresh_buffers()  # (the rebuild's counts: free between blocks)
-        wp.launch(compact_widths, dim=n, inputs=[self.nbr_count, self.need, ROW_SLACK],
+        wp.launch(compact_widths, dim=n, inputs=[self.nbr_count, self.need, rows_host.ROW_SLACK],
                   outputs=[width, self._lengths], device=dev)
         wp.utils.array_scan(width, self.nbr_start[:n], inclusive=False)
         wp.launch(compact_total, dim=1, inputs=[width, n], outputs=[self.nbr_start, self._lengths], device=dev)
@@ -309,8 +300,8 @@ class Contacts:
         new_index, new_count = self.refresh_buffers()
         wp.launch(self.kernels.fill_neighbors, dim=self.grain_count,
                   inputs=[self.cell_head, self.cell_next, self._grid_box(), state.x, state.radius, state.grain_id,
-                          self.walls, self.bodies, self.scalar(self.skin), int(self.half), self.nbr_start, self.slot_stride,
-                          self.uniform_capacity],
+                          self.walls, self.bodies, self.scalar(self.skin), int(self.half), self.nbr_start,
+                          self.slot_stride, self.uniform_capacity],
                   outputs=[new_index, new_count, self._count_max, self.need], device=self.device)
 
     def _commit(self, state, error, overlapping_only):
@@ -414,9 +405,9 @@ class Contacts:
         partner = self.partner_ids(state)[order]
         count = self.nbr_count.numpy()[order]
         springs = {name: self.host_rows(getattr(self, name))[order] for name in ("spring_t", "spring_r")}
-        rows, wall_rows = split_others(count, partner, springs, self.wall_count, self.projectiles.count)
+        rows, wall_rows = rows_host.split_others(count, partner, springs, self.wall_count, self.projectiles.count)
         if self.half:
-            rows = mirrored_rows(rows)
+            rows = rows_host.mirrored_rows(rows)
         return {**rows, **wall_rows}
 
     def load_history(self, state, rows, *, overlapping_only=False, x_at_build=None, rebuilds=None, projectiles=None):
@@ -435,21 +426,22 @@ class Contacts:
         ids = state.grain_id.numpy()  # stable id at each memory index
         pj = self.projectiles
         if self.half:
-            rows = {**rows, **owned_rows(rows)}
+            rows = {**rows, **rows_host.owned_rows(rows)}
         x_build = None if x_at_build is None else np.asarray(x_at_build, dtype=np.float64)[ids]
         held_t, held_r = (np.concatenate([rows.get(f"{who}_{name}", np.zeros((len(ids), count, 3)))[ids]
                                           for who, count in (("wall", self.wall_count), ("projectile", pj.count))],
                                          axis=1) for name in ("spring_t", "spring_r"))
         bodies = (pj.x_at_build.numpy(), pj.radius.numpy())
-        listed = listed_others(self.wall_list, bodies, x_build, state.radius.numpy(), self.skin, held_t, held_r)
+        listed = rows_host.listed_others(self.wall_list, bodies, x_build, state.radius.numpy(), self.skin, held_t,
+                                         held_r)
         pairs = {name: rows[name][ids] for name in ("count", "partner", "spring_t", "spring_r")}
         pairs["partner"] = state.order()[pairs["partner"]]  # (current indices)
-        index, count, springs = rows_with_others(pairs, listed, held_t, held_r)
+        index, count, springs = rows_host.rows_with_others(pairs, listed, held_t, held_r)
         k = index.shape[1]
         if self.compact:
-            width = count.astype(np.int64) + ROW_SLACK
+            width = count.astype(np.int64) + rows_host.ROW_SLACK
             starts = np.concatenate(([0], np.cumsum(width)))
-            self._allocate_rows(int(width.max()) if width.size else ROW_SLACK, starts=starts,
+            self._allocate_rows(int(width.max()) if width.size else rows_host.ROW_SLACK, starts=starts,
                                 slots=max(int(starts[-1] * COMPACT_GROWTH), 1))
         else:
             self._allocate_rows(k)

@@ -194,8 +194,20 @@ def container_walls(scene, material_names) -> tuple:
     )
 
 
-def build_model(scene, grains, *, radius_max=None) -> Model:
-    """Build the :class:`Model` of a validated scene and its grains (a :class:`demwarp.grainset.GrainSet`).
+@dataclass(frozen=True)
+class StageNeeds:
+    """What a run's stages add to its model, told by the pipeline (the model knows no stage): the friction μ and
+    rolling friction μ_r that a stage puts in force for every pair (a settle's), and the materials of the projectiles
+    that join the run (their pairs with the grains and walls must have an interaction)."""
+
+    friction: tuple = ()
+    rolling_friction: tuple = ()
+    projectile_materials: tuple = ()
+
+
+def build_model(scene, grains, *, radius_max=None, needs=StageNeeds()) -> Model:
+    """Build the :class:`Model` of a validated scene and its grains (a :class:`demwarp.grainset.GrainSet`), with what
+    its stages need (:class:`StageNeeds`, from :func:`demwarp.stages.model_needs`).
 
     Raises ConfigError for a material pair that can touch but has no interaction, and for a time
     step above the stability limit; warns (logging) above 10 % of the Rayleigh time.
@@ -205,12 +217,11 @@ def build_model(scene, grains, *, radius_max=None) -> Model:
     tables = _pair_tables(scene, names, mats)
     walls = container_walls(scene, names)
     grain_mats = sorted({int(k) for k in grains.material}) if grains.count else []
-    used = _touching_pairs(scene, names, grains, grain_mats, walls, tables["defined"])
-    # a stage that overrides μ or μ_r (settle) needs the code for them too
-    overrides = [st for st in scene.stages if getattr(st, "kind", "") == "settle"]
-    friction = any(tables["mu"][a, b] > 0 for a, b in used) or any((st.friction or 0) > 0 for st in overrides)
+    used = _touching_pairs(scene, names, grains, grain_mats, walls, tables["defined"], needs.projectile_materials)
+    # friction that a stage puts in force needs the code for it too
+    friction = any(tables["mu"][a, b] > 0 for a, b in used) or any(mu > 0 for mu in needs.friction)
     rolling = RollingModel[scene.contact.rolling_model.upper()]
-    if not (any(tables["mu_r"][a, b] > 0 for a, b in used) or any((st.rolling_friction or 0) > 0 for st in overrides)):
+    if not (any(tables["mu_r"][a, b] > 0 for a, b in used) or any(mu > 0 for mu in needs.rolling_friction)):
         rolling = RollingModel.NONE
     dt, t_r = _time_step(scene, grains, grain_mats, mats)
     _warn_hertz_resolution(grains, mats, tables["e"], dt)
@@ -265,8 +276,8 @@ def _pair_tables(scene, names, mats) -> dict:
     return out
 
 
-def _touching_pairs(scene, names, grains, grain_mats, walls, defined) -> list:
-    """The material pairs that can touch (grains with grains, walls and the projectile; the projectile with the
+def _touching_pairs(scene, names, grains, grain_mats, walls, defined, projectile_materials) -> list:
+    """The material pairs that can touch (grains with grains, walls and the projectiles; the projectiles with the
     walls), sorted; ConfigError naming those without an interaction."""
     per_material = {a: int(np.sum(grains.material == a)) for a in grain_mats}
     touching = set()
@@ -276,13 +287,12 @@ def _touching_pairs(scene, names, grains, grain_mats, walls, defined) -> list:
                 touching.add((a, b))
         for wall in walls:
             touching.add((min(a, wall.material), max(a, wall.material)))
-    for st in scene.stages:
-        if getattr(st, "kind", "") == "impact":
-            pm = names.index(st.projectile.material)
-            for a in grain_mats:
-                touching.add((min(a, pm), max(a, pm)))
-            for wall in walls:
-                touching.add((min(pm, wall.material), max(pm, wall.material)))
+    for material in projectile_materials:
+        pm = names.index(material)
+        for a in grain_mats:
+            touching.add((min(a, pm), max(a, pm)))
+        for wall in walls:
+            touching.add((min(pm, wall.material), max(pm, wall.material)))
     missing = [(a, b) for a, b in sorted(touching) if not defined[a, b]]
     if missing:
         pairs = ", ".join(f"{names[a]}-{names[b]}" for a, b in missing)

@@ -17,8 +17,9 @@ import argparse
 import logging
 import signal
 import sys
+from pathlib import Path
 
-from .errors import ConfigError, DemwarpError
+from .errors import ConfigError, DemwarpError, OutputError
 from .runner import Interrupted
 
 log = logging.getLogger("demwarp")
@@ -89,8 +90,10 @@ def run_scene(scene, *, device=None, out=None, quiet=False, resume=None, overwri
         with RunDirectory(resume, mode="resume", option="--resume"):
             return _resume(resume, device, quiet, given=scene)
     from .simulation import Simulation
+    from .stages import model_needs
 
-    sim = Simulation.from_scene(scene, device=device, check_overlaps=True)  # bad input stops before any file
+    sim = Simulation.from_scene(scene, device=device, check_overlaps=True, needs=model_needs(scene))  # (bad input
+    # stops before any file)
     with RunDirectory(out or scene.output_directory, mode="overwrite" if overwrite else "new") as folder:
         from .io.run_dir import new_run_id
 
@@ -100,23 +103,23 @@ def run_scene(scene, *, device=None, out=None, quiet=False, resume=None, overwri
 def _resume(folder, device, quiet, given=None):
     """Continue the run in ``folder`` from its checkpoint (which must belong to its result file; a ``given`` scene
     must be the one stored in it)."""
-    from pathlib import Path
-
-    from .io.checkpoint import checkpoint_scene, read_checkpoint, restore_simulation, result_run_id
+    from .io.checkpoint import checkpoint_scene, read_checkpoint, result_run_id
+    from .simulation import restore
+    from .stages import model_needs
 
     folder = Path(folder)
-    data = read_checkpoint(folder / "checkpoint.h5")
+    data = read_checkpoint(folder / "checkpoint.h5", where="--resume")
     if not (folder / "result.h5").is_file():
         raise ConfigError([("--resume", f"no result.h5 in {folder} to continue")])
     run_id = str(data["attrs"].get("run_id", ""))
-    if result_run_id(folder / "result.h5") != run_id:
+    if result_run_id(folder / "result.h5", where="--resume") != run_id:
         raise ConfigError([("--resume", (f"{folder}: checkpoint.h5 belongs to another run than result.h5 (run ids "
                                         f"differ); the run cannot be continued from it"))])
     try:
         scene = checkpoint_scene(data, str(folder / "checkpoint.h5"))
         if given is not None:
             _check_same_scene(given, scene, folder)
-        sim = restore_simulation(scene, data, device)
+        sim = restore(scene, data, device, needs=model_needs(scene))
     except (KeyError, ValueError, TypeError, IndexError) as exc:
         raise ConfigError([("--resume", (f"{folder / 'checkpoint.h5'} is damaged (a part missing or of the wrong "
                                         f"shape: {str(exc)[:120]}); the run cannot be continued from it"))]) from None
@@ -176,6 +179,10 @@ def _run(sim, folder, quiet, *, data, run_id):
                 runner.begin_stage(index)
             STAGES[stage.kind](runner, stage, index)
         runner.finish()
+    except OutputError as exc:  # (no room: the last complete checkpoint is kept, and the run goes on from it)
+        if (Path(folder) / "checkpoint.h5").is_file() and "--resume" not in str(exc):
+            raise OutputError(f"{exc}; continue with: {program_name()} --resume {folder}") from None
+        raise
     finally:
         _current_runner.remove(runner)
         runner.close()

@@ -2,7 +2,7 @@
 
 A :class:`Simulation` is a scene's model, state, contacts and solver. Every way to make one goes through
 :func:`assemble`: a scene's first one (:meth:`Simulation.from_scene`), the trimmed bed (:func:`remove_grains`)
-and a checkpoint's exact state (:func:`demwarp.io.checkpoint.restore_simulation`). It also resolves the scene's
+and a checkpoint's exact state (:func:`restore`). It also resolves the scene's
 ``auto`` settings on the device and writes the resolved scene once, and, for a fresh scene, checks the initial
 overlaps before anything is written.
 """
@@ -132,9 +132,10 @@ class Simulation:
     resolved: dict
 
     @classmethod
-    def from_scene(cls, scene, device=None, grains=None, *, check_overlaps=False):
+    def from_scene(cls, scene, device=None, grains=None, *, check_overlaps=False, needs=None):
         """Build everything for ``scene`` on ``device`` (default: the scene's ``device`` key); ``check_overlaps``
-        refuses initial grains that overlap beyond :data:`INITIAL_OVERLAP_LIMIT` (a run's first assembly)."""
+        refuses initial grains that overlap beyond :data:`INITIAL_OVERLAP_LIMIT` (a run's first assembly);
+        ``needs``: what the run's stages add to the model (:class:`demwarp.model.StageNeeds`; None: nothing)."""
         from .grains import load_grains
         from .input_checks import check_generated_bed, check_grains, check_resources
 
@@ -147,7 +148,7 @@ class Simulation:
         check_grains(scene, grains, scene.solver.max_speed)
         d = 2.0 * grains.radius
         check_resources(scene, dev, grains.count, float(d.mean()), float(d.max()))
-        return assemble(scene, grains, dev, check_overlaps=check_overlaps)
+        return assemble(scene, grains, dev, check_overlaps=check_overlaps, needs=needs)
 
     @property
     def scene_yaml(self) -> str:
@@ -185,7 +186,7 @@ class Simulation:
 
 
 def assemble(scene, grains, device, *, model=None, grid=None, history=None, clock=None, friction=(None, None),
-             exact=None, projectiles=None, check_overlaps=False) -> Simulation:
+             exact=None, projectiles=None, check_overlaps=False, needs=None) -> Simulation:
     """The one assembly of a :class:`Simulation`: model, state, contacts, solver, in that order.
 
     Args:
@@ -199,14 +200,15 @@ def assemble(scene, grains, device, *, model=None, grid=None, history=None, cloc
         exact: an :class:`ExactState` that replaces the state's arrays (a resume: bit for bit).
         projectiles: (Projectiles, sample_every) to put in the scene.
         check_overlaps: refuse initial overlaps beyond :data:`INITIAL_OVERLAP_LIMIT` (bad input: ConfigError).
+        needs: what the run's stages add to a model built here (:class:`demwarp.model.StageNeeds`; None: nothing).
     """
     from .contacts import Contacts
-    from .model import build_model
+    from .model import StageNeeds, build_model
     from .solver import Solver
     from .state import State
 
     dev = resolve_device(device or scene.device)
-    model = model if model is not None else build_model(scene, grains)
+    model = model if model is not None else build_model(scene, grains, needs=needs or StageNeeds())
     density = [scene.materials[k].density for k in model.material_names]
     state = State(grains, model, density, dev)
     if exact is not None:
@@ -321,3 +323,47 @@ def check_initial_overlaps(sim, limit=INITIAL_OVERLAP_LIMIT):
     worst = wall_overlap(sim.scene.container, x, r)
     raise ConfigError([(where, (f"initial grains overlap the container's walls by up to {worst:.3g} of their radius "
                                f"(more than {limit:g}); move them inside"))])
+
+
+def restore(scene, data, device, *, needs=None) -> Simulation:
+    """A :class:`Simulation` in the exact state of a checkpoint's ``data``
+    (:func:`demwarp.io.checkpoint.read_checkpoint`); ``needs``: what the run's stages add to the model
+    (:class:`demwarp.model.StageNeeds`)."""
+    import warp as wp
+
+    from .grainset import GrainSet
+    from .io.checkpoint import GRAIN_ARRAYS, projectile_arrays
+    from .model import StageNeeds, build_model
+    from .projectile import Projectiles
+    from .solver import Clock
+    from .state import compensated, scalar_type
+
+    dev = resolve_device(device or scene.device)
+    g, a = data["grains"], data["attrs"]
+    grains = GrainSet(position=g["x"].astype(np.float64), radius=g["radius_host"],
+                      material=g["material"].astype(np.int32), velocity=g["v"].astype(np.float64),
+                      angular_velocity=g["w"].astype(np.float64), ids=g.get("ids"))
+    model = build_model(scene, grains, radius_max=float(a["radius_max"]), needs=needs or StageNeeds())
+    # exact values in the run's precision (the float64 GrainSet above only sizes the arrays; masses recomputed
+    # from rounded radii would differ in the last bit), in the memory order of the run that wrote the checkpoint
+    memory = g["memory_order"]
+    exact = ExactState({name: g[name] for name in GRAIN_ARRAYS + ("x_lo",) if name in g}, memory)
+    h, ha = data["contacts"], data["contacts_attrs"]
+    projectiles = None
+    if "projectiles" in data:
+        q, scalar = data["projectiles"], scalar_type(model.precision)
+        p = len(q["radius"])
+        pj = Projectiles(q["x"], q["v"], q["w"], q["radius"], q["material"], np.zeros(p) + 1.0,
+                         len(model.walls), scalar, dev, compensated=compensated(model.precision))
+        for name in projectile_arrays(pj):
+            dst = getattr(pj, name)
+            if name in q:  # (x_at_build: the position itself in an older checkpoint)
+                dst.assign(wp.array(q[name], dtype=dst.dtype, device=dev))
+        h = {**h, "projectile_spring_t": q["spring_t"], "projectile_spring_r": q["spring_r"]}
+        projectiles = (pj, int(data["projectiles_attrs"]["sample_every"]))
+    clock = Clock(step=int(a["step"]), time_origin=float(a["time_origin"]),
+                  rebuilds_at_reorder=int(ha["rebuilds_at_reorder"]), forces_valid=bool(a["forces_valid"]))
+    # the same grid box as the run that wrote it: the reordering keys (and so the memory order) follow it
+    return assemble(scene, grains, dev, model=model, grid=Grid(origin=ha["grid_origin"], dims=tuple(ha["grid_dims"])),
+                    history=History(h, x_at_build=h["x_at_build"], rebuilds=int(ha["rebuilds"])), clock=clock,
+                    exact=exact, projectiles=projectiles)

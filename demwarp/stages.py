@@ -13,7 +13,7 @@ import numpy as np
 from . import analysis
 from .errors import ConfigError
 from .io import schema
-from .model import floor_gap
+from .model import StageNeeds, floor_gap
 from .simulation import remove_grains
 
 log = logging.getLogger(__name__)
@@ -126,6 +126,14 @@ def _surface_height(runner):
     return z_s
 
 
+def model_needs(scene) -> StageNeeds:
+    """What the stages of ``scene`` add to its model: a settle's friction overrides and the impact's projectile."""
+    settles = [st for st in scene.stages if st.kind == "settle"]
+    return StageNeeds(friction=tuple(st.friction for st in settles if st.friction is not None),
+                      rolling_friction=tuple(st.rolling_friction for st in settles if st.rolling_friction is not None),
+                      projectile_materials=tuple(st.projectile.material for st in scene.stages if st.kind == "impact"))
+
+
 def clear_height(x, radius, r_p, x0, y0) -> float:
     """The centre height [m] of a sphere of radius ``r_p`` [m] above (``x0``, ``y0``) [m] that touches none of the
     grains at ``x`` (N, 3) [m] with ``radius`` (N,) [m]: the lowest clear height plus a gap of 1 % of the smallest
@@ -149,11 +157,7 @@ def place_projectile(runner, spec):
     x0, y0 = spec.position
     z_c = clear_height(h["x"], h["radius"], r_p, x0, y0)
     g = float(np.linalg.norm(sim.model.gravity))
-    v_p = float(np.sqrt(2 * g * spec.drop_height))
-    if spec.spin_ratio is not None:
-        omega = (v_p / spec.diameter) * np.sqrt(10 * spec.spin_ratio) * np.asarray(spec.spin_axis)
-    else:
-        omega = np.asarray(spec.spin, dtype=float)
+    v_p, omega = analysis.impact_velocity(spec, g)
     names = sim.model.material_names
     m = names.index(spec.material)
     down = np.asarray(sim.model.gravity) / g if g > 0 else np.array([0.0, 0.0, -1.0])

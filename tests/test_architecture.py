@@ -139,3 +139,44 @@ def test_modules_and_functions_stay_short(limit_file, limit_function):
                 if length > limit_function:
                     long_functions.append((path.name, node.name, length))
     assert not long_files and not long_functions, (long_files, long_functions)
+
+
+#: the physics core, the pipeline and the analysis: what demwarp/io/ (files, the schema) must not import
+ABOVE_IO = ("demwarp.model", "demwarp.state", "demwarp.control", "demwarp.contacts", "demwarp.history_rows",
+            "demwarp.packed_history", "demwarp.list_settings", "demwarp.restore", "demwarp.step_graphs",
+            "demwarp.sampling", "demwarp.solver", "demwarp.simulation", "demwarp.projectile", "demwarp.instability",
+            "demwarp.stages", "demwarp.runner", "demwarp.scenario", "demwarp.api", "demwarp.sweep", "demwarp.bed",
+            "demwarp.grains", "demwarp.input_checks", "demwarp.analysis", "demwarp.results", "demwarp.kernels")
+
+
+def _imports_of(prefix) -> dict:
+    mods = _modules()
+    return {name: {t for node in ast.walk(ast.parse(path.read_text())) if isinstance(node, (ast.Import, ast.ImportFrom))
+                   for t in _imported(name, path, node, mods)}
+            for name, path in mods.items() if name == prefix or name.startswith(prefix + ".")}
+
+
+def test_io_is_a_leaf():
+    """demwarp/io/ reads and writes files by the schema: it imports nothing from the physics core, the pipeline or
+    the analysis (a checkpoint's data becomes a Simulation in demwarp.simulation.restore)."""
+    found = [(m, t) for m, targets in _imports_of("demwarp.io").items() for t in targets
+             if any(t == a or t.startswith(a + ".") for a in ABOVE_IO)]
+    assert not found, found
+
+
+def test_the_model_knows_no_stage():
+    """demwarp.model builds the static model from the scene's materials, container and solver keys: what stages
+    add comes in as StageNeeds (demwarp.stages.model_needs), so the model never reads a stage."""
+    tree = ast.parse((ROOT / "demwarp" / "model.py").read_text())
+    names = {n.attr for n in ast.walk(tree) if isinstance(n, ast.Attribute)}
+    words = {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant) and isinstance(n.value, str)}
+    assert "stages" not in names and not words & {"settle", "impact", "trim", "relax", "run"}
+
+
+def test_pyproject_lists_every_package():
+    """The wheel holds every package: pyproject's list is every folder of demwarp/ with an __init__.py, and kernels."""
+    import tomllib
+
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    found = {".".join(p.parent.relative_to(ROOT).parts) for p in (ROOT / "demwarp").rglob("__init__.py")}
+    assert listed == found | {"demwarp.kernels"}, (listed, found)

@@ -18,7 +18,7 @@ COUNT = re.compile(r"\b\d+ passed\b")
 DURATION = re.compile(r"\b\d+(?:\.\d+)?\s?(?:s|min|minutes)\b")
 SCENES = sorted(p.name for p in (ROOT / "scenarios").glob("*.yaml") if not p.name.endswith("_base.yaml"))
 #: a fenced block, with the reason the suite does not run it where one is given just before it
-FENCE = re.compile(r"(?:<!-- not run: (?P<why>[^>]*) -->\n)?```(?P<lang>\w*)\n(?P<body>.*?)```", re.S)
+FENCE = re.compile(r"(?:<!-- not run: (?P<why>[^>]*) -->\n)?```(?P<lang>\w*)\n(?P<body>.*?)```", re.DOTALL)
 
 
 def _blocks():

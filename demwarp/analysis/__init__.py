@@ -30,6 +30,7 @@ from .energy import effective_modulus, hertz_energy
 from .projectile import (
     STOP_FRACTION,
     final_stop_time,
+    impact_velocity,
     inertial_deceleration,
     projectile_metrics,
     revolution_angle,
@@ -42,7 +43,7 @@ from .temperature import granular_temperature, temperature_field, temperature_sl
 __all__ = [
     "STOP_FRACTION", "bulk_packing_fraction", "column_tops", "container_area", "core_packing_fraction",
     "crater_depth", "crater_diameter", "crater_profile", "effective_modulus", "final_stop_time",
-    "flat_surface_height", "froude_inverse", "goldman_time", "granular_temperature", "hertz_energy",
+    "flat_surface_height", "froude_inverse", "goldman_time", "granular_temperature", "hertz_energy", "impact_velocity",
     "inertial_deceleration", "inside_walls", "katsuragi_durian_constants", "katsuragi_durian_depth",
     "projectile_metrics", "revolution_angle", "seguin_depth", "spin_for_ratio", "spin_ratio", "surface_height_map",
     "temperature_field", "temperature_slice", "uehara_crater_diameter", "uehara_depth", "vertical_deceleration",

@@ -98,6 +98,18 @@ def spin_for_ratio(ratio, v_p, d_p) -> float:
     return v_p / d_p * math.sqrt(10 * ratio)
 
 
+def impact_velocity(spec, gravity) -> tuple:
+    """(V_p [m/s], ω (3,) [rad/s]) of a projectile spec (an impact stage's ``projectile``: ``drop_height`` [m],
+    ``diameter`` [m], and ``spin`` [rad/s] or ``spin_ratio`` K_ω/K_v about ``spin_axis``) under ``gravity`` g > 0
+    [m/s²]: V_p = sqrt(2 g h), |ω| = (V_p/D_p)·sqrt(10 K_ω/K_v) (§12.1)."""
+    v_p = math.sqrt(2.0 * gravity * spec.drop_height)
+    if spec.spin_ratio is not None:
+        omega = spin_for_ratio(spec.spin_ratio, v_p, spec.diameter) * np.asarray(spec.spin_axis, dtype=float)
+    else:
+        omega = np.asarray(spec.spin, dtype=float)
+    return v_p, omega
+
+
 def spin_ratio(omega, v_p, d_p) -> float:
     """K_ω/K_v = D_p²|ω|²/(10 V_p²) of a solid sphere (§12.1)."""
     return d_p**2 * float(np.dot(omega, omega)) / (10 * v_p**2)

@@ -41,13 +41,14 @@ def projectile_arrays(projectiles) -> tuple:
     return PROJECTILE_ARRAYS + (("x_lo",) if projectiles.x_lo is not None else ())
 
 
-def result_run_id(path) -> str:
-    """The run id of a result file (empty for one written before run ids)."""
+def result_run_id(path, where=None) -> str:
+    """The run id of a result file (empty for one written before run ids); ConfigError at ``where`` (default: the
+    path) when it cannot be read."""
     try:
         with h5py.File(path, "r") as f:
             return str(f["parameters"].attrs.get("run_id", "")) if "parameters" in f else ""
     except OSError as exc:
-        raise ConfigError([("--resume", f"cannot read {path}: {exc}")]) from None
+        raise ConfigError([(where or str(path), f"cannot read {path}: {exc}")]) from None
 
 
 def write_checkpoint(path, sim, *, stage_index: int, stage_steps: int, scene_yaml: str, run_id: str = ""):
@@ -67,8 +68,8 @@ def write_checkpoint(path, sim, *, stage_index: int, stage_steps: int, scene_yam
         if no_space(exc):
             from ..errors import OutputError
 
-            raise OutputError(f"no space left writing a checkpoint in {path.parent}: free some space and continue "
-                              f"with --resume {path.parent}; the last complete checkpoint is kept") from None
+            raise OutputError(f"no space left writing a checkpoint in {path.parent}: free some space; the last "
+                              f"complete checkpoint is kept") from None
         raise
     os.replace(tmp, path)
 
@@ -131,26 +132,28 @@ def _write(tmp, sim, *, stage_index, stage_steps, scene_yaml, run_id):
                 q.create_dataset(name, data=value)
 
 
-def read_checkpoint(path):
-    """The checkpoint's contents as a dict of numpy arrays and attributes."""
+def read_checkpoint(path, where=None):
+    """The checkpoint's contents as a dict of numpy arrays and attributes; ConfigError at ``where`` (default: the
+    path) for a file that is missing, of another format or damaged."""
     path = Path(path)
+    where = where or str(path)
     if not path.is_file():
-        raise ConfigError([("--resume", f"no checkpoint at {path}")])
+        raise ConfigError([(where, f"no checkpoint at {path}")])
     try:
         with h5py.File(path, "r") as f:
             if f.attrs.get("format") != FORMAT:
-                raise ConfigError([("--resume", f"{path} is not a demwarp checkpoint of format {FORMAT}")])
+                raise ConfigError([(where, f"{path} is not a demwarp checkpoint of format {FORMAT}")])
             data = {"attrs": dict(f.attrs)}
             for group in ("grains", "contacts", "projectiles"):
                 if group in f:
                     data[group] = {k: f[group][k][...] for k in f[group]}
                     data[group + "_attrs"] = dict(f[group].attrs)
     except (OSError, KeyError, ValueError) as exc:
-        raise ConfigError([("--resume", f"cannot read {path}: {str(exc)[:160]}")]) from None
+        raise ConfigError([(where, f"cannot read {path}: {str(exc)[:160]}")]) from None
     missing = [k for k in ("scene_yaml", "step", "time_origin", "stage_index", "stage_steps", "radius_max")
                if k not in data["attrs"]] + [g for g in ("grains", "contacts") if g not in data]
     if missing:
-        raise ConfigError([("--resume", f"{path} is damaged: {', '.join(missing)} missing")])
+        raise ConfigError([(where, f"{path} is damaged: {', '.join(missing)} missing")])
     return data
 
 
@@ -161,45 +164,3 @@ def checkpoint_scene(data, source):
 
     return load_scene_text(str(data["attrs"]["scene_yaml"]), source=f"{source} (checkpoint scene)",
                            base_dir=str(Path(source).parent))
-
-
-def restore_simulation(scene, data, device):
-    """A :class:`demwarp.simulation.Simulation` in the exact state of a checkpoint."""
-    import warp as wp
-
-    from ..grainset import GrainSet
-    from ..model import build_model
-    from ..projectile import Projectiles
-    from ..simulation import ExactState, Grid, History, assemble, resolve_device
-    from ..solver import Clock
-    from ..state import compensated, scalar_type
-
-    dev = resolve_device(device or scene.device)
-    g, a = data["grains"], data["attrs"]
-    grains = GrainSet(position=g["x"].astype(np.float64), radius=g["radius_host"],
-                      material=g["material"].astype(np.int32), velocity=g["v"].astype(np.float64),
-                      angular_velocity=g["w"].astype(np.float64), ids=g.get("ids"))
-    model = build_model(scene, grains, radius_max=float(a["radius_max"]))
-    # exact values in the run's precision (the float64 GrainSet above only sizes the arrays; masses recomputed
-    # from rounded radii would differ in the last bit), in the memory order of the run that wrote the checkpoint
-    memory = g["memory_order"]
-    exact = ExactState({name: g[name] for name in GRAIN_ARRAYS + ("x_lo",) if name in g}, memory)
-    h, ha = data["contacts"], data["contacts_attrs"]
-    projectiles = None
-    if "projectiles" in data:
-        q, scalar = data["projectiles"], scalar_type(model.precision)
-        p = len(q["radius"])
-        pj = Projectiles(q["x"], q["v"], q["w"], q["radius"], q["material"], np.zeros(p) + 1.0,
-                         len(model.walls), scalar, dev, compensated=compensated(model.precision))
-        for name in projectile_arrays(pj):
-            dst = getattr(pj, name)
-            if name in q:  # (x_at_build: the position itself in an older checkpoint)
-                dst.assign(wp.array(q[name], dtype=dst.dtype, device=dev))
-        h = {**h, "projectile_spring_t": q["spring_t"], "projectile_spring_r": q["spring_r"]}
-        projectiles = (pj, int(data["projectiles_attrs"]["sample_every"]))
-    clock = Clock(step=int(a["step"]), time_origin=float(a["time_origin"]),
-                  rebuilds_at_reorder=int(ha["rebuilds_at_reorder"]), forces_valid=bool(a["forces_valid"]))
-    # the same grid box as the run that wrote it: the reordering keys (and so the memory order) follow it
-    return assemble(scene, grains, dev, model=model, grid=Grid(origin=ha["grid_origin"], dims=tuple(ha["grid_dims"])),
-                    history=History(h, x_at_build=h["x_at_build"], rebuilds=int(ha["rebuilds"])), clock=clock,
-                    exact=exact, projectiles=projectiles)
