@@ -8,7 +8,7 @@ interleaved; LIGGGHTS' time is its "Loop time" of the timed run, demwarp's the w
 ``Solver.advance``. Prints the medians, the grain-steps per second and the ratio, and writes JSON.
 
     python benchmarks/cpu_vs_liggghts.py [--bed runs/impact-small/result.h5] [--steps 2000] [--repeat 3]
-        [--precision float32|float64] [--pair-list auto|full|half] [--json out.json]
+        [--precision mixed|float32|float64] [--pair-list auto|full|half] [--json out.json]
 
 Needs the ``liggghts`` executable (Debian: ``apt-get install liggghts``). Timings on shared machines are
 noisy: compare the ratio, measured in one run.
@@ -69,7 +69,8 @@ def main(argv=None):
     ap.add_argument("--bed", default=str(ROOT / "runs" / "impact-small" / "result.h5"))
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--warm", type=int, default=200)
-    ap.add_argument("--precision", default="float64", choices=("float32", "float64"))
+    ap.add_argument("--precision", default="mixed", choices=("mixed", "float32", "float64"),
+                    help="demwarp's precision (default: mixed, the scenes' default)")
     ap.add_argument("--repeat", type=int, default=3, help="interleaved timed runs of each code (medians reported)")
     ap.add_argument("--pair-list", default="auto", choices=("auto", "full", "half"), help="demwarp's solver.pair_list")
     ap.add_argument("--json", default=None)

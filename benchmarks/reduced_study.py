@@ -375,6 +375,233 @@ def cmd_table(args):
           f"{len(rows['liggghts'])} -> {LIGGGHTS_TABLE.name}")
 
 
+# ------------------------------------------------------------------------------------------------ the claims
+ENGINES = ("demwarp", "LIGGGHTS")
+
+
+def _num(row, key):
+    try:
+        return float(row[key])
+    except (KeyError, TypeError, ValueError):
+        return math.nan
+
+
+def _group(rows, **match) -> list:
+    """The rows whose case columns equal ``match`` (floats compared to 1e-9)."""
+    return [r for r in rows if all(abs(_num(r, k) - v) < 1e-9 for k, v in match.items())]
+
+
+REFERENCE = {"friction_sand_sand": 0.52, "friction_sand_steel": 0.5, "spin_ratio": 0.0}
+
+
+def _stat(rows, key, scale=1.0) -> tuple:
+    """(mean, sd, n) of ``key`` over ``rows`` (finite values), times ``scale``; sd NaN below two values."""
+    v = np.array([_num(r, key) for r in rows]) * scale
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return math.nan, math.nan, 0
+    return float(v.mean()), float(v.std(ddof=1)) if v.size > 1 else math.nan, int(v.size)
+
+
+def _fmt(stat, digits=3) -> str:
+    m, sd, n = stat
+    if n == 0:
+        return "not run yet"
+    return f"{m:.{digits}g} ± {sd:.2g} (n = {n})" if n > 1 else f"{m:.{digits}g} (n = 1)"
+
+
+def _exponent(rows, key) -> tuple:
+    """The exponent b of ``key`` ∝ H^b, H = h + δ (the study's total drop), fitted over every reference run, with its
+    standard error, and the number of heights."""
+    ref = _group(rows, **REFERENCE)
+    h = np.array([_num(r, "drop_height") + _num(r, "penetration_depth") for r in ref])
+    y = np.array([_num(r, key) for r in ref])
+    ok = np.isfinite(h) & np.isfinite(y) & (y > 0)
+    heights = len({round(_num(r, "drop_height"), 6) for r, k in zip(ref, ok) if k})
+    if heights < 2:
+        return math.nan, math.nan, heights
+    x, y = np.log(h[ok]), np.log(y[ok])
+    b, a = np.polyfit(x, y, 1)
+    resid = y - (a + b * x)
+    se = math.sqrt(resid @ resid / max(len(x) - 2, 1) / ((x - x.mean()) @ (x - x.mean())))
+    return float(b), se, heights
+
+
+def _ratio(rows, num, den, key) -> tuple:
+    """mean(key over ``num`` rows) / mean(over ``den`` rows), with the sd propagated, and the counts."""
+    a, sa, na = _stat(_group(rows, **num), key)
+    b, sb, nb = _stat(_group(rows, **den), key)
+    if not (na and nb):
+        return math.nan, math.nan, (na, nb)
+    r = a / b
+    rel = math.sqrt((sa / a if na > 1 else 0) ** 2 + (sb / b if nb > 1 else 0) ** 2)
+    return r, r * rel, (na, nb)
+
+
+def claim_rows(tables) -> list:
+    """The claims table: (claim, the study's value, demwarp's, LIGGGHTS') in the rows of docs/study/claims.md."""
+    from demwarp import analysis
+
+    t_o = analysis.goldman_time(7865.0, 2600.0, 0.005)
+    out = []
+    for key, claim, study in (("crater_diameter", "D_c ∝ H^{1/4}", "exponent 1/4"),
+                              ("penetration_depth", "δ grows with h", "δ ∝ H^{1/3} (Uehara); grows with h")):
+        cells = []
+        for e in ENGINES:
+            b, se, nh = _exponent(tables[e], key)
+            cells.append(f"exponent {b:.3f} ± {se:.3f} ({nh} heights)" if nh >= 2 else "too few heights yet")
+        out.append((claim, study, *cells))
+    cells = []
+    for e in ENGINES:
+        m, sd, n = _stat(_group(tables[e], **REFERENCE), "final_stop_time", 1e3)
+        cells.append(f"t_c {m:.1f} ± {sd:.1f} ms over every h (n = {n}); t_c/t_o {m / (1e3 * t_o):.2f}" if n
+                     else "not run yet")
+    out.append(("t_c ≈ t_o, independent of V_p", f"t_o = {1e3 * t_o:.1f} ms for a 5 mm steel sphere", *cells))
+    cells = []
+    for e in ENGINES:
+        ref = _group(tables[e], **REFERENCE)
+        reb = np.array([_num(r, "rebound") for r in ref]) * 1e6
+        cells.append(f"rebound > 0 in {int(np.sum(reb > 0))} of {reb.size} runs, {np.nanmin(reb):.2g}-"
+                     f"{np.nanmax(reb):.3g} µm" if reb.size else "not run yet")
+    out.append(("the projectile rebounds before it stops", "a rebound at every h", *cells))
+    base = {**REFERENCE, "drop_height": 0.05}
+    for label, case in (("μ = 0", {"friction_sand_sand": 0.0, "friction_sand_steel": 0.0}),
+                        ("μ_gg = 0", {"friction_sand_sand": 0.0, "friction_sand_steel": 0.5})):
+        cells = []
+        for e in ENGINES:
+            rd = _ratio(tables[e], {**base, **case}, base, "penetration_depth")
+            rc = _ratio(tables[e], {**base, **case}, base, "crater_diameter")
+            cells.append(f"δ ×{rd[0]:.2f} ± {rd[1]:.2f}, D_c ×{rc[0]:.2f} ± {rc[1]:.2f} (n = {rd[2][0]})"
+                         if np.isfinite(rd[0]) else "not run yet")
+        out.append((f"friction off ({label}): δ ×4, D_c ×1.5 (h = 0.05 m)", "≈ 4, ≈ 1.5", *cells))
+    for ratio in (0.5, 2.0):
+        cells = []
+        for e in ENGINES:
+            spin = {**REFERENCE, "drop_height": 0.1, "spin_ratio": ratio}
+            rd = _ratio(tables[e], spin, {**REFERENCE, "drop_height": 0.1}, "penetration_depth")
+            rc = _ratio(tables[e], spin, {**REFERENCE, "drop_height": 0.1}, "crater_diameter")
+            cells.append(f"δ {100 * (rd[0] - 1):+.0f} ± {100 * rd[1]:.0f} %, D_c {100 * (rc[0] - 1):+.0f} ± "
+                         f"{100 * rc[1]:.0f} % (n = {rd[2][0]})" if np.isfinite(rd[0]) else "not run yet")
+        out.append((f"spin K_ω/K_v = {ratio:g} (h = 0.1 m): δ +40 %, D_c +20 % at 2", "+40 %, +20 % at K = 2",
+                    *cells))
+    return out
+
+
+def late_rows(tables) -> list:
+    """The late-time table: per engine and h (0.05, 0.2 m), the spread of t_c both ways, the rebound, the lateral
+    speed from 15 to 50 ms."""
+    out = []
+    for h in (0.05, 0.2):
+        for e in ENGINES:
+            rows = _group(tables[e], **REFERENCE, drop_height=h)
+            out.append((f"{h:g}", e, len(rows), _fmt(_stat(rows, "final_stop_time", 1e3)),
+                        _fmt(_stat(rows, "slow_time", 1e3)), _fmt(_stat(rows, "rebound", 1e6)),
+                        _fmt(_stat(rows, "lateral_speed_mean", 1e3)), _fmt(_stat(rows, "lateral_speed_max", 1e3))))
+    return out
+
+
+def cmd_claims(args):
+    """docs/study/reduced/claims.md and its figures, from the two tables."""
+    tables = {"demwarp": read_table(DEMWARP_TABLE), "LIGGGHTS": read_table(LIGGGHTS_TABLE)}
+    bed = read_bed(args.bed)
+    DOCS.mkdir(parents=True, exist_ok=True)
+    figures = draw_figures(tables)
+    lines = ["# The study's claims at reduced scale: demwarp and LIGGGHTS 3.8 side by side", "",
+             (f"Drawn by `python benchmarks/reduced_study.py claims` from [demwarp.csv](demwarp.csv) "
+             f"({len(tables['demwarp'])} runs) and [LIGGGHTS' results.csv]"
+             f"(../../../benchmarks/liggghts/reduced/results.csv) "
+             f"({len(tables['LIGGGHTS'])} runs), measured alike (`benchmarks/reduced_study.py`: the module's "
+             "docstring)."), "",
+             (f"The bed (`scenarios/reduced/bed.yaml`, demwarp's settle, trim and relax): {bed['grains']} grains of "
+             f"the study's sizes in a {1e3 * bed['container'].diameter:.0f} mm steel cylinder, surface at {1e3 * bed['surface']:.2f} mm, φ bulk "
+             f"{bed['packing_fraction']:.3f}, core {bed['packing_fraction_core']:.3f}. The impacts: a 5 mm steel "
+             "sphere, a 60 ms window after a 5 ms relax, Δt = 8·10⁻⁷ s, at points within 3 mm of the axis "
+             "(`scenarios/reduced/study_reduced.yaml`). Values are mean ± sd over the points."), "",
+             "| the study's claim | the study's value | demwarp | LIGGGHTS 3.8 |", "| --- | --- | --- | --- |"]
+    lines += [f"| {' | '.join(row)} |" for row in claim_rows(tables)]
+    lines += ["", "## The late-time question", "",
+              ("t_c (the study's `final_stop_time`: V_z's last zero once the speed stays below 1 % of V_p), the "
+              "instant the speed stays below 1 % of V_p (`slow_time`), the rebound, and the projectile's horizontal "
+              "speed from 15 to 50 ms after contact (mean and largest), over the impact points:"), "",
+              ("| h [m] | engine | runs | t_c [ms] | below 1 % V_p [ms] | rebound [µm] | lateral speed, mean [mm/s] | "
+              "lateral speed, largest [mm/s] |"), "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines += [f"| {' | '.join(str(c) for c in row)} |" for row in late_rows(tables)]
+    lines += ["", "Figures: " + ", ".join(f"[{f}]({f})" for f in figures), ""]
+    (DOCS / "claims.md").write_text("\n".join(lines))
+    print(f"{DOCS / 'claims.md'}: {len(tables['demwarp'])} demwarp and {len(tables['LIGGGHTS'])} LIGGGHTS runs")
+
+
+def _series(engine, run):
+    """A run's projectile series (time from contact [s], v (S, 3)) for the figures, or None."""
+    if engine == "demwarp":
+        path = DOCS / "traj" / f"{run}.npz"
+        if not path.is_file():
+            return None
+        s = np.load(path)
+        force = s["force"]
+    else:
+        path = LIG / "runs" / run / "projectile.npz"
+        if not path.is_file():
+            return None
+        s = np.load(path)
+        force = s["force_total"] - s["force_total"][0]  # (the first sample is before contact: gravity alone)
+    touching = np.nonzero(np.linalg.norm(force, axis=1) > 1e-9)[0]
+    if touching.size == 0:
+        return None
+    k0 = int(touching[0])
+    return s["time"][k0:] - s["time"][k0], s["velocity"][k0:]
+
+
+def draw_figures(tables) -> list:
+    """fig_depth_diameter.png (δ and D_c against H, both engines) and fig_late_time.png (V_z and the lateral speed
+    at h = 0.05 and 0.2 m, every point, both engines); returns their names."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    colours = {"demwarp": "tab:blue", "LIGGGHTS": "tab:red"}
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for e in ENGINES:
+        ref = _group(tables[e], **REFERENCE)
+        for ax, key, label in ((axes[0], "penetration_depth", "δ [mm]"), (axes[1], "crater_diameter", "D_c [mm]")):
+            hs = sorted({round(_num(r, "drop_height"), 6) for r in ref})
+            st = [_stat(_group(ref, drop_height=h), key, 1e3) for h in hs]
+            H = [h + 1e-3 * _stat(_group(ref, drop_height=h), "penetration_depth", 1e3)[0] for h in hs]
+            ax.errorbar(H, [m for m, _, _ in st], yerr=[0 if n < 2 else sd for _, sd, n in st], fmt="o",
+                        color=colours[e], label=e, capsize=3)
+            ax.set_xlabel("H = h + δ [m]"), ax.set_ylabel(label)
+            if hs:
+                ax.set_xscale("log"), ax.set_yscale("log")
+    axes[0].legend()
+    fig.tight_layout()
+    fig.savefig(DOCS / "fig_depth_diameter.png", dpi=120)
+    plt.close(fig)
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
+    for col, h in enumerate((0.05, 0.2)):
+        for e in ENGINES:
+            for k, r in enumerate(_group(tables[e], **REFERENCE, drop_height=h)):
+                got = _series(e, r["run"])
+                if got is None:
+                    continue
+                t, v = got
+                kw = {"color": colours[e], "lw": 0.8, "alpha": 0.7, "label": e if k == 0 else None}
+                axes[0, col].plot(1e3 * t, v[:, 2], **kw)
+                axes[1, col].plot(1e3 * t, 1e3 * np.hypot(v[:, 0], v[:, 1]), **kw)
+        axes[0, col].set_title(f"h = {h:g} m"), axes[0, col].set_ylabel("V_z [m/s]")
+        axes[1, col].set_ylabel("horizontal speed [mm/s]"), axes[1, col].set_xlabel("t after contact [ms]")
+        if axes[1, col].lines:
+            axes[1, col].set_yscale("log")
+        axes[1, col].axvspan(1e3 * LATERAL_WINDOW[0], 1e3 * LATERAL_WINDOW[1],
+                                                             color="0.9")
+        if axes[0, col].lines:
+            axes[0, col].legend()
+    fig.tight_layout()
+    fig.savefig(DOCS / "fig_late_time.png", dpi=120)
+    plt.close(fig)
+    return ["fig_depth_diameter.png", "fig_late_time.png"]
+
+
 def main(argv=None):
     global SWEEP, LIG, DOCS, DEMWARP_TABLE, LIGGGHTS_TABLE
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -395,7 +622,7 @@ def main(argv=None):
     p = sub.add_parser("table", help="both engines' runs measured alike")
     p.set_defaults(func=cmd_table)
     p = sub.add_parser("claims", help="the claims table and figures (docs/study/reduced/)")
-    p.set_defaults(func=lambda a: __import__("reduced_claims").main(a))
+    p.set_defaults(func=cmd_claims)
     args = ap.parse_args(argv)
     SWEEP, LIG, DOCS = (pathlib.Path(p).resolve() for p in (args.sweep, args.keep, args.docs))
     DEMWARP_TABLE, LIGGGHTS_TABLE = DOCS / "demwarp.csv", LIG / "results.csv"
