@@ -311,7 +311,7 @@ class Contacts:
         new_index, new_count = self.refresh_buffers()
         wp.launch(k.remap_history, dim=self.grain_count,
                   inputs=[self.nbr_index, self.nbr_count, new_index, new_count, self.nbr_start, self.slot_stride,
-                          state.grain_id, state.x, state.radius, int(overlapping_only)],
+                          state.grain_id, state.x, state.radius, int(overlapping_only), self.wall_count, self.bodies],
                   outputs=[self.spring_t, self.spring_r], device=self.device)
         pj = self.projectiles
         for live, new in ((self.nbr_index, new_index), (self.nbr_count, new_count), (self.x_at_build, state.x),

@@ -226,10 +226,11 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         spring_r: wp.array(dtype=vec3),
         proj_f: wp.array(dtype=vec3),
         proj_t: wp.array(dtype=vec3),
+        keep_separated: int,
     ):
         """Whether projectile k touches grain i (1 or 0), its force [N] and torque [N m] on the grain and
-        δ/min(R_i, R_p); the springs are slot ``s`` (zeroed on a step apart), the reaction is added to proj_f and
-        proj_t (docs/physics.md §3.4, §4.0)."""
+        δ/min(R_i, R_p); the springs are slot ``s`` (zeroed on a step apart, unless ``keep_separated``: a pair of
+        spheres, as a grain pair, docs/physics.md §7.2), the reaction is added to proj_f and proj_t (§3.4, §4.0)."""
         zero = scalar(0.0)
         rp = bodies.radius[k]
         d = xi - bodies.x[k]
@@ -238,7 +239,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         dist = wp.length(d)
         delta = ri + rp - dist
         if delta <= zero:
-            if sw.update_history != 0:
+            if sw.update_history != 0 and keep_separated == 0:
                 spring_t[s] = vec3(zero)
                 spring_r[s] = vec3(zero)
             return int(0), vec3(zero), vec3(zero), zero
@@ -297,7 +298,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         Springs of pairs that no longer overlap are zeroed unless ``keep_separated`` (LIGGGHTS keeps
         them until the next rebuild, docs/physics.md §7.2). A wall within reach is a slot of the row too, its partner
         index −1 − k for wall k (after the grains: see :mod:`demwarp.kernels.cells`), its springs the slot's; they are
-        zeroed at once when apart (§5); so is a projectile within reach (index −1 − W − p, see ``body_contact``).
+        zeroed at once when apart (§5). So is a projectile within reach (index −1 − W − p, see ``body_contact``), its
+        springs kept apart as a grain pair's.
         The walls' force is summed apart and added after the pairs', in wall order (``post_force``, docs/physics.md
         §6.2), the projectiles' after the walls'.
         With ``measure``, ``max_overlap_ratio`` gets max δ/min(R_i, R_j) and ``contact_count`` the number of
@@ -342,7 +344,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                             touching += 1
                 elif wp.static(has_projectiles):
                     hit, fc, tc, ratio = body_contact(k_w - walls.count, s, xi, lo_i, vi, wi, ri, mi, mat_i, bodies,
-                                                      tables, dt, sw, spring_t, spring_r, proj_f, proj_t)
+                                                      tables, dt, sw, spring_t, spring_r, proj_f, proj_t,
+                                                      keep_separated)
                     if hit != 0:
                         fp = fp + fc
                         tp = tp + tc

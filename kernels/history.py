@@ -8,7 +8,7 @@ Both rows are sorted by the partner's stable id (a wall's slot by its key after 
 import warp as wp
 
 from .cells import partner_key
-from .types import Namespace
+from .types import Namespace, make_types
 
 _kernels = {}
 
@@ -18,6 +18,7 @@ def make_history_kernels(scalar):
     if scalar in _kernels:
         return _kernels[scalar]
     vec3 = wp.types.vector(3, scalar)
+    types = make_types(scalar)
 
     @wp.func
     def partner_id(index: wp.array(dtype=wp.int32), grain_id: wp.array(dtype=wp.int32), row: int, slot: int,
@@ -38,14 +39,19 @@ def make_history_kernels(scalar):
 
     @wp.func
     def keeps_history(i: int, j: int, x: wp.array(dtype=vec3), radius: wp.array(dtype=scalar),
-                      overlapping_only: int) -> int:
+                      overlapping_only: int, wall_count: int, bodies: types.Bodies) -> int:
         """Whether a listed pair keeps its springs over a rebuild: always, or with ``overlapping_only`` (LIGGGHTS'
-        keep-until-rebuild emulation, docs/physics.md §7.2) only while it overlaps. A wall's or a projectile's springs
-        (j < 0) are always kept: the force kernel zeroes them at once when apart (docs/physics.md §5)."""
-        if overlapping_only != 0 and j >= 0:
-            d = x[i] - x[j]
-            if wp.length(d) >= radius[i] + radius[j]:
-                return 0
+        keep-until-rebuild emulation, docs/physics.md §7.2) only while it overlaps, for a grain pair (j ≥ 0) and a
+        projectile's (j = −1 − W − p) alike. A wall's springs (−W ≤ j < 0) are always kept: the force kernel zeroes
+        them at once when apart (docs/physics.md §5)."""
+        if overlapping_only != 0:
+            if j >= 0:
+                if wp.length(x[i] - x[j]) >= radius[i] + radius[j]:
+                    return 0
+            elif -1 - j >= wall_count:
+                p = -1 - j - wall_count
+                if wp.length(x[i] - bodies.x[p]) >= radius[i] + bodies.radius[p]:
+                    return 0
         return 1
 
     @wp.kernel(module="unique", enable_backward=False)
@@ -60,6 +66,8 @@ def make_history_kernels(scalar):
         x: wp.array(dtype=vec3),
         radius: wp.array(dtype=scalar),
         overlapping_only: int,
+        wall_count: int,
+        bodies: types.Bodies,
         # outputs (in place)
         spring_t: wp.array(dtype=vec3),
         spring_r: wp.array(dtype=vec3),
@@ -89,7 +97,8 @@ def make_history_kernels(scalar):
                     break
             if a < n_old and b <= a:
                 if partner_id(old_index, grain_id, row, a, slot_stride) == pid:
-                    keep = keeps_history(i, new_index[row + b * slot_stride], x, radius, overlapping_only)
+                    keep = keeps_history(i, new_index[row + b * slot_stride], x, radius, overlapping_only, wall_count,
+                                         bodies)
                     carry_springs(spring_t, spring_r, row + a * slot_stride, row + b * slot_stride, keep)
         # pairs moving to a later slot, descending; a pair new to the row starts at zero (every old pair that sat in
         # its slot has moved by then: to an earlier slot in the first pass, to a later one already in this one)
@@ -109,7 +118,8 @@ def make_history_kernels(scalar):
             if found == 0:
                 carry_springs(spring_t, spring_r, row + b * slot_stride, row + b * slot_stride, 0)
             elif b > a:
-                keep = keeps_history(i, new_index[row + b * slot_stride], x, radius, overlapping_only)
+                keep = keeps_history(i, new_index[row + b * slot_stride], x, radius, overlapping_only, wall_count,
+                                         bodies)
                 carry_springs(spring_t, spring_r, row + a * slot_stride, row + b * slot_stride, keep)
 
     _kernels[scalar] = Namespace(remap_history=remap_history)
