@@ -12,7 +12,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
-import few_body_vs_liggghts as few_body  # noqa: E402
+import few_body_vs_liggghts as few_body
 
 
 @pytest.mark.parametrize("pair_history", ["keep_until_rebuild", "zero_at_separation"])
