@@ -92,7 +92,8 @@ def describe(case) -> dict:
     spec = _stage(case["scene"], "impact").projectile
     mu_gg, mur_gg = _friction(case["scene"], "sand", "sand")
     mu_gs, _ = _friction(case["scene"], "sand", "steel")
-    return {"run": case["run"], "drop_height": spec.drop_height, "impact_x": spec.position[0],
+    return {"run": case["run"], "pair_history": case["scene"].contact.pair_history, "drop_height": spec.drop_height,
+            "impact_x": spec.position[0],
             "impact_y": spec.position[1], "spin_ratio": spec.spin_ratio or 0.0, "friction_sand_sand": mu_gg,
             "rolling_friction_sand_sand": mur_gg, "friction_sand_steel": mu_gs}
 
@@ -327,7 +328,9 @@ def cmd_liggghts(args):
     if shutil.which("liggghts") is None:
         raise SystemExit("error: no liggghts executable (Debian: apt-get install liggghts)")
     bed = read_bed(args.bed)
-    todo = [c for c in cases() if not (LIG / "runs" / c["run"] / "run.json").is_file()]
+    # (demwarp's variants of its own bookkeeping are one LIGGGHTS run: LIGGGHTS has one)
+    todo = [c for c in cases() if not (LIG / "runs" / c["run"] / "run.json").is_file()
+            and not any(k.startswith("contact.") for k in c["overrides"])]
     if args.runs:
         todo = [c for c in todo if c["run"] in args.runs]
     t0 = time.perf_counter()
@@ -359,7 +362,7 @@ def cmd_table(args):
         if d is not None:
             rows["demwarp"].append({**base, **d})
         if (LIG / "runs" / case["run"] / "run.json").is_file():
-            rows["liggghts"].append({**base, **liggghts_measures(case, bed)})
+            rows["liggghts"].append({**base, "pair_history": "LIGGGHTS", **liggghts_measures(case, bed)})
     _write_table(DEMWARP_TABLE, rows["demwarp"])
     _write_table(LIGGGHTS_TABLE, rows["liggghts"])
     for case in cases():  # the demwarp series for the figures (LIGGGHTS' are kept whole under LIG/runs/)
@@ -387,8 +390,9 @@ def _num(row, key):
 
 
 def _group(rows, **match) -> list:
-    """The rows whose case columns equal ``match`` (floats compared to 1e-9)."""
-    return [r for r in rows if all(abs(_num(r, k) - v) < 1e-9 for k, v in match.items())]
+    """The rows whose case columns equal ``match`` (floats compared to 1e-9, strings exactly)."""
+    return [r for r in rows if all((r.get(k) == v) if isinstance(v, str) else abs(_num(r, k) - v) < 1e-9
+                                   for k, v in match.items())]
 
 
 REFERENCE = {"friction_sand_sand": 0.52, "friction_sand_steel": 0.5, "spin_ratio": 0.0}
@@ -492,7 +496,7 @@ def late_rows(tables) -> list:
     speed from 15 to 50 ms."""
     out = []
     for h in (0.05, 0.2):
-        for e in ENGINES:
+        for e in (ENGINES[0], "demwarp, keep_until_rebuild", ENGINES[1]):
             rows = _group(tables[e], **REFERENCE, drop_height=h)
             out.append((f"{h:g}", e, len(rows), _fmt(_stat(rows, "final_stop_time", 1e3)),
                         _fmt(_stat(rows, "slow_time", 1e3)), _fmt(_stat(rows, "rebound", 1e6)),
@@ -501,8 +505,11 @@ def late_rows(tables) -> list:
 
 
 def cmd_claims(args):
-    """docs/study/reduced/claims.md and its figures, from the two tables."""
-    tables = {"demwarp": read_table(DEMWARP_TABLE), "LIGGGHTS": read_table(LIGGGHTS_TABLE)}
+    """docs/study/reduced/claims.md and its figures, from the two tables (demwarp's claims from its default
+    bookkeeping; the late-time table has its keep_until_rebuild runs beside)."""
+    dw = read_table(DEMWARP_TABLE)
+    tables = {"demwarp": _group(dw, pair_history="zero_at_separation"), "LIGGGHTS": read_table(LIGGGHTS_TABLE),
+              "demwarp, keep_until_rebuild": _group(dw, pair_history="keep_until_rebuild")}
     bed = read_bed(args.bed)
     DOCS.mkdir(parents=True, exist_ok=True)
     figures = draw_figures(tables)

@@ -1,7 +1,8 @@
 # The reduced campaign (issue 33): demwarp's impacts on the reduced bed, in the order the claims need them. Each
 # run is one scene (relax, impact) from the bed's result.h5, so no bed is computed here: make it first with
 #   python -m demwarp.scenario scenarios/reduced/bed.yaml
-# The cases: h = 0.05 and 0.2 m at eight impact points (the late-time statistics), h = 0.02 and 0.1 m at three,
+# The cases: h = 0.05 and 0.2 m at eight impact points (the late-time statistics, each point also with
+# contact.pair_history: keep_until_rebuild, LIGGGHTS' bookkeeping), h = 0.02 and 0.1 m at three,
 # friction off (mu = 0, mu_gg = 0) at h = 0.05 m and spin about y (K_w/K_v = 0.5, 2) at h = 0.1 m at three. The
 # points lie within 3 mm of the axis (the sphere is 5 mm, the cylinder 40 mm). LIGGGHTS runs the same list from this
 # file (benchmarks/reduced_study.py liggghts), with the same run ids. In slots, on the CPU:
@@ -10,24 +11,42 @@
 base: impact.yaml
 out: ../../runs/reduced/demwarp
 device: cpu
-impact_keys: [stages.impact, stages.relax, interactions]
+impact_keys: [stages.impact, stages.relax, interactions, contact]
 runs:
+  # h = 0.05 and 0.2 m at eight points, each in the default bookkeeping and in LIGGGHTS' (keep_until_rebuild:
+  # a separated pair keeps its springs until the next rebuild), side by side (the late-time question)
   - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[0, 0]"}
+  - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[0, 0]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[0.003, 0]"}
+  - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[0.003, 0]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[0, 0.003]"}
+  - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[0, 0.003]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[-0.003, 0]"}
+  - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[-0.003, 0]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[0, -0.003]"}
+  - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[0, -0.003]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[0.002, 0.002]"}
+  - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[0.002, 0.002]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[-0.002, 0.002]"}
+  - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[-0.002, 0.002]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[0.002, -0.002]"}
+  - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[0.002, -0.002]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[0, 0]"}
+  - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[0, 0]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[0.003, 0]"}
+  - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[0.003, 0]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[0, 0.003]"}
+  - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[0, 0.003]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[-0.003, 0]"}
+  - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[-0.003, 0]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[0, -0.003]"}
+  - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[0, -0.003]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[0.002, 0.002]"}
+  - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[0.002, 0.002]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[-0.002, 0.002]"}
+  - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[-0.002, 0.002]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[0.002, -0.002]"}
+  - {stages.impact.projectile.drop_height: 0.2, stages.impact.projectile.position: "[0.002, -0.002]", contact.pair_history: keep_until_rebuild}
   - {stages.impact.projectile.drop_height: 0.02, stages.impact.projectile.position: "[0, 0]"}
   - {stages.impact.projectile.drop_height: 0.02, stages.impact.projectile.position: "[0.003, 0]"}
   - {stages.impact.projectile.drop_height: 0.02, stages.impact.projectile.position: "[0, 0.003]"}
