@@ -15,7 +15,8 @@ contact history, as demwarp's impact scene reads them), the projectile just abov
 V_p = sqrt(2 g h) and the spin the run asks, held while the bed relaxes as long as demwarp's relax stage, then the
 impact window of demwarp's stage (a fixed 60 ms), the projectile dumped every as many steps as demwarp samples
 it. What stays of a run: ``benchmarks/liggghts/reduced/runs/<run>/`` with the LIGGGHTS log (the thermo lines),
-the projectile's series (``projectile.npz``) and the final grains' positions (``grains.npz``, float32).
+its measures (``run.json``, of the full series and the final grains) and the projectile's series every tenth
+sample (``projectile.npz``).
 
 **The analysis** (:func:`measure`), the same for both engines: the measures of
 :func:`demwarp.analysis.projectile_metrics` (δ, rebound, the stopping times, the peak deceleration) from the
@@ -56,6 +57,8 @@ DEMWARP_TABLE = DOCS / "demwarp.csv"
 LIGGGHTS_TABLE = LIG / "results.csv"
 #: the window of the projectile's horizontal speed, from the first contact [s]
 LATERAL_WINDOW = (0.015, 0.05)
+#: a LIGGGHTS run keeps its projectile series every this many samples (its measures come from the full series)
+KEEP_EVERY = 10
 #: LIGGGHTS atom types: grains, the projectile (walls are type 3 in the deck)
 SAND, STEEL = 1, 2
 
@@ -235,14 +238,21 @@ def run_liggghts(case, bed, work) -> dict:
     grains = read_final(work / "final.dump")
     keep = LIG / "runs" / case["run"]
     keep.mkdir(parents=True, exist_ok=True)
-    np.savez_compressed(keep / "projectile.npz", **series)
-    np.savez_compressed(keep / "grains.npz", x=grains["x"].astype(np.float32), radius=grains["radius"])
     log = (work / "log.liggghts").read_text().splitlines()
     (keep / "log.liggghts").write_text("\n".join(line for line in log if "WARNING" not in line) + "\n")
     meta = {"run": case["run"], "overrides": case["overrides"], "variables": var, "projectile": proj,
             "wall_s": wall, "date": datetime.date.today().isoformat(), "engine": "LIGGGHTS 3.8 (Debian), 1 core"}
-    (keep / "run.json").write_text(json.dumps(meta, indent=1, default=float))
+    keep_liggghts_run(case, keep, meta, series, grains)
     return meta
+
+
+def keep_liggghts_run(case, keep, meta, series, grains):
+    """What stays of a LIGGGHTS run (small enough for the repository): run.json with its measures (of the full
+    series and the final grains, :func:`measure`) and the projectile's series every :data:`KEEP_EVERY` samples."""
+    meta = {**meta, "measures": _liggghts_measure(case, meta, series, grains)}
+    (keep / "run.json").write_text(json.dumps(meta, indent=1, default=float))
+    np.savez_compressed(keep / "projectile.npz", every=KEEP_EVERY, **{k: v[::KEEP_EVERY] for k, v in series.items()})
+    (keep / "grains.npz").unlink(missing_ok=True)
 
 
 def read_dump(path, dt) -> dict:
@@ -271,25 +281,32 @@ def read_final(path) -> dict:
     return {"x": rows[sand, 2:5], "radius": rows[sand, 5]}
 
 
-def liggghts_measures(case, bed) -> dict:
-    """:func:`measure` of a kept LIGGGHTS run."""
-    keep = LIG / "runs" / case["run"]
-    s = np.load(keep / "projectile.npz")
-    grains = np.load(keep / "grains.npz")
-    meta = json.loads((keep / "run.json").read_text())
+def _liggghts_measure(case, meta, series, grains) -> dict:
+    """:func:`measure` of a LIGGGHTS run's full series and final grains (the bed file's surface height)."""
+    bed = read_bed()
     proj = meta["projectile"]
     scene = case["scene"]
     gravity = float(np.linalg.norm(scene.gravity))
     mass = proj["density"] * math.pi / 6 * proj["diameter"] ** 3
-    contact = s["force_total"] - mass * np.asarray(scene.gravity)
+    contact = series["force_total"] - mass * np.asarray(scene.gravity)
     contact[np.linalg.norm(contact, axis=1) < 1e-6 * mass * gravity] = 0.0
-    out = measure(s["time"], s["position"], s["velocity"], contact, surface=bed["surface"],
-                  radius=0.5 * proj["diameter"], mass=mass, gravity=gravity,
-                  rest_speed=_stage(scene, "impact").rest_speed, grains_x=grains["x"].astype(float),
-                  grains_radius=grains["radius"], container=scene.container,
-                  centre=_stage(scene, "impact").projectile.position)
-    out.update(wall_s=meta["wall_s"], date=meta["date"])
-    return out
+    impact = _stage(scene, "impact")
+    return measure(series["time"], series["position"], series["velocity"], contact, surface=bed["surface"],
+                   radius=0.5 * proj["diameter"], mass=mass, gravity=gravity, rest_speed=impact.rest_speed,
+                   grains_x=np.asarray(grains["x"], dtype=float), grains_radius=grains["radius"],
+                   container=scene.container, centre=impact.projectile.position)
+
+
+def liggghts_measures(case, bed) -> dict:
+    """The measures of a kept LIGGGHTS run (one kept whole by an older driver is measured and trimmed first)."""
+    keep = LIG / "runs" / case["run"]
+    meta = json.loads((keep / "run.json").read_text())
+    if "measures" not in meta:
+        with np.load(keep / "projectile.npz") as s, np.load(keep / "grains.npz") as g:
+            series, grains = dict(s), dict(g)
+        keep_liggghts_run(case, keep, meta, series, grains)
+        meta = json.loads((keep / "run.json").read_text())
+    return {**meta["measures"], "wall_s": meta["wall_s"], "date": meta["date"]}
 
 
 def demwarp_measures(case, bed) -> dict | None:
