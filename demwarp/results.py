@@ -69,16 +69,22 @@ def open_result(path) -> Result:
 
 def run_row(result: Result) -> dict:
     """One row of a results table: the run's name and directory, its impact parameters (drop height h,
-    projectile diameter, V_p, spin ω, K_ω/K_v, spin axis label, the friction of each material pair) and every
-    ``/results`` measure, plus the revolution angle α about the spin axis."""
+    projectile diameter, V_p, spin ω, K_ω/K_v, spin axis label), the restitution and friction of each material
+    pair, each material's E, ν and ρ, and every ``/results`` measure, plus the revolution angle α about the spin
+    axis."""
     sc = result.scene
     row = {"name": sc.name, "run": str(__import__("pathlib").Path(result.path).parent),
            "device_name": str(result.file["h5md/creator"].attrs.get("device", ""))}
     for inter in sc.interactions:
         a, b = inter.between
+        row[f"restitution_{a}_{b}"] = inter.restitution
         row[f"friction_{a}_{b}"] = inter.friction
         row[f"rolling_friction_{a}_{b}"] = inter.rolling_friction
-    row.update(_friction_by_role(result))
+    for name, mat in sc.materials.items():
+        row[f"youngs_modulus_{name}"] = mat.youngs_modulus
+        row[f"poisson_ratio_{name}"] = mat.poisson_ratio
+        row[f"density_{name}"] = mat.density
+    row.update(_pairs_by_role(result))
     row.update(result.results)
     if any(s.kind == "impact" for s in sc.stages):
         spec = result.impact_spec()
@@ -99,10 +105,12 @@ def run_row(result: Result) -> dict:
     return row
 
 
-def _friction_by_role(result: Result) -> dict:
-    """The friction of each pair by the roles of its bodies, whatever the materials are named: ``friction_grains``
-    and ``rolling_friction_grains`` (grain-grain), ``..._projectile`` (grain-projectile, for a run with an
-    impact) and ``..._wall`` (grain-container). NaN where the scene has no such pair."""
+def _pairs_by_role(result: Result) -> dict:
+    """The restitution and friction of each pair by the roles of its bodies, whatever the materials are named:
+    ``restitution_grains``, ``friction_grains`` and ``rolling_friction_grains`` (grain-grain), ``..._projectile``
+    (grain-projectile, for a run with an impact) and ``..._wall`` (grain-container), and the material of each role
+    (``youngs_modulus_<role>`` [Pa], ``poisson_ratio_<role>``, ``density_<role>`` [kg/m³]). NaN where the scene
+    has no such pair."""
     sc = result.scene
     pairs = {frozenset(i.between): i for i in sc.interactions}
     grains = sc.grains.material
@@ -116,8 +124,12 @@ def _friction_by_role(result: Result) -> dict:
     row = {}
     for role, other in roles.items():
         inter = pairs.get(frozenset((grains, other)))
+        row[f"restitution_{role}"] = inter.restitution if inter else float("nan")
         row[f"friction_{role}"] = inter.friction if inter else float("nan")
         row[f"rolling_friction_{role}"] = inter.rolling_friction if inter else float("nan")
+        mat = sc.materials.get(other) if other is not None else None
+        for key in ("youngs_modulus", "poisson_ratio", "density"):
+            row[f"{key}_{role}"] = getattr(mat, key) if mat else float("nan")
     return row
 
 

@@ -7,22 +7,40 @@ import math
 
 import numpy as np
 
+#: the container shapes with side walls (a ``floor`` or ``none`` container has none: a heap, a free cloud)
+WALLED = ("cylinder", "box")
+
 
 def container_area(container) -> float:
-    """Cross-section of the container [m²] (cylinder π D²/4, box l_x l_y)."""
+    """Cross-section of the container [m²] (cylinder π D²/4, box l_x l_y); ValueError, naming the shape, for a
+    container without side walls (its grains fill no fixed area: a packing fraction needs one)."""
     if container.shape == "cylinder":
         return math.pi * container.diameter**2 / 4
     if container.shape == "box":
         return float(container.size[0] * container.size[1])
-    raise ValueError(f"no cross-section for a container of shape {container.shape}")
+    raise ValueError(f"a container of shape {container.shape!r} has no side walls, so no cross-section: a bulk "
+                     f"packing fraction needs a cylinder or a box")
+
+
+def half_width(container, position, cell) -> float:
+    """Half the side [m] of the square that covers the bed: the container's (cylinder D/2, box max(l)/2) or, for a
+    container without side walls, the grains' footprint about the axis plus one ``cell``."""
+    if container.shape == "cylinder":
+        return 0.5 * container.diameter
+    if container.shape == "box":
+        return 0.5 * max(container.size)
+    xy = np.abs(np.asarray(position, dtype=float)[:, :2])
+    return (float(xy.max()) if xy.size else 0.0) + cell
 
 
 def inside_walls(xy, container, margin):
-    """Mask of points farther than ``margin`` from the container's side walls."""
+    """Mask of points farther than ``margin`` from the container's side walls (every point, without side walls)."""
     if container.shape == "cylinder":
         return np.hypot(xy[:, 0], xy[:, 1]) <= 0.5 * container.diameter - margin
-    lx, ly = container.size
-    return (np.abs(xy[:, 0]) <= 0.5 * lx - margin) & (np.abs(xy[:, 1]) <= 0.5 * ly - margin)
+    if container.shape == "box":
+        lx, ly = container.size
+        return (np.abs(xy[:, 0]) <= 0.5 * lx - margin) & (np.abs(xy[:, 1]) <= 0.5 * ly - margin)
+    return np.ones(len(xy), dtype=bool)
 
 
 def column_tops(position, radius, container, cell, margin):
@@ -31,7 +49,7 @@ def column_tops(position, radius, container, cell, margin):
 
     Returns (column centres (M, 2) [m], tops (M,) [m]; NaN for an empty column).
     """
-    half = 0.5 * (container.diameter if container.shape == "cylinder" else max(container.size))
+    half = half_width(container, position, cell)
     n = max(1, int(math.ceil(2 * half / cell)))
     edges = -half + cell * np.arange(n + 1)
     centres = np.array([(0.5 * (edges[i] + edges[i + 1]), 0.5 * (edges[j] + edges[j + 1]))
@@ -64,7 +82,10 @@ def core_packing_fraction(position, radius, container, height, margin) -> float:
     """φ in a core region: farther than ``margin`` from the side walls, the floor and the surface at
     ``height``. Grains count by the volume of their sphere when their centre is in the core (an
     estimate, unbiased for a core many grains wide). NaN where the core is less than two of the largest grains
-    thick or wide (the estimate there counts whole spheres for a slab thinner than they are)."""
+    thick or wide (the estimate there counts whole spheres for a slab thinner than they are); ValueError for a
+    container without side walls (no core to bound)."""
+    if container.shape not in WALLED:
+        container_area(container)  # (raises, naming the shape)
     if container.shape == "cylinder":
         r = 0.5 * container.diameter - margin
         area = math.pi * r * r

@@ -7,16 +7,17 @@ import math
 
 import numpy as np
 
-from .bed import column_tops, inside_walls
+from .bed import column_tops, half_width, inside_walls
 
 
 def surface_height_map(position, radius, container, cell, margin=0.0):
     """The bed's surface as a height map: the top of the highest grain (z + R) [m] in each square column of
-    side ``cell`` [m] (NaN outside the container, within ``margin`` of its walls, or where a column is empty).
+    side ``cell`` [m] (NaN outside the container, within ``margin`` of its walls, or where a column is empty; a
+    container without side walls is covered as far as its grains reach).
 
     Returns (x centres (n,), y centres (n,), heights (n, n) indexed [iy, ix]) [m] — the study's Fig. 9 top view.
     """
-    half = 0.5 * (container.diameter if container.shape == "cylinder" else max(container.size))
+    half = half_width(container, position, cell)
     n = max(1, int(math.ceil(2 * half / cell)))
     mids = -half + cell * (np.arange(n) + 0.5)
     ix = np.clip(np.floor((position[:, 0] + half) / cell).astype(int), 0, n - 1)

@@ -163,10 +163,13 @@ class WriterH5MD:
         _append(obs[name], step, time, value)
 
     def results(self, results: dict):
-        """Write ``/results`` attributes (SI; docs/design.md §7)."""
-        g = self.file.require_group("results")
+        """Write ``/results`` attributes (SI; docs/design.md §7) and their units (``/results/units``, the same names;
+        :data:`demwarp.io.schema.RESULT_UNITS`)."""
+        g = self.file.require_group(schema.RESULTS)
+        units = self.file.require_group(schema.RESULT_UNITS_GROUP)
         for k, v in results.items():
             g.attrs[k] = v
+            units.attrs[k] = schema.RESULT_UNITS.get(k, "")
         self.file.flush()
 
     def projectile_series(self) -> dict:

@@ -40,6 +40,13 @@ class Result:
         return {k: float(v) for k, v in self.file["results"].attrs.items()} if "results" in self.file else {}
 
     @property
+    def result_units(self) -> dict:
+        """The unit of each ``/results`` measure (``/results/units``; empty for a file written before them)."""
+        if schema.RESULT_UNITS_GROUP not in self.file:
+            return {}
+        return {k: str(v) for k, v in self.file[schema.RESULT_UNITS_GROUP].attrs.items()}
+
+    @property
     def stages(self) -> dict:
         """``/stages/<NN_kind>`` attributes (steps, wall time, simulated times, stage results) by stage name."""
         if "stages" not in self.file:
@@ -57,7 +64,11 @@ class Result:
         return schema.projectile("position") in self.file
 
     def projectile_series(self) -> dict:
-        """The projectile's samples: time [s] (S,), position, velocity, angular_velocity, force, torque (S, 3)."""
+        """The projectile's samples: time [s] (S,), position, velocity, angular_velocity, force, torque (S, 3);
+        ValueError for a run without a projectile."""
+        if not self.has_projectile:
+            raise ValueError(f"{self.path}: the run has no projectile (its scene has no impact stage, or the impact "
+                             f"has not started)")
         g = self.file[schema.projectile()]
         out = {"time": g["position/time"][...]}
         for name in schema.PROJECTILE_FIELDS:

@@ -170,7 +170,8 @@ def ensure_room(folder, nbytes: float, what: str, file=None):
     left = room_left(folder, file)
     if nbytes * 1.2 + 65536 > left:  # (with room for HDF5's own metadata)
         raise OutputError(f"no room to write {what} in {folder} ({nbytes / 1e6:.1f} MB needed, {left / 1e6:.1f} MB "
-                          f"left on the disk or under the file-size limit): free some space; the last complete checkpoint is kept")
+                          f"left on the disk or under the file-size limit): free some space; the last complete "
+                          f"checkpoint is kept")
 
 
 def no_space(exc: OSError) -> bool:

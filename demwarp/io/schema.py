@@ -35,6 +35,16 @@ UNITS = {
     "projectile/force": "N", "projectile/torque": "N m",
 }
 
+#: the unit of every ``/results`` measure (written beside them as the attributes of ``/results/units``)
+RESULT_UNITS = {
+    "surface_height": "m", "packing_fraction": "1", "packing_fraction_core": "1", "t_contact": "s",
+    "penetration_depth": "m", "final_depth": "m", "rebound": "m", "first_stop_time": "s", "final_stop_time": "s",
+    "stopping_time": "s", "peak_deceleration": "m s-2", "crater_diameter": "m", "floor_gap": "m",
+    "reached_floor": "1",
+}
+RESULTS = "results"
+RESULT_UNITS_GROUP = "results/units"
+
 
 def particles(group: str, field: str = "") -> str:
     """The path of ``/particles/<group>[/<field>]``."""
