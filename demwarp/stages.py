@@ -42,8 +42,11 @@ def stage_settle(runner, stage, index):
     solver.override_friction(stage.friction, stage.rolling_friction)
     reached = {"value": False}
 
+    def energy(obs):
+        return obs.kinetic_translational if stage.energy == "translational" else obs.kinetic_energy
+
     def settled(obs):
-        reached["value"] = obs.kinetic_energy / n < stage.kinetic_energy_per_grain
+        reached["value"] = energy(obs) / n < stage.kinetic_energy_per_grain
         return reached["value"]
 
     try:
@@ -53,9 +56,11 @@ def stage_settle(runner, stage, index):
         solver.restore_friction()
     obs = solver.observables()
     if not reached["value"]:
-        log.warning("settle: kinetic energy per grain %.3g J is still above %.3g J after max_time = %g s",
-                    obs.kinetic_energy / n, stage.kinetic_energy_per_grain, stage.max_time)
+        log.warning("settle: %s kinetic energy per grain %.3g J is still above %.3g J after max_time = %g s",
+                    stage.energy, energy(obs) / n, stage.kinetic_energy_per_grain, stage.max_time)
     info = {"kinetic_energy_per_grain": obs.kinetic_energy / n, "settled": bool(reached["value"])}
+    if stage.energy == "translational":
+        info["translational_energy_per_grain"] = obs.kinetic_translational / n
     c = runner.sim.scene.container
     if c.shape in ("cylinder", "box") and runner.sim.state.grain_count:
         h = runner.sim.state.to_host(("x", "radius"))

@@ -174,3 +174,35 @@ def test_settled_bed_seeds_new_scenes(bed_run, tmp_path, capsys):
             last = a["particles/grains/position/value"][-1]
             first = b["particles/grains/position/value"][0]
             np.testing.assert_allclose(first, last, rtol=0, atol=1e-6)
+
+
+SPINNER = """
+name: spinner
+precision: float64
+time_step: {{rayleigh_fraction: 0.1}}
+materials:
+  sand: {{youngs_modulus: 1.0e7, poisson_ratio: 0.3, density: 2600}}
+  wall: {{youngs_modulus: 2.0e11, poisson_ratio: 0.3, density: 7865}}
+interactions:
+  - {{between: [sand, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.1}}
+container: {{shape: floor, material: wall}}
+grains:
+  material: sand
+  inline:
+    - {{position: [0.0, 0.0, 0.001], radius: 0.001, angular_velocity: [0.0, 0.0, 60.0]}}
+stages:
+  - settle: {{max_time: 0.02, kinetic_energy_per_grain: 1.0e-12, check_every: 0.002, energy: {energy}}}
+output: {{observables_every: 100, snapshot_every: 0, vtk: false}}
+"""
+
+
+@pytest.mark.parametrize("energy,settles", [("translational", True), ("total", False)])
+def test_a_grain_spinning_about_the_normal_settles_by_its_translational_energy(tmp_path, energy, settles):
+    """Torsion is unresisted (LIGGGHTS' default): a grain on the floor spinning about z keeps its rotational energy,
+    so only the translational test ends the settle."""
+    (tmp_path / "s.yaml").write_text(SPINNER.format(energy=energy))
+    assert main([str(tmp_path / "s.yaml"), "--quiet", "--device", "cpu", "--out", str(tmp_path / "run")]) == 0
+    with h5py.File(tmp_path / "run" / "result.h5", "r") as f:
+        stage = dict(f["stages/00_settle"].attrs)
+    assert bool(stage["settled"]) is settles
+    assert stage["kinetic_energy_per_grain"] > 1e-9  # (the spin is still there)

@@ -115,7 +115,9 @@ class StageSettle:
     """``settle``: fall under gravity until the kinetic energy per grain is below ``kinetic_energy_per_grain``
     [J] (checked every ``check_every`` [s]) or ``max_time`` [s] has passed. ``friction`` and
     ``rolling_friction``, when given, replace μ and μ_r of every interaction during this stage (how the beds of
-    scenarios/paper set their packing fraction, README: The study at full scale)."""
+    scenarios/paper set their packing fraction, docs/study/full_scale.md). ``energy``: the kinetic energy the test
+    reads, ``total`` or ``translational`` (a heap whose floor grains spin about z without twisting resistance, whose
+    rotational energy never decays, comes to rest by it)."""
 
     kind = "settle"
     max_time: float = 1.0
@@ -123,6 +125,7 @@ class StageSettle:
     check_every: float = 0.005
     friction: float | None = None
     rolling_friction: float | None = None
+    energy: str = "total"
 
 
 @dataclass(frozen=True)

@@ -323,6 +323,7 @@ def _settle(c, bd, path, line, names) -> StageSettle:
         check_every=c.number(bd, "check_every", path, d("check_every"), lo=0.0, lo_open=True),
         friction=c.number(bd, "friction", path, d("friction"), lo=0.0, allow_none=True),
         rolling_friction=c.number(bd, "rolling_friction", path, d("rolling_friction"), lo=0.0, allow_none=True),
+        energy=c.choice(bd, "energy", path, d("energy"), ("total", "translational")),
     )
 
 
