@@ -75,3 +75,26 @@ def test_results_carry_their_units(pipeline_run):
     assert values and set(units) == set(values)
     assert all(units[k] == schema.RESULT_UNITS[k] for k in values)
     assert units["penetration_depth"] == "m" and units["peak_deceleration"] == "m s-2"
+
+
+@pytest.mark.parametrize("alpha", [25.0, 33.0])
+def test_the_angle_of_repose_of_a_synthetic_cone(alpha):
+    """Grains 1 mm wide whose tops trace a cone of angle ``alpha`` on a floor: the flank fit and H/R give it."""
+    r = 0.5e-3
+    g = np.arange(-0.02, 0.0201, 2 * r)
+    gx, gy = np.meshgrid(g, g)
+    rho = np.hypot(gx, gy).ravel()
+    top = 0.01 - rho * np.tan(np.radians(alpha))
+    keep = top > r
+    x = np.column_stack([gx.ravel()[keep], gy.ravel()[keep], top[keep] - r])
+    got = analysis.angle_of_repose(x, np.full(len(x), r), Container(shape="floor", material="wall"), cell=2 * r)
+    assert got["angle_of_repose"] == pytest.approx(alpha, abs=1.0)
+    assert got["angle_of_repose_sd"] < 1.5
+    assert got["angle_height_ratio"] == pytest.approx(alpha, abs=2.5)
+    assert got["heap_height"] == pytest.approx(0.01, abs=2 * r)
+
+
+def test_a_flat_bed_has_no_angle_of_repose():
+    x = np.array([[0.0, 0.0, 0.0005], [0.001, 0.0, 0.0005]])
+    with pytest.raises(ValueError, match="too few columns"):
+        analysis.angle_of_repose(x, np.full(2, 0.0005), Container(shape="floor", material="wall"), cell=0.001)
