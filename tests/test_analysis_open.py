@@ -43,7 +43,7 @@ def _heap():
 def test_surface_and_profile_of_a_bed_without_side_walls(shape):
     x, r = _heap()
     container = Container(shape=shape, material="wall")
-    xs, ys, h = analysis.surface_height_map(x, r, container, cell=0.001)
+    _xs, _ys, h = analysis.surface_height_map(x, r, container, cell=0.001)
     assert np.nanmax(h) == pytest.approx(0.0038)
     rad, prof = analysis.crater_profile(x, r, container, cell=0.001, margin=0.0, bin_width=0.001)
     assert np.isfinite(prof).any() and len(rad) == len(prof)
