@@ -142,8 +142,8 @@ def main(argv=None):
     if a.replot:
         replot(a.replot, a.plot)
         return
-    from demwarp.grains import GrainSet, write_grain_csv
-    from demwarp.simulation import init_warp
+    from demwarp.core.grains import GrainSet, write_grain_csv
+    from demwarp.core.simulation import init_warp
 
     wp = init_warp()
     work = pathlib.Path(tempfile.mkdtemp(prefix="demwarp-accuracy-"))

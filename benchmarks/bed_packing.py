@@ -88,7 +88,7 @@ def main(argv=None):
     p.add_argument("--out", default=str(HERE / "results"))
     p.add_argument("--tag", default="")
     a = p.parse_args(argv)
-    from demwarp.simulation import init_warp
+    from demwarp.core.simulation import init_warp
 
     wp = init_warp()
     dev = wp.get_device(a.device)

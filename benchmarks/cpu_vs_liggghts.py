@@ -77,8 +77,8 @@ def main(argv=None):
     args = ap.parse_args(argv)
 
     from demwarp.config import load_scene
-    from demwarp.grains import read_grain_h5
-    from demwarp.simulation import Simulation
+    from demwarp.core.grains import read_grain_h5
+    from demwarp.core.simulation import Simulation
 
     bed = Path(args.bed)
     if not bed.exists():

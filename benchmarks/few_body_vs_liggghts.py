@@ -108,8 +108,8 @@ def run_demwarp(grains, sphere, dt, steps, every, precision, as_projectile, work
                 pair_history="zero_at_separation") -> dict:
     """demwarp's trajectory, laid out as :func:`run_liggghts`'s (every ``every`` steps, from step ``every``)."""
     from demwarp.config import load_scene_text
-    from demwarp.projectile import Projectiles
-    from demwarp.simulation import Simulation
+    from demwarp.core.projectile import Projectiles
+    from demwarp.core.simulation import Simulation
 
     rows = ["x,y,z,radius,material,vx,vy,vz,wx,wy,wz"]
     rows += [f"{x!r},{y!r},{z!r},{R_GRAIN!r},sand,0,0,0,0,0,0" for x, y, z in grains]

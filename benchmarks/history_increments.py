@@ -62,7 +62,7 @@ def main(argv=None):
     from throughput import SCENE, stacked_bed
 
     from demwarp.config import load_scene_text
-    from demwarp.simulation import Simulation, init_warp
+    from demwarp.core.simulation import Simulation, init_warp
 
     wp = init_warp()
     grains, width, _ = stacked_bed(1, HERE / "data" / "tile.npz")

@@ -108,7 +108,7 @@ def write_beds(work, n_target, realisations):
     Returns (file names, box width [m], grain count)."""
     from throughput import stacked_bed
 
-    from demwarp.grains import GrainSet, write_grain_csv
+    from demwarp.core.grains import GrainSet, write_grain_csv
 
     bed, width, _ = stacked_bed(n_target, HERE / "data" / "tile.npz")
     n = bed.count
@@ -214,7 +214,7 @@ def main(argv=None):
     cfg = dict(QUICK if a.quick else STANDARD)
     if a.realisations:
         cfg["realisations"] = a.realisations
-    from demwarp.simulation import init_warp
+    from demwarp.core.simulation import init_warp
 
     wp = init_warp()
     sys.path.insert(0, str(HERE))

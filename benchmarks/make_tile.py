@@ -20,7 +20,7 @@ def main():
     scene = HERE / "data" / "tile.yaml"
     out = HERE.parent / "runs" / "benchmark-tile"
     subprocess.run([sys.executable, "-m", "demwarp.scenario", str(scene), "--out", str(out), "--quiet"], check=True)
-    from demwarp.grains import read_grain_h5
+    from demwarp.core.grains import read_grain_h5
 
     g = read_grain_h5(out / "checkpoint.h5", ["sand", "wall"], "tile")
     top = float(np.max(g.position[:, 2] + g.radius))

@@ -196,7 +196,7 @@ def write_data(path, bed, proj):
 def liggghts_vars(case, bed) -> tuple:
     """The deck's variables for ``case`` and the projectile it places (demwarp's placement and spin)."""
     from demwarp import analysis
-    from demwarp.stages import clear_height
+    from demwarp.pipeline.stages import clear_height
 
     scene = case["scene"]
     relax, impact = _stage(scene, "relax"), _stage(scene, "impact")

@@ -82,7 +82,7 @@ def main(argv=None):
     p.add_argument("--sweep-steps", type=int, default=20_000)
     p.add_argument("--out", default=str(HERE / "results"))
     a = p.parse_args(argv)
-    from demwarp.simulation import init_warp
+    from demwarp.core.simulation import init_warp
 
     wp = init_warp()
     drift = [energy_drift(a.device, prec, a.steps) for prec in ("float64", "float32")]

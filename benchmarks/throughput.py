@@ -89,7 +89,7 @@ def tile_copies(x, r, side, height, nx, nz):
 def stacked_bed(n_target: int, tile_path: pathlib.Path):
     """Mirrored copies of the tile side by side in one layer (see :func:`tile_copies`): about ``n_target`` grains
     in a settled bed one tile deep. Returns (GrainSet, box width [m], surface height [m])."""
-    from demwarp.grains import GrainSet
+    from demwarp.core.grains import GrainSet
 
     tile = np.load(tile_path)
     x, r, side, height = tile["x"], tile["radius"], float(tile["side"]), float(tile["height"])
@@ -109,8 +109,8 @@ def build(n_target, device, precision, friction, skin, block, graph, tile_path, 
           slot_layout="auto"):
     """A Simulation of the stacked bed with the projectile placed on its surface, moving down."""
     from demwarp.config import load_scene_text
-    from demwarp.projectile import Projectiles
-    from demwarp.simulation import Simulation
+    from demwarp.core.projectile import Projectiles
+    from demwarp.core.simulation import Simulation
 
     grains, width, _ = stacked_bed(n_target, tile_path)
     mu, mur, mu_ss, mur_ss = (0.5, 0.05, 0.52, 0.3) if friction else (0.0, 0.0, 0.0, 0.0)
@@ -308,7 +308,7 @@ def main(argv=None):
     p.add_argument("--out", default=str(HERE / "results"))
     p.add_argument("--tag", default="")
     a = p.parse_args(argv)
-    from demwarp.simulation import init_warp
+    from demwarp.core.simulation import init_warp
 
     wp = init_warp()
     graph = {"auto": None, "on": True, "off": False}[a.graph]

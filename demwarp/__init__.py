@@ -4,7 +4,7 @@
 scene from Python (:mod:`demwarp.api`). The public modules: ``demwarp.api`` (``run``),
 ``demwarp.config`` (scene files), ``demwarp.scenario`` (the command line and ``run_scene``), ``demwarp.sweep``
 (sweeps), ``demwarp.results`` (reading runs), ``demwarp.analysis`` (measures), ``demwarp.plot`` (the study's
-figure types), ``demwarp.grains`` (grain files), ``demwarp.workspace`` (where notebooks read runs and write figures),
+figure types), ``demwarp.core.grains`` (grain files), ``demwarp.workspace`` (where notebooks read runs and write figures),
 ``demwarp.view`` (a run in ParaView). The architecture, one concept per module, is in docs/design.md.
 """
 

@@ -18,7 +18,7 @@ from .errors import ConfigError
 def gpu_count() -> int:
     """CUDA devices Warp sees here (0 without a driver)."""
     try:
-        from .simulation import init_warp
+        from .core.simulation import init_warp
 
         return init_warp().get_cuda_device_count()
     except Exception:  # noqa: BLE001  (no Warp CUDA: the CPU does the work)

@@ -1,6 +1,6 @@
 """A grain population on the host: positions, radii, materials, velocities and spins as plain numpy.
 
-:class:`demwarp.state.State` puts it on the device; :mod:`demwarp.grains` builds one from a scene.
+:class:`demwarp.core.state.State` puts it on the device; :mod:`demwarp.core.grains` builds one from a scene.
 """
 
 from __future__ import annotations

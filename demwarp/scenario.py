@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 
 from .errors import ConfigError, DemwarpError, OutputError
-from .runner import Interrupted
+from .pipeline.runner import Interrupted
 
 log = logging.getLogger("demwarp")
 
@@ -76,7 +76,7 @@ def _on_signal(signum, frame):
 
 def run_scene(scene, *, device=None, out=None, quiet=False, resume=None, overwrite=False):
     """Run every stage of ``scene`` (or continue from the checkpoint in the folder ``resume``; ``scene``, if given
-    then, must be the run's own); returns the :class:`demwarp.runner.Runner` (closed). The output folder is locked
+    then, must be the run's own); returns the :class:`demwarp.pipeline.runner.Runner` (closed). The output folder is locked
     for the run (a second run there is refused); a new run refuses a folder that holds another run unless
     ``overwrite``."""
     from .io.run_dir import RunDirectory
@@ -89,8 +89,8 @@ def run_scene(scene, *, device=None, out=None, quiet=False, resume=None, overwri
     if resume is not None:
         with RunDirectory(resume, mode="resume", option="--resume"):
             return _resume(resume, device, quiet, given=scene)
-    from .simulation import Simulation
-    from .stages import model_needs
+    from .core.simulation import Simulation
+    from .pipeline.stages import model_needs
 
     sim = Simulation.from_scene(scene, device=device, check_overlaps=True, needs=model_needs(scene))  # (bad input
     # stops before any file)
@@ -103,9 +103,9 @@ def run_scene(scene, *, device=None, out=None, quiet=False, resume=None, overwri
 def _resume(folder, device, quiet, given=None):
     """Continue the run in ``folder`` from its checkpoint (which must belong to its result file; a ``given`` scene
     must be the one stored in it)."""
+    from .core.simulation import restore
     from .io.checkpoint import checkpoint_scene, read_checkpoint, result_run_id
-    from .simulation import restore
-    from .stages import model_needs
+    from .pipeline.stages import model_needs
 
     folder = Path(folder)
     data = read_checkpoint(folder / "checkpoint.h5", where="--resume")
@@ -163,8 +163,8 @@ def _check_same_scene(given, stored, folder):
 
 def _run(sim, folder, quiet, *, data, run_id):
     """The stages of ``sim``'s scene from where ``data`` (a checkpoint, or None) left off, written to ``folder``."""
-    from .runner import Runner
-    from .stages import STAGES
+    from .pipeline.runner import Runner
+    from .pipeline.stages import STAGES
 
     scene = sim.scene
     runner = Runner(sim, folder, quiet=quiet, resume=data, run_id=run_id)

@@ -51,7 +51,7 @@ def make_cell_kernels(scalar):
     def owns(id_i: int, id_j: int) -> bool:
         """Whether the pair of stable ids (id_i, id_j) sits in id_i's row of a half list: the smaller id's when
         id_i + id_j is even, the larger's when odd, so that every row holds about half its neighbours whatever
-        the numbering (mirrored on the host by :func:`demwarp.contacts.owner_is_first`)."""
+        the numbering (mirrored on the host by :func:`demwarp.core.contacts.owner_is_first`)."""
         if (id_i + id_j) % 2 == 0:
             return id_i < id_j
         return id_i > id_j

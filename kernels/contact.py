@@ -13,7 +13,7 @@ import warp as wp
 
 from .types import ContactSwitches
 
-# Rolling-resistance models (docs/physics.md §4); mirrored by demwarp.model.RollingModel.
+# Rolling-resistance models (docs/physics.md §4); mirrored by demwarp.core.model.RollingModel.
 ROLLING_NONE = wp.constant(0)
 ROLLING_EPSD2 = wp.constant(1)
 ROLLING_CDT = wp.constant(2)

@@ -12,7 +12,7 @@ _kernels = {}
 
 
 def make_grid_kernels(scalar):
-    """Return every kernel :class:`demwarp.contacts.Contacts` launches, for one scalar type, as one namespace."""
+    """Return every kernel :class:`demwarp.core.contacts.Contacts` launches, for one scalar type, as one namespace."""
     if scalar not in _kernels:
         cells, history, reorder = make_cell_kernels(scalar), make_history_kernels(scalar), make_reorder_kernels(scalar)
         _kernels[scalar] = Namespace(

@@ -5,7 +5,7 @@ Built per scalar type by :func:`make_types`; the solver fills them (arrays are r
 
 import warp as wp
 
-# slots of the error word (int32[4]) that the kernels raise and demwarp.solver reads once per step block
+# slots of the error word (int32[4]) that the kernels raise and demwarp.core.solver reads once per step block
 ERROR_NONFINITE = wp.constant(0)  # a non-finite position or velocity
 ERROR_OVERLAP = wp.constant(1)  # an overlap above the solver's max_overlap_ratio
 ERROR_CAPACITY = wp.constant(2)  # a neighbour row longer than the list's fixed capacity

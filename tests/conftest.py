@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from demwarp.config import load_scene
-from demwarp.simulation import Simulation, init_warp
+from demwarp.core.simulation import Simulation, init_warp
 
 ROOT = Path(__file__).resolve().parents[1]
 VALIDATION = ROOT / "scenarios" / "validation"
@@ -123,7 +123,7 @@ stages:
 
 def _random_bed(n, *, d_min=0.6e-3, d_max=1.4e-3, spacing=1.02, speed=0.5, seed=0, origin=(0.0, 0.0, 0.0)):
     """n polydisperse grains on a jittered cubic lattice (no overlaps) with random velocities and spins."""
-    from demwarp.grains import GrainSet
+    from demwarp.core.grains import GrainSet
 
     rng = np.random.default_rng(seed)
     side = int(np.ceil(n ** (1 / 3)))
@@ -142,7 +142,7 @@ def _bed_simulation(tmp_path, grains, device, *, precision="float64", gravity=-9
                    container="{shape: box, size: [0.02, 0.02], material: steel}", reorder_every=0, extra=()):
     """A Simulation of ``grains`` (written to a CSV, read back by the scene) in a small box."""
     from demwarp.config import load_scene_text
-    from demwarp.grains import write_grain_csv
+    from demwarp.core.grains import write_grain_csv
 
     write_grain_csv(tmp_path / "grains.csv", grains, ("sand", "steel"))
     text = BED_SCENE.format(precision=precision, gravity=gravity, mu=mu, mu_r=mu_r, container=container,

@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 #: what users and notebooks import
-PUBLIC = {"demwarp", "demwarp.analysis", "demwarp.plot", "demwarp.results", "demwarp.config", "demwarp.grains",
+PUBLIC = {"demwarp", "demwarp.analysis", "demwarp.plot", "demwarp.results", "demwarp.config", "demwarp.core.grains",
           "demwarp.scenario", "demwarp.sweep", "demwarp.errors", "demwarp.api", "demwarp.workspace", "demwarp.view"}
 
 
@@ -141,12 +141,12 @@ def test_modules_and_functions_stay_short(limit_file, limit_function):
     assert not long_files and not long_functions, (long_files, long_functions)
 
 
-#: the physics core, the pipeline and the analysis: what demwarp/io/ (files, the schema) must not import
-ABOVE_IO = ("demwarp.model", "demwarp.state", "demwarp.control", "demwarp.contacts", "demwarp.history_rows",
-            "demwarp.packed_history", "demwarp.list_settings", "demwarp.restore", "demwarp.step_graphs",
-            "demwarp.sampling", "demwarp.solver", "demwarp.simulation", "demwarp.projectile", "demwarp.instability",
-            "demwarp.stages", "demwarp.runner", "demwarp.scenario", "demwarp.api", "demwarp.sweep", "demwarp.bed",
-            "demwarp.grains", "demwarp.input_checks", "demwarp.analysis", "demwarp.results", "demwarp.kernels")
+#: the layers above demwarp/io/ (files, the schema), which io must not import
+ABOVE_IO = ("demwarp.core", "demwarp.pipeline", "demwarp.scenario", "demwarp.api", "demwarp.sweep", "demwarp.analysis",
+            "demwarp.results", "demwarp.kernels")
+#: the layers above the physics core (demwarp/core/), which it must not import
+ABOVE_CORE = ("demwarp.pipeline", "demwarp.scenario", "demwarp.api", "demwarp.sweep", "demwarp.results",
+              "demwarp.plot", "demwarp.view", "demwarp.workspace", "demwarp.gpu_cluster")
 
 
 def _imports_of(prefix) -> dict:
@@ -158,16 +158,31 @@ def _imports_of(prefix) -> dict:
 
 def test_io_is_a_leaf():
     """demwarp/io/ reads and writes files by the schema: it imports nothing from the physics core, the pipeline or
-    the analysis (a checkpoint's data becomes a Simulation in demwarp.simulation.restore)."""
+    the analysis (a checkpoint's data becomes a Simulation in demwarp.core.simulation.restore)."""
     found = [(m, t) for m, targets in _imports_of("demwarp.io").items() for t in targets
              if any(t == a or t.startswith(a + ".") for a in ABOVE_IO)]
     assert not found, found
 
 
+def test_the_core_sits_below_the_pipeline():
+    """demwarp/core/ (the model, state, contacts, solver, the assembly and the scene's grains) imports nothing from
+    the pipeline (stages, runner), the command line, the sweeps or the readers above it."""
+    found = [(m, t) for m, targets in _imports_of("demwarp.core").items() for t in targets
+             if any(t == a or t.startswith(a + ".") for a in ABOVE_CORE)]
+    assert not found, found
+
+
+def test_the_layers_are_folders():
+    """The physics core and the pipeline are folders of demwarp/: a newcomer sees the architecture in ``ls``."""
+    top = sorted(p.stem for p in (ROOT / "demwarp").glob("*.py"))
+    assert {"core", "pipeline", "io", "config", "analysis"} <= {p.name for p in (ROOT / "demwarp").iterdir()}
+    assert not {"model", "state", "contacts", "solver", "simulation", "stages", "runner"} & set(top), top
+
+
 def test_the_model_knows_no_stage():
-    """demwarp.model builds the static model from the scene's materials, container and solver keys: what stages
-    add comes in as StageNeeds (demwarp.stages.model_needs), so the model never reads a stage."""
-    tree = ast.parse((ROOT / "demwarp" / "model.py").read_text())
+    """demwarp.core.model builds the static model from the scene's materials, container and solver keys: what stages
+    add comes in as StageNeeds (demwarp.pipeline.stages.model_needs), so the model never reads a stage."""
+    tree = ast.parse((ROOT / "demwarp" / "core" / "model.py").read_text())
     names = {n.attr for n in ast.walk(tree) if isinstance(n, ast.Attribute)}
     words = {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant) and isinstance(n.value, str)}
     assert "stages" not in names and not words & {"settle", "impact", "trim", "relax", "run"}

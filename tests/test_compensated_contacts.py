@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from demwarp.config import load_scene_text
-from demwarp.grains import GrainSet, write_grain_csv
-from demwarp.simulation import Simulation
+from demwarp.core.grains import GrainSet, write_grain_csv
+from demwarp.core.simulation import Simulation
 
 RADIUS = 5.0e-4  # m
 OVERLAP = 1.0e-8  # m

@@ -58,8 +58,8 @@ def test_all_problems_reported():
 
 def test_time_step_above_ten_percent_of_rayleigh_warns(caplog):
     """A time step above 10 % of the Rayleigh time warns but runs (docs/design.md §3)."""
-    from demwarp.grains import load_grains
-    from demwarp.model import build_model
+    from demwarp.core.grains import load_grains
+    from demwarp.core.model import build_model
 
     sc = load_scene(SCENE, ["time_step=1.5e-5"])
     with caplog.at_level("WARNING"):

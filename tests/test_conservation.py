@@ -20,7 +20,7 @@ def test_momentum_conserved_in_many_grain_collision(bed_simulation, random_bed, 
     torque is derived, not computed from the partner's view)."""
     a = random_bed(64, d_min=1.2e-3, spacing=1.0, speed=0.05, seed=1, origin=(-0.004, 0.0, 0.0))
     b = random_bed(64, d_min=1.2e-3, spacing=1.0, speed=0.05, seed=2, origin=(0.004, 0.0, 0.0005))
-    from demwarp.grains import GrainSet
+    from demwarp.core.grains import GrainSet
 
     g = GrainSet(np.vstack([a.position, b.position]), np.concatenate([a.radius, b.radius]),
                  np.zeros(128, dtype=np.int32), np.vstack([a.velocity + [1, 0, 0], b.velocity - [1, 0, 0]]),
@@ -69,7 +69,7 @@ def test_elastic_frictionless_collision_keeps_energy(build, collide, scene, devi
 def test_kernel_variant_follows_the_scene(bed_simulation, random_bed, device, tmp_path):
     """Frictionless pairs compile no tangential code; μ_r = 0 everywhere compiles no rolling code
     (docs/design.md §4)."""
-    from demwarp.model import RollingModel
+    from demwarp.core.model import RollingModel
 
     g = random_bed(8)
     sim = bed_simulation(tmp_path, g, device, mu=0.0, mu_r=0.0)

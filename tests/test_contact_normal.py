@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from demwarp.model import damping_beta, effective_modulus, effective_shear_modulus, hertz_time, rayleigh_time
+from demwarp.core.model import damping_beta, effective_modulus, effective_shear_modulus, hertz_time, rayleigh_time
 
 
 def test_mixing_matches_study_table():

@@ -9,7 +9,7 @@ by the rest of the suite where a GPU is present.
 
 import pytest
 
-from demwarp.simulation import init_warp
+from demwarp.core.simulation import init_warp
 
 
 def _kernels(namespace):
@@ -27,7 +27,7 @@ def _study_modules(scalar):
     from demwarp.kernels.projectile import make_projectile_kernels
     from demwarp.kernels.reduce import make_reductions
 
-    from demwarp.model import RollingModel
+    from demwarp.core.model import RollingModel
 
     epsd2 = int(RollingModel.EPSD2)
     kernels = [make_grain_force_kernel(scalar, epsd2, True, True, projectiles, half)

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import demwarp
+from demwarp.core.model import Wall, WallKind, floor_gap
 from demwarp.errors import InstabilityError
-from demwarp.model import Wall, WallKind, floor_gap
 from demwarp.results import open_result
 
 SCENE = """

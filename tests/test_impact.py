@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from demwarp import analysis
-from demwarp.projectile import Projectiles
+from demwarp.core.projectile import Projectiles
 
 ROOT = Path(__file__).resolve().parents[1]
 

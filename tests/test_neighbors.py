@@ -7,7 +7,7 @@ import pytest
 
 def _pairs_from_list(sim):
     """The listed pairs (stable ids); a half list's are checked to sit in their owner's row and mirrored."""
-    from demwarp.history_rows import owner_is_first
+    from demwarp.core.history_rows import owner_is_first
 
     c, st = sim.contacts, sim.state
     ids = st.grain_id.numpy()
@@ -63,8 +63,8 @@ def test_a_wrapping_grid_lists_the_same_pairs(bed_simulation, random_bed, device
                                               pair_list):
     """A grid of fewer cells than the domain (capped at ``cells``) folds far cells into one list; the list still
     equals the brute force's, with the walk's skipping (150 cells: every axis ≥ 3) and without (8: axes of 1-4)."""
-    monkeypatch.setattr("demwarp.list_settings.MIN_GRID_CELLS", cells)
-    monkeypatch.setattr("demwarp.list_settings.GRID_CELLS_PER_GRAIN", 0)
+    monkeypatch.setattr("demwarp.core.list_settings.MIN_GRID_CELLS", cells)
+    monkeypatch.setattr("demwarp.core.list_settings.GRID_CELLS_PER_GRAIN", 0)
     g = random_bed(300, d_min=0.6e-3, d_max=1.4e-3, spacing=0.8)
     sim = bed_simulation(tmp_path, g, device, gravity=0.0, extra=[f"solver.pair_list={pair_list}"])
     c = sim.contacts
@@ -77,7 +77,7 @@ def test_a_wrapping_grid_lists_the_same_pairs(bed_simulation, random_bed, device
 def test_grid_cells_follow_the_domain_up_to_a_cap_per_grain():
     """Every cell of the domain up to max(128³, 2 N) cells, whatever one axis's length (a wide bed one tile deep
     keeps one cell per cell width); beyond that every axis shrinks by one factor."""
-    from demwarp.list_settings import MIN_GRID_CELLS, grid_dims
+    from demwarp.core.list_settings import MIN_GRID_CELLS, grid_dims
 
     cell = 1.7e-3
     assert grid_dims([1037 * cell, 1037 * cell, 9.5 * cell], cell, 40_000_000) == [1037, 1037, 10]
@@ -95,7 +95,7 @@ def test_pairs_just_inside_the_cutoff_are_listed(bed_simulation, device, tmp_pat
     """Pairs set at 0.99999 of their listing distance R_i + R_j + skin in random directions, the largest grains
     among them, across the cells' faces, edges and corners: the neighbour walk skips only cells no partner can
     be in, so every such pair is listed (and nothing else than the brute force's pairs)."""
-    from demwarp.grains import GrainSet
+    from demwarp.core.grains import GrainSet
 
     rng = np.random.default_rng(3)
     n_pairs, r_max = 400, 0.7e-3
@@ -217,7 +217,7 @@ def test_half_and_full_lists_give_the_same_dynamics(bed_simulation, random_bed, 
 def test_half_rows_mirror_and_cut_exactly():
     """Host conversions of history rows: a half list mirrored into a full one holds every pair twice with exactly
     opposite springs, and cut back to its owners it is the half list again, bit for bit."""
-    from demwarp.history_rows import mirrored_rows, owned_rows, owner_is_first
+    from demwarp.core.history_rows import mirrored_rows, owned_rows, owner_is_first
 
     rng = np.random.default_rng(3)
     n = 40

@@ -4,7 +4,7 @@ kept, and they come back exactly, in place, into rows laid out anew, or in a new
 import numpy as np
 import pytest
 
-from demwarp.packed_history import PackedHistory
+from demwarp.core.packed_history import PackedHistory
 
 HISTORY = ("count", "partner", "spring_t", "spring_r", "wall_spring_t", "wall_spring_r")
 

@@ -357,8 +357,8 @@ def test_a_huge_skin_is_refused_by_its_estimate(tmp_path, capsys):
 def test_a_container_metres_wide_generates_only_the_grains_asked(tmp_path):
     """container.diameter 60 (metres, a typo for mm) with 20,000 grains: the bed's lattice is generated row by row
     for the grains asked, not for the 1.6e9 sites of the whole floor (this took 3 GB before)."""
-    from demwarp.bed import generate_bed
     from demwarp.config import Container
+    from demwarp.core.bed import generate_bed
 
     t = time.perf_counter()
     g = generate_bed(20000, [0.0012, 0.0028], [1, 1], 0, Container("cylinder", diameter=60.0, material="w"), seed=1)

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from demwarp.config import load_scene_text
-from demwarp.grains import GrainSet
-from demwarp.projectile import Projectiles
-from demwarp.simulation import Simulation
+from demwarp.core.grains import GrainSet
+from demwarp.core.projectile import Projectiles
+from demwarp.core.simulation import Simulation
 
 DT = 8.0e-7  # s
 STEPS = 10_000
@@ -45,7 +45,7 @@ PRECISIONS = [
 
 
 def _simulation(tmp_path, device, precision):
-    from demwarp.grains import write_grain_csv
+    from demwarp.core.grains import write_grain_csv
 
     # two grains far apart (no contact): one as X0, one mirrored through the axis
     x = np.array([X0, X0 * [-1.0, -1.0, 1.0]])

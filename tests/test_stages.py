@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from demwarp import analysis
-from demwarp.bed import draw_diameters, generate_bed
 from demwarp.config import Container, load_scene_text
+from demwarp.core.bed import draw_diameters, generate_bed
 from demwarp.scenario import main
 
 BED = """
@@ -135,7 +135,7 @@ def test_relax_runs_on_the_trimmed_bed(bed_run):
 
 def test_remove_grains_keeps_history(bed_simulation, random_bed, tmp_path):
     """Removing grains keeps the springs of every surviving pair (renumbered) and drops the others'."""
-    from demwarp.simulation import remove_grains
+    from demwarp.core.simulation import remove_grains
 
     g = random_bed(125, d_min=1.2e-3, spacing=1.0, speed=0.3)
     sim = bed_simulation(tmp_path, g, "cpu")

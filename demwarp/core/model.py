@@ -14,7 +14,7 @@ from enum import IntEnum
 
 import numpy as np
 
-from .errors import ConfigError
+from ..errors import ConfigError
 
 log = logging.getLogger(__name__)
 
@@ -109,7 +109,7 @@ class Model:
 
     Attributes:
         precision: "mixed", "float32" or "float64" (float64: the scalar of every device array and kernel; float32
-            and mixed: float32, mixed with the positions' rounding residuals kept, see :mod:`demwarp.state`).
+            and mixed: float32, mixed with the positions' rounding residuals kept, see :mod:`demwarp.core.state`).
         material_names: material names; their index is the ``material`` of a grain or wall.
         pair_e, pair_g, pair_beta, pair_mu, pair_mu_r: (M, M) float64 tables of E* [Pa], G* [Pa], β,
             μ and μ_r for every material pair (0 where no interaction is given).
@@ -123,10 +123,10 @@ class Model:
         limit_force, tangential_damping, cap_total, keep_separated: runtime switches (docs/physics.md §11).
         skin: Verlet skin [m]; radius_max: largest grain radius [m].
         max_overlap_ratio: δ/min(R) that stops the run as unstable; max_speed [m/s]: a faster body is an explosion.
-        pair_list: ``solver.pair_list``: ``full``, ``half`` or ``auto`` (see :func:`demwarp.list_settings.half_list`).
+        pair_list: ``solver.pair_list``: ``full``, ``half`` or ``auto`` (see :func:`demwarp.core.list_settings.half_list`).
         contact_positions: ``solver.contact_positions`` (see :attr:`residual_contacts`).
         slot_layout: ``solver.slot_layout``: ``row``, ``column``, ``compact`` or ``auto`` (see
-            :func:`demwarp.list_settings.resolved_layout`).
+            :func:`demwarp.core.list_settings.resolved_layout`).
     """
 
     precision: str
@@ -207,7 +207,7 @@ class StageNeeds:
 
 def build_model(scene, grains, *, radius_max=None, needs=StageNeeds()) -> Model:
     """Build the :class:`Model` of a validated scene and its grains (a :class:`demwarp.grainset.GrainSet`), with what
-    its stages need (:class:`StageNeeds`, from :func:`demwarp.stages.model_needs`).
+    its stages need (:class:`StageNeeds`, from :func:`demwarp.pipeline.stages.model_needs`).
 
     Raises ConfigError for a material pair that can touch but has no interaction, and for a time
     step above the stability limit; warns (logging) above 10 % of the Rayleigh time.

@@ -1,6 +1,6 @@
 """The grains of a scene: ``grains.inline``, ``grains.file`` (CSV, checkpoint or result) or a generated bed.
 
-A :class:`~demwarp.grainset.GrainSet` is plain numpy, in stable-id order; :class:`demwarp.state.State` puts it on
+A :class:`~demwarp.grainset.GrainSet` is plain numpy, in stable-id order; :class:`demwarp.core.state.State` puts it on
 the device.
 """
 
@@ -10,10 +10,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import ConfigError
+from ..grainset import GrainSet
+from ..io.grain_files import CSV_COLUMNS, material_index, read_grain_csv, read_grain_h5, write_grain_csv
 from .bed import generate_bed
-from .errors import ConfigError
-from .grainset import GrainSet
-from .io.grain_files import CSV_COLUMNS, material_index, read_grain_csv, read_grain_h5, write_grain_csv
 
 __all__ = ["CSV_COLUMNS", "GrainSet", "load_grains", "read_grain_csv", "read_grain_h5", "write_grain_csv"]
 

@@ -1,4 +1,4 @@
-"""Runs a scene's stages on a :class:`demwarp.simulation.Simulation` and writes the output.
+"""Runs a scene's stages on a :class:`demwarp.core.simulation.Simulation` and writes the output.
 
 The :class:`Runner` advances the solver between sample points (observables every
 ``output.observables_every`` steps, grain snapshots every ``output.snapshot_every`` seconds),
@@ -16,11 +16,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import analysis
-from .errors import InstabilityError
-from .io import schema
-from .io.h5md import WriterH5MD
-from .io.run_dir import ensure_room
+from .. import analysis
+from ..errors import InstabilityError
+from ..io import schema
+from ..io.h5md import WriterH5MD
+from ..io.run_dir import ensure_room
 
 log = logging.getLogger(__name__)
 
@@ -77,7 +77,7 @@ class Runner:
         self._sidecar_due, self._sidecar_written = False, _time.perf_counter()
         self.vtk = None
         if scene.output.vtk:
-            from .io.paraview import WriterVTK, pyvista_available
+            from ..io.paraview import WriterVTK, pyvista_available
 
             if pyvista_available():
                 self.vtk = WriterVTK(self.out_dir, scene.container,
@@ -120,7 +120,7 @@ class Runner:
 
     def checkpoint(self, *, stage_index=None, stage_steps=None):
         """Write ``checkpoint.h5`` (atomically) for the current state."""
-        from .io.checkpoint import write_checkpoint
+        from ..io.checkpoint import write_checkpoint
 
         write_checkpoint(self.checkpoint_path, self.sim,
                          stage_index=self.stage_index if stage_index is None else stage_index,
@@ -186,7 +186,7 @@ class Runner:
     def write_sidecars(self):
         """Rewrite ``result.xdmf`` and ``result.xdmf2`` (every frame so far) if a frame came since the last time."""
         if self._sidecar_due and self.writer.file.id.valid:
-            from .io.paraview import write_xdmf
+            from ..io.paraview import write_xdmf
 
             write_xdmf(self.writer.file, self.out_dir / "result.xdmf")
             self._sidecar_due, self._sidecar_written = False, _time.perf_counter()

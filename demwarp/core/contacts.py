@@ -40,8 +40,8 @@ class Contacts:
 
     Attributes:
         half: a half list (each pair in one row only), else a full one (see
-            :func:`~demwarp.list_settings.half_list`).
-        layout: ``row``, ``column`` or ``compact`` (see :func:`~demwarp.list_settings.resolved_layout`,
+            :func:`~demwarp.core.list_settings.half_list`).
+        layout: ``row``, ``column`` or ``compact`` (see :func:`~demwarp.core.list_settings.resolved_layout`,
             :meth:`host_rows`).
         capacity: slots of the widest row (K, the slots of every row, unless compact).
         nbr_start, slot_stride: slot k of row i is ``nbr_start[i] + k * slot_stride`` of the row arrays
@@ -55,7 +55,7 @@ class Contacts:
         spring_t: (slots,) vec3, tangential spring ξ [m] of each pair, grain i's view.
         spring_r: (slots,) vec3, EPSD2 rolling torque history [N m], grain i's view.
         walls: the model's walls as the kernels' struct (:func:`wall_struct`).
-        projectiles: the :class:`~demwarp.projectile.Projectiles` the rows list (:meth:`use_projectiles`; none at
+        projectiles: the :class:`~demwarp.core.projectile.Projectiles` the rows list (:meth:`use_projectiles`; none at
             first), ``bodies`` their struct.
         x_at_build: (N,) vec3, positions at the last build [m].
         rebuilds: number of builds so far.
@@ -231,7 +231,7 @@ class Contacts:
 
     def grow_to_fit(self, longest: int, packed=None, copy=None):
         """Make room for the rows a build had to cut: rows of one width grow to hold a row of ``longest`` partners
-        with room to spare (:func:`~demwarp.history_rows.capacity_for`); compact rows are laid out anew, each as
+        with room to spare (:func:`~demwarp.core.history_rows.capacity_for`); compact rows are laid out anew, each as
         wide as its true length (:attr:`need`) plus the slack. The history comes from ``copy`` (a :meth:`PackedHistory.pack` copy of this
         list as it stands), else it is packed into ``packed`` (free buffers; None: one for the call)."""
         if copy is None:
@@ -241,7 +241,7 @@ class Contacts:
     def lay_out(self, copy, capacity=None):
         """Lay the rows out anew and unpack ``copy`` (a :class:`PackedHistory` copy whose counts and wall masks are
         this list's now) into them: rows of one width take ``capacity`` slots (None: as they are); compact rows
-        take each count (or :attr:`need`) plus :data:`~demwarp.history_rows.ROW_SLACK`. The arrays keep their memory
+        take each count (or :attr:`need`) plus :data:`~demwarp.core.history_rows.ROW_SLACK`. The arrays keep their memory
         (captured blocks stay valid) unless the slots change: a wider K, compact rows that outgrew their
         allocation or need less than 1/:data:`COMPACT_SHRINK` of it."""
         if self.compact:
@@ -418,7 +418,7 @@ class Contacts:
         as the list itself, exactly as it was: no rebuild, so the rebuild (and reordering) schedule goes on
         unchanged — what an exact resume needs. The walls and ``projectiles`` (listed from now on; their
         ``x_at_build`` is their build's) of a row are those holding a spring and, with ``x_at_build``, those within
-        reach of it (:func:`~demwarp.history_rows.listed_others`).
+        reach of it (:func:`~demwarp.core.history_rows.listed_others`).
         """
         if projectiles is not None:
             self.use_projectiles(projectiles)
@@ -487,7 +487,7 @@ class Contacts:
 
 
 def wall_struct(walls, types, scalar, vec3, device):
-    """The walls (a sequence of :class:`~demwarp.model.Wall`) as the kernels' ``Walls`` struct of ``types`` (arrays in
+    """The walls (a sequence of :class:`~demwarp.core.model.Wall`) as the kernels' ``Walls`` struct of ``types`` (arrays in
     ``scalar``/``vec3`` on ``device``)."""
     np_s = np.float64 if scalar == wp.float64 else np.float32
     w = types.Walls()

@@ -2,7 +2,7 @@
 
 :class:`Projectiles` holds their state; their contacts with the grains are slots of the grains' neighbour rows
 (:mod:`demwarp.kernels.cells`), which hold those springs. The solver advances them with the grains
-(:meth:`demwarp.solver.Solver.add_projectiles`).
+(:meth:`demwarp.core.solver.Solver.add_projectiles`).
 """
 
 from __future__ import annotations

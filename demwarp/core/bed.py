@@ -13,8 +13,8 @@ import math
 
 import numpy as np
 
-from .errors import ConfigError
-from .grainset import GrainSet
+from ..errors import ConfigError
+from ..grainset import GrainSet
 
 #: lattice pitch over the largest diameter (the slack is the jitter room)
 LATTICE_PITCH = 1.05

@@ -3,9 +3,9 @@
 :class:`Solver` owns the kernel variants compiled for the model, the device copies of the model's tables and the
 error word. It advances the state in step blocks and reads the error word once per block; on trouble it goes
 back to the block's start (the last good state) and raises :class:`demwarp.errors.InstabilityError` naming the
-cause and what to change. Its helpers: :class:`~demwarp.step_graphs.StepGraphs` (blocks as captured graphs),
-:class:`~demwarp.restore.RestorePoints`, :class:`~demwarp.sampling.ProjectileSampler` and
-:class:`~demwarp.control.Control` (the friction the stages may change).
+cause and what to change. Its helpers: :class:`~demwarp.core.step_graphs.StepGraphs` (blocks as captured graphs),
+:class:`~demwarp.core.restore.RestorePoints`, :class:`~demwarp.core.sampling.ProjectileSampler` and
+:class:`~demwarp.core.control.Control` (the friction the stages may change).
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ class Clock:
 
 
 class Solver:
-    """Advances a :class:`~demwarp.state.State` and its :class:`~demwarp.contacts.Contacts` under a model.
+    """Advances a :class:`~demwarp.core.state.State` and its :class:`~demwarp.core.contacts.Contacts` under a model.
 
     A step (:meth:`_launch_step`) is one velocity-Verlet step in LIGGGHTS order (docs/physics.md §6.2). Within a
     block of steps the second kick of a step, the first kick and drift of the next and its neighbour check run as

@@ -2,7 +2,7 @@
 go back to the last good state (after numerical trouble) or run the block again (after a row outgrew its slots).
 
 The per-grain arrays are copied whole; the contact history's rows (the walls' and projectiles' slots with them) are
-packed (only the used slots and the springs held, :class:`~demwarp.packed_history.PackedHistory`). The copies go into buffers reused
+packed (only the used slots and the springs held, :class:`~demwarp.core.packed_history.PackedHistory`). The copies go into buffers reused
 from block to block. Between blocks they are idle, and a reordering may borrow them as scratch
 (:meth:`RestorePoints.idle_buffer`, :attr:`RestorePoints.history`): the next block takes a new copy anyway.
 """

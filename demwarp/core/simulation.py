@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ConfigError
+from ..errors import ConfigError
 
 log = logging.getLogger(__name__)
 
@@ -99,7 +99,7 @@ class Grid:
 
 @dataclass
 class History:
-    """Contact history to install: ``rows`` in the layout of :meth:`demwarp.contacts.Contacts.history_rows`
+    """Contact history to install: ``rows`` in the layout of :meth:`demwarp.core.contacts.Contacts.history_rows`
     (stable-id order). With ``x_at_build`` [m] and ``rebuilds`` the rows are the list itself, exactly as it was (a
     resume); without, the list is rebuilt and every pair still listed finds its springs again (a trim)."""
 
@@ -110,7 +110,7 @@ class History:
 
 @dataclass
 class ExactState:
-    """A state given exactly, in the run's precision: ``arrays`` by :class:`~demwarp.state.State` attribute name in
+    """A state given exactly, in the run's precision: ``arrays`` by :class:`~demwarp.core.state.State` attribute name in
     stable-id order, and ``memory_order`` (the stable id at each memory index)."""
 
     arrays: dict
@@ -135,7 +135,7 @@ class Simulation:
     def from_scene(cls, scene, device=None, grains=None, *, check_overlaps=False, needs=None):
         """Build everything for ``scene`` on ``device`` (default: the scene's ``device`` key); ``check_overlaps``
         refuses initial grains that overlap beyond :data:`INITIAL_OVERLAP_LIMIT` (a run's first assembly);
-        ``needs``: what the run's stages add to the model (:class:`demwarp.model.StageNeeds`; None: nothing)."""
+        ``needs``: what the run's stages add to the model (:class:`demwarp.core.model.StageNeeds`; None: nothing)."""
         from .grains import load_grains
         from .input_checks import check_generated_bed, check_grains, check_resources
 
@@ -153,7 +153,7 @@ class Simulation:
     @property
     def scene_yaml(self) -> str:
         """The resolved scene as YAML text."""
-        from .config import dump_yaml
+        from ..config import dump_yaml
 
         return dump_yaml(self.resolved)
 
@@ -195,12 +195,12 @@ def assemble(scene, grains, device, *, model=None, grid=None, history=None, cloc
         model: the model to keep (a trim keeps its time step and skin); None builds it from the scene and grains.
         grid: the contacts' :class:`Grid`; None: the scene's domain box.
         history: a :class:`History` to install; None: the list is built fresh at the first step.
-        clock: a :class:`~demwarp.solver.Clock` to start from (step, time origin, ...); None: step 0.
+        clock: a :class:`~demwarp.core.solver.Clock` to start from (step, time origin, ...); None: step 0.
         friction: the (μ, μ_r) overrides in force (None: the scene's).
         exact: an :class:`ExactState` that replaces the state's arrays (a resume: bit for bit).
         projectiles: (Projectiles, sample_every) to put in the scene.
         check_overlaps: refuse initial overlaps beyond :data:`INITIAL_OVERLAP_LIMIT` (bad input: ConfigError).
-        needs: what the run's stages add to a model built here (:class:`demwarp.model.StageNeeds`; None: nothing).
+        needs: what the run's stages add to a model built here (:class:`demwarp.core.model.StageNeeds`; None: nothing).
     """
     from .contacts import Contacts
     from .model import StageNeeds, build_model
@@ -235,7 +235,7 @@ def assemble(scene, grains, device, *, model=None, grid=None, history=None, cloc
 
 def _resolved(scene, model, contacts, device) -> dict:
     """The scene with the values the model and the device chose for ``auto`` and null settings."""
-    from .config import scene_to_dict
+    from ..config import scene_to_dict
 
     return scene_to_dict(scene, time_step_seconds=model.time_step, skin=model.skin, device=device,
                          pair_list="half" if contacts.half else "full", slot_layout=contacts.layout)
@@ -270,7 +270,7 @@ def remove_grains(sim: Simulation, remove) -> Simulation:
     force stay the same. Forces are evaluated anew at the next advance (without updating histories), as after
     LIGGGHTS' ``delete_atoms``.
     """
-    from .grainset import GrainSet
+    from ..grainset import GrainSet
     from .history_rows import drop_grains
     from .solver import Clock
 
@@ -293,7 +293,7 @@ def check_initial_overlaps(sim, limit=INITIAL_OVERLAP_LIMIT):
     start: such overlaps hold elastic energy that would blow the bed apart. The largest overlap is measured on the
     device; only when it is too large are the worst pair and the count found on the host (for the message).
     demwarp does not push overlapping grains apart: the input has to be fixed."""
-    from .errors import InstabilityError
+    from ..errors import InstabilityError
 
     s = sim.solver
     try:
@@ -328,11 +328,11 @@ def check_initial_overlaps(sim, limit=INITIAL_OVERLAP_LIMIT):
 def restore(scene, data, device, *, needs=None) -> Simulation:
     """A :class:`Simulation` in the exact state of a checkpoint's ``data``
     (:func:`demwarp.io.checkpoint.read_checkpoint`); ``needs``: what the run's stages add to the model
-    (:class:`demwarp.model.StageNeeds`)."""
+    (:class:`demwarp.core.model.StageNeeds`)."""
     import warp as wp
 
-    from .grainset import GrainSet
-    from .io.checkpoint import GRAIN_ARRAYS, projectile_arrays
+    from ..grainset import GrainSet
+    from ..io.checkpoint import GRAIN_ARRAYS, projectile_arrays
     from .model import StageNeeds, build_model
     from .projectile import Projectiles
     from .solver import Clock

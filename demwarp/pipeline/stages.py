@@ -1,7 +1,7 @@
 """The stages of a scene (docs/design.md §2): each a function of the runner, which owns model, state and solver.
 
 Stages ask the runner to advance and read the state; they never launch a kernel. Each returns a
-:class:`demwarp.runner.StageRecord` (written to ``/stages/<nn>_<kind>``).
+:class:`demwarp.pipeline.runner.StageRecord` (written to ``/stages/<nn>_<kind>``).
 """
 
 from __future__ import annotations
@@ -10,11 +10,11 @@ import logging
 
 import numpy as np
 
-from . import analysis
-from .errors import ConfigError
-from .io import schema
-from .model import StageNeeds, floor_gap
-from .simulation import remove_grains
+from .. import analysis
+from ..core.model import StageNeeds, floor_gap
+from ..core.simulation import remove_grains
+from ..errors import ConfigError
+from ..io import schema
 
 log = logging.getLogger(__name__)
 
@@ -150,10 +150,10 @@ def clear_height(x, radius, r_p, x0, y0) -> float:
 
 
 def place_projectile(runner, spec):
-    """A :class:`demwarp.projectile.Projectiles` of one sphere above the impact point ``spec.position`` (the axis by
+    """A :class:`demwarp.core.projectile.Projectiles` of one sphere above the impact point ``spec.position`` (the axis by
     default), just clear of every grain, moving down at V_p = sqrt(2 g h) with the asked spin
     (|ω| = (V_p/D_p) sqrt(10 K_ω/K_v), docs/physics.md §12.1)."""
-    from .projectile import Projectiles
+    from ..core.projectile import Projectiles
 
     sim = runner.sim
     scene = sim.scene

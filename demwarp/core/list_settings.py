@@ -57,7 +57,7 @@ def resolved_layout(slot_layout: str, device) -> str:
     thread walking its row wants. Column slots (at ``k*N + i``) put slot k of consecutive grains side by side,
     so the 32 threads of a GPU warp read one contiguous stretch at each step of their rows (coalesced; the
     layout LAMMPS-KOKKOS gives its neighbour lists on GPUs). Compact rows are as wide as each grain's own row
-    (its count plus :data:`~demwarp.history_rows.ROW_SLACK`, laid out anew before every block) instead of the
+    (its count plus :data:`~demwarp.core.history_rows.ROW_SLACK`, laid out anew before every block) instead of the
     widest row's K × 1.25: about 7 slots per grain instead of 15 in a settled bed (the layout for the largest
     beds). ``auto``: row on the CPU, column on CUDA. The layout changes addresses only: the sums and the results are
     the same bit for bit (see :mod:`demwarp.kernels.rows`).

@@ -11,7 +11,7 @@ import numpy as np
 
 from demwarp.kernels.types import ERROR_NONFINITE, ERROR_OVERLAP, ERROR_SPEED
 
-from .errors import InstabilityError
+from ..errors import InstabilityError
 from .model import floor_gap
 
 #: an overlap under the projectile counts as pressed against the floor within this many grain diameters of it

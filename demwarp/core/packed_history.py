@@ -11,14 +11,14 @@ from __future__ import annotations
 
 import warp as wp
 
-from .kernels.packing import make_packing_kernels
+from ..kernels.packing import make_packing_kernels
 
 #: a packed buffer that is too short grows to this factor times the entries it must hold
 GROWTH = 1.25
 
 
 class PackedHistory:
-    """The reused buffers of one packed copy of a :class:`~demwarp.contacts.Contacts`' history."""
+    """The reused buffers of one packed copy of a :class:`~demwarp.core.contacts.Contacts`' history."""
 
     def __init__(self):
         self._buffers = {}
