@@ -90,7 +90,7 @@ def main(argv=None):
         print(f"energy drift {d['precision']}: {d['drift_per_1e5_steps']:+.3g} per 1e5 steps "
               f"(max |ΔE|/E {d['relative_energy_max_abs']:.3g} over {d['steps']} steps at "
               f"{d['dt_over_rayleigh']:.2f} T_R)", flush=True)
-    from demwarp import model
+    from demwarp.core import model
 
     limit = model.RAYLEIGH_FRACTION_LIMIT
     model.RAYLEIGH_FRACTION_LIMIT = 10.0  # let the sweep go past the refusal limit

@@ -12,7 +12,7 @@ import h5py
 import numpy as np
 from test_stages import BED
 
-from demwarp import runner as runner_module
+from demwarp.pipeline import runner as runner_module
 from demwarp.config import load_scene_text
 from demwarp.scenario import run_scene
 

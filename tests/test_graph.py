@@ -81,8 +81,8 @@ def test_rows_that_outgrow_their_slots_rerun_the_block(impact, device, pair_list
     """A neighbour row longer than its slots is caught on the device; the block runs again with wider rows (compact
     rows: that row as wide as the partners found) and the trajectory equals that of a run whose rows were wide
     from the start."""
-    monkeypatch.setattr("demwarp.core.contacts.MIN_CAPACITY", 2)  # rows as tight as the first build allows
-    monkeypatch.setattr("demwarp.core.contacts.ROW_SLACK", 0)  # compact rows: no room for a partner a block adds
+    monkeypatch.setattr("demwarp.core.history_rows.MIN_CAPACITY", 2)  # rows as tight as the first build allows
+    monkeypatch.setattr("demwarp.core.history_rows.ROW_SLACK", 0)  # compact rows: no room for a partner a block adds
     wide = impact(device, True, squeeze=150.0, pair_list=pair_list, slot_layout="column")
     narrow = impact(device, True, squeeze=150.0, pair_list=pair_list, slot_layout=slot_layout)
     wide.solver.setup()
@@ -106,7 +106,7 @@ def test_slot_layouts_give_the_same_run(impact, device, pair_list, monkeypatch):
     (each as wide as its count plus a slack, laid out anew before every block) change the addresses only: with
     rebuilds, reorderings, rows outgrowing their slots and a history taken out and put back (a checkpoint's path),
     the runs are the same bit for bit (half list on CUDA: to the last bits, its partner sums use atomics)."""
-    monkeypatch.setattr("demwarp.core.contacts.MIN_CAPACITY", 2)  # the rows grow on the way
+    monkeypatch.setattr("demwarp.core.history_rows.MIN_CAPACITY", 2)  # the rows grow on the way
     layouts = ("row", "column", "compact")
     runs = {layout: impact(device, True, squeeze=150.0, pair_list=pair_list, slot_layout=layout)
             for layout in layouts}
