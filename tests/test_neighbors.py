@@ -256,6 +256,7 @@ def test_remap_carries_springs_in_place(device, layout):
     springs exactly, new pairs start at zero, with keep-until-rebuild only overlapping pairs keep them."""
     import warp as wp
     from demwarp.kernels.grid import make_grid_kernels
+    from demwarp.kernels.types import make_types
 
     rng = np.random.default_rng(7)
     n, width = 40, 12
@@ -290,6 +291,8 @@ def test_remap_carries_springs_in_place(device, layout):
     x = rng.uniform(0, 1, size=(n, 3)).astype(np.float32)
     radius = np.full(n, 0.25, np.float32)
     kernels = make_grid_kernels(wp.float32)
+    no_bodies = make_types(wp.float32).Bodies()  # (no projectile: no partner index below −W = 0)
+    no_bodies.count = 0
     for overlapping_only in (0, 1):
         arrays = [wp.array(a, dtype=wp.vec3, device=device) for a in springs]
         wp.launch(kernels.remap_history, dim=n,
@@ -298,7 +301,7 @@ def test_remap_carries_springs_in_place(device, layout):
                           wp.array(new_index, device=device), wp.array([len(r) for r in new_rows], dtype=wp.int32,
                                                                       device=device),
                           wp.array(start.astype(np.int32), device=device), stride, wp.array(gid, device=device), wp.array(x, dtype=wp.vec3, device=device),
-                          wp.array(radius, device=device), overlapping_only],
+                          wp.array(radius, device=device), overlapping_only, 0, no_bodies],
                   outputs=arrays, device=device)
         got = [a.numpy() for a in arrays]
         for i in range(n):
