@@ -14,8 +14,11 @@ from demwarp.scenario import main
 ROOT = Path(__file__).resolve().parents[1]
 VALIDATION = ROOT / "scenarios" / "validation"
 
+#: the campaigns' scenes (paper/: the full-scale study, for a GPU; reduced/: the reduced campaign, hours on a CPU and
+#: its impacts from the bed's file) are validated below, not run
+CAMPAIGNS = ("paper", "reduced")
 SCENES = sorted(p for p in (ROOT / "scenarios").rglob("*.yaml")
-                if "paper" not in p.parts and not p.stem.startswith("sweep_") or p.stem == "sweep_small_base")
+                if not set(CAMPAIGNS) & set(p.parts) and not p.stem.startswith("sweep_") or p.stem == "sweep_small_base")
 
 
 @pytest.mark.parametrize("path", SCENES, ids=[p.stem for p in SCENES])
@@ -108,3 +111,16 @@ def test_explosion_stops_with_last_good_state(build, scene, device):
     x = sim.state.to_host(("x",))["x"]
     assert np.isfinite(x).all()
     assert 0.02 - (x[1, 0] - x[0, 0]) < 0.5 * 0.01  # the kept state is a good one
+
+
+def test_reduced_campaign_scenes_validate():
+    """The reduced campaign (scenarios/reduced/): the bed scene is valid with the study's sizes, and its sweep plans
+    every impact (each scene validated at planning) in both contact bookkeepings, one bed file for all."""
+    from demwarp.sweep import load_sweep, plan
+
+    bed = load_scene(ROOT / "scenarios" / "reduced" / "bed.yaml")
+    assert bed.container.diameter == 0.04 and bed.time_step.seconds == 8e-7 and bed.grains.count == 32000
+    beds, impacts = plan(load_sweep(ROOT / "scenarios" / "reduced" / "study_reduced.yaml"))
+    assert not beds and len(impacts) == 50 and not [j for j in impacts if j.get("status") == "invalid"]
+    assert sum("contact.pair_history" in j["overrides"] for j in impacts) == 16
+
