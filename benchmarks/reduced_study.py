@@ -3,6 +3,7 @@
 One bed, both engines, the same cases, the same analysis:
 
     python -m demwarp.scenario scenarios/reduced/bed.yaml                 # the bed (demwarp's settle, trim, relax)
+    python benchmarks/reduced_study.py bed-file                           # its last frame: benchmarks/data/reduced_bed.h5
     python -m demwarp.sweep scenarios/reduced/study_reduced.yaml --scheduler serial --max-time 3000 \\
         --skip-done docs/study/reduced/demwarp.csv                       # demwarp's impacts, in slots
     python benchmarks/reduced_study.py liggghts --max-time 3000           # LIGGGHTS' impacts, the same list, in slots
@@ -10,7 +11,7 @@ One bed, both engines, the same cases, the same analysis:
     python benchmarks/reduced_study.py claims                             # docs/study/reduced/claims.md, figures
 
 **The LIGGGHTS twin.** Each run of the sweep (its run id, its overrides) becomes one LIGGGHTS run of the deck
-``benchmarks/liggghts/reduced/impact.in``: the bed's grains as they are in ``runs/reduced/bed/result.h5`` (no
+``benchmarks/liggghts/reduced/impact.in``: the bed's grains as they are in ``benchmarks/data/reduced_bed.h5`` (no
 contact history, as demwarp's impact scene reads them), the projectile just above the surface at the point, with
 V_p = sqrt(2 g h) and the spin the run asks, held while the bed relaxes as long as demwarp's relax stage, then the
 impact window of demwarp's stage (a fixed 60 ms), the projectile dumped every as many steps as demwarp samples
@@ -49,7 +50,7 @@ except ImportError:
     sys.path.insert(0, str(ROOT))
 
 SWEEP = ROOT / "scenarios" / "reduced" / "study_reduced.yaml"
-BED = ROOT / "runs" / "reduced" / "bed" / "result.h5"
+BED = ROOT / "benchmarks" / "data" / "reduced_bed.h5"
 LIG = ROOT / "benchmarks" / "liggghts" / "reduced"
 DECK = LIG / "impact.in"
 DOCS = ROOT / "docs" / "study" / "reduced"
@@ -368,6 +369,35 @@ def cmd_liggghts(args):
     cmd_table(args)
 
 
+def cmd_bed_file(args):
+    """The bed for the repository: the last frame of a bed run's result.h5 (its grains as the impacts read them,
+    its scene and /results) in a small result-format file, gzip-compressed (``benchmarks/data/reduced_bed.h5``)."""
+    import h5py
+
+    from demwarp.io import schema
+
+    src, dest = pathlib.Path(args.source), pathlib.Path(args.bed)
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    with h5py.File(src, "r") as f, h5py.File(dest, "w") as out:
+        g, o = f[schema.particles(schema.GRAINS)], out.create_group(schema.particles(schema.GRAINS))
+        for name in schema.FRAME_FIELDS:
+            for part in ("value", "step", "time"):
+                data = g[f"{name}/{part}"][-1:]
+                ds = o.create_dataset(f"{name}/{part}", data=data, compression="gzip" if part == "value" else None)
+                for k, v in g[f"{name}/{part}"].attrs.items():
+                    ds.attrs[k] = v
+        for name in ("radius", "species", "id"):
+            ds = o.create_dataset(name, data=g[name][...], compression="gzip")
+            for k, v in g[name].attrs.items():
+                ds.attrs[k] = v
+        for group in ("parameters", "results"):
+            dst = out.create_group(group)
+            for k, v in f[group].attrs.items():
+                dst.attrs[k] = v
+        out.attrs["source"] = f"the last frame of {src.name}, by benchmarks/reduced_study.py bed-file"
+    print(f"{dest}: {dest.stat().st_size / 1e6:.2f} MB")
+
+
 def cmd_table(args):
     """Both engines' finished runs measured alike: DEMWARP_TABLE and LIGGGHTS_TABLE, decimated series."""
     bed = read_bed(args.bed)
@@ -629,7 +659,7 @@ def draw_figures(tables) -> list:
 def main(argv=None):
     global SWEEP, LIG, DOCS, DEMWARP_TABLE, LIGGGHTS_TABLE
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--bed", default=str(BED), help="the bed's result.h5 (default: runs/reduced/bed/result.h5)")
+    ap.add_argument("--bed", default=str(BED), help="the bed (default: benchmarks/data/reduced_bed.h5)")
     ap.add_argument("--sweep", default=str(SWEEP), help="the sweep (default: scenarios/reduced/study_reduced.yaml)")
     ap.add_argument("--keep", default=str(LIG), help="where LIGGGHTS' runs and table go (default: "
                                                      "benchmarks/liggghts/reduced)")
@@ -643,6 +673,9 @@ def main(argv=None):
     p.add_argument("--runs", nargs="*", help="only these run ids")
     p.add_argument("--work", default="/tmp/demwarp_reduced_liggghts", help="scratch folder (data, dumps)")
     p.set_defaults(func=cmd_liggghts)
+    p = sub.add_parser("bed-file", help="the bed's last frame into --bed (benchmarks/data/reduced_bed.h5)")
+    p.add_argument("source", nargs="?", default=str(ROOT / "runs" / "reduced" / "bed" / "result.h5"))
+    p.set_defaults(func=cmd_bed_file)
     p = sub.add_parser("table", help="both engines' runs measured alike")
     p.set_defaults(func=cmd_table)
     p = sub.add_parser("claims", help="the claims table and figures (docs/study/reduced/)")

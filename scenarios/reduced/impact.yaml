@@ -1,6 +1,7 @@
-# The reduced campaign's impact (issue 33): a 5 mm steel sphere onto the reduced bed (scenarios/reduced/bed.yaml:
+# The reduced campaign's impact (issue 33): a 5 mm steel sphere onto the reduced bed (scenarios/reduced/bed.yaml, its
+# last frame kept in benchmarks/data/reduced_bed.h5 by benchmarks/reduced_study.py bed-file:
 # ~3e4 study grains, 40 mm steel cylinder), the study's materials and contact model, dt = 8e-7 s. The bed's grains
-# come from its result.h5 without their contact history (LIGGGHTS' twin starts from the same file, which holds
+# come from that file without their contact history (LIGGGHTS' twin starts from the same file, which holds
 # none), relax 5 ms, then the sphere starts just above the surface at V_p = sqrt(2 g h). The impact runs a fixed
 # 60 ms window (no end at rest: rest_time longer than the window), so both engines cover the same window.
 # Run through the sweep scenarios/reduced/study_reduced.yaml, or alone:
@@ -21,7 +22,7 @@ interactions:
   - {between: [steel, wall], restitution: 0.6, friction: 0.5,  rolling_friction: 0.05}
 contact: {rolling_model: epsd2}
 container: {shape: cylinder, diameter: 0.04, material: wall}
-grains: {file: ../../runs/reduced/bed/result.h5}
+grains: {file: ../../benchmarks/data/reduced_bed.h5}
 solver: {skin: 0.0003}
 stages:
   - relax: {time: 0.005}

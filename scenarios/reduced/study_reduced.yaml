@@ -1,6 +1,7 @@
 # The reduced campaign (issue 33): demwarp's impacts on the reduced bed, in the order the claims need them. Each
-# run is one scene (relax, impact) from the bed's result.h5, so no bed is computed here: make it first with
-#   python -m demwarp.scenario scenarios/reduced/bed.yaml
+# run is one scene (relax, impact) from the bed's file (benchmarks/data/reduced_bed.h5, in the repository), so no
+# bed is computed here; it was made with
+#   python -m demwarp.scenario scenarios/reduced/bed.yaml && python benchmarks/reduced_study.py bed-file
 # The cases: h = 0.05 and 0.2 m at eight impact points (the late-time statistics, each point also with
 # contact.pair_history: keep_until_rebuild, LIGGGHTS' bookkeeping), h = 0.02 and 0.1 m at three,
 # friction off (mu = 0, mu_gg = 0) at h = 0.05 m and spin about y (K_w/K_v = 0.5, 2) at h = 0.1 m at three. The
