@@ -43,6 +43,16 @@ def make_integrators(scalar, compensated: bool = False):
         return s, e
 
     @wp.func
+    def drift(xi: vec3, vi: vec3, dt: scalar, x_lo: wp.array(dtype=vec3), i: int):
+        """The drift x + Δt v [m], for ``initial_integrate`` and its fused form alike: with the mixed precision's
+        residual an error-free sum (x_lo[i] gets the new residual), else the plain float sum."""
+        if wp.static(compensated):
+            xn, xe = two_sum(xi, dt * vi + x_lo[i])
+            x_lo[i] = xe
+            return xn
+        return xi + dt * vi
+
+    @wp.func
     def take_forces(f: wp.array(dtype=vec3), t: wp.array(dtype=vec3), i: int, zero_forces: int):
         """(f[i], t[i]), both zeroed behind when ``zero_forces`` ≠ 0: the next force kernel adds into them."""
         fi = f[i]
@@ -98,11 +108,7 @@ def make_integrators(scalar, compensated: bool = False):
         fi, ti = take_forces(f, t, i, zero_forces)
         vi = v[i] + (half * inv_mass[i]) * fi
         v[i] = vi
-        if wp.static(compensated):
-            xi, xe = two_sum(x[i], dt * vi + x_lo[i])
-            x_lo[i] = xe
-        else:
-            xi = x[i] + dt * vi
+        xi = drift(x[i], vi, dt, x_lo, i)
         x[i] = xi
         w[i] = w[i] + (half * inv_inertia[i]) * ti
         if limit_sq >= scalar(0.0):
@@ -169,11 +175,7 @@ def make_integrators(scalar, compensated: bool = False):
         wi = w[i] + kick_w * ti
         check_state(xi, vi, wi, max_speed_sq, error)
         vi = vi + kick_v * fi
-        if wp.static(compensated):
-            xi, xe = two_sum(xi, dt * vi + x_lo[i])
-            x_lo[i] = xe
-        else:
-            xi = xi + dt * vi
+        xi = drift(xi, vi, dt, x_lo, i)
         v[i] = vi
         x[i] = xi
         w[i] = wi + kick_w * ti
