@@ -12,8 +12,8 @@ import h5py
 import numpy as np
 from test_stages import BED
 
-from demwarp.pipeline import runner as runner_module
 from demwarp.config import load_scene_text
+from demwarp.pipeline import runner as runner_module
 from demwarp.scenario import run_scene
 
 ROOT = Path(__file__).resolve().parents[1]
