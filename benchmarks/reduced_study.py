@@ -243,14 +243,14 @@ def run_liggghts(case, bed, work) -> dict:
     (keep / "log.liggghts").write_text("\n".join(line for line in log if "WARNING" not in line) + "\n")
     meta = {"run": case["run"], "overrides": case["overrides"], "variables": var, "projectile": proj,
             "wall_s": wall, "date": datetime.date.today().isoformat(), "engine": "LIGGGHTS 3.8 (Debian), 1 core"}
-    keep_liggghts_run(case, keep, meta, series, grains)
+    keep_liggghts_run(case, keep, meta, series, grains, bed)
     return meta
 
 
-def keep_liggghts_run(case, keep, meta, series, grains):
+def keep_liggghts_run(case, keep, meta, series, grains, bed):
     """What stays of a LIGGGHTS run (small enough for the repository): run.json with its measures (of the full
     series and the final grains, :func:`measure`) and the projectile's series every :data:`KEEP_EVERY` samples."""
-    meta = {**meta, "measures": _liggghts_measure(case, meta, series, grains)}
+    meta = {**meta, "measures": _liggghts_measure(case, meta, series, grains, bed)}
     (keep / "run.json").write_text(json.dumps(meta, indent=1, default=float))
     np.savez_compressed(keep / "projectile.npz", every=KEEP_EVERY, **{k: v[::KEEP_EVERY] for k, v in series.items()})
     (keep / "grains.npz").unlink(missing_ok=True)
@@ -282,9 +282,8 @@ def read_final(path) -> dict:
     return {"x": rows[sand, 2:5], "radius": rows[sand, 5]}
 
 
-def _liggghts_measure(case, meta, series, grains) -> dict:
+def _liggghts_measure(case, meta, series, grains, bed) -> dict:
     """:func:`measure` of a LIGGGHTS run's full series and final grains (the bed file's surface height)."""
-    bed = read_bed()
     proj = meta["projectile"]
     scene = case["scene"]
     gravity = float(np.linalg.norm(scene.gravity))
@@ -305,7 +304,7 @@ def liggghts_measures(case, bed) -> dict:
     if "measures" not in meta:
         with np.load(keep / "projectile.npz") as s, np.load(keep / "grains.npz") as g:
             series, grains = dict(s), dict(g)
-        keep_liggghts_run(case, keep, meta, series, grains)
+        keep_liggghts_run(case, keep, meta, series, grains, bed)
         meta = json.loads((keep / "run.json").read_text())
     return {**meta["measures"], "wall_s": meta["wall_s"], "date": meta["date"]}
 

@@ -120,6 +120,18 @@ def _outside(container, x, r):
     return below | np.any(np.abs(x[:, :2]) + r[:, None] > half + slack[:, None], axis=1)
 
 
+def pair_overlaps(x, r) -> tuple:
+    """The pairs of spheres at ``x`` ((N, 3) [m]) with radii ``r`` [m] within reach of each other (a k-d tree) and
+    their overlap over the smaller radius, δ/min(R_i, R_j) (negative apart): (pairs (P, 2), ratio (P,))."""
+    from scipy.spatial import cKDTree
+
+    if len(r) < 2:
+        return np.zeros((0, 2), dtype=int), np.zeros(0)
+    pairs = cKDTree(x).query_pairs(2 * float(np.max(r)), output_type="ndarray")
+    i, j = pairs[:, 0], pairs[:, 1]
+    return pairs, (r[i] + r[j] - np.linalg.norm(x[i] - x[j], axis=1)) / np.minimum(r[i], r[j])
+
+
 def wall_overlap(container, x, r) -> float:
     """The largest overlap of a grain with the container's walls, over its radius (0 without walls)."""
     if container.shape == "none" or not len(r):

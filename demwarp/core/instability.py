@@ -46,16 +46,14 @@ def diagnose(solver) -> dict:
 
 def _worst_grain(x, radius, walls):
     """The grain [index] of the deepest overlap δ/min(R_i, R_j) with another grain or a wall, and that ratio."""
-    from scipy.spatial import cKDTree
+    from .input_checks import pair_overlaps
 
     worst, ratio = -1, -math.inf
-    if len(x) > 1:
-        pairs = cKDTree(x).query_pairs(2.0 * float(radius.max()), output_type="ndarray")
-        if len(pairs):
-            i, j = pairs[:, 0], pairs[:, 1]
-            over = (radius[i] + radius[j] - np.linalg.norm(x[i] - x[j], axis=1)) / np.minimum(radius[i], radius[j])
-            k = int(np.argmax(over))
-            worst, ratio = int(i[k] if radius[i[k]] <= radius[j[k]] else j[k]), float(over[k])
+    pairs, over = pair_overlaps(x, radius)
+    if len(pairs):
+        k = int(np.argmax(over))
+        i, j = pairs[k]
+        worst, ratio = int(i if radius[i] <= radius[j] else j), float(over[k])
     for w in walls:
         over = (radius - w.distance(x)) / radius
         k = int(np.argmax(over))

@@ -304,14 +304,12 @@ def check_initial_overlaps(sim, limit=INITIAL_OVERLAP_LIMIT):
     s.invalidate_forces()  # the run's own first stage sets up again (with its friction)
     if ratio <= limit:
         return
-    from scipy.spatial import cKDTree
+    from .input_checks import pair_overlaps
 
     x, r = sim.grains.position, sim.grains.radius
-    pairs = cKDTree(x).query_pairs(2 * float(r.max()), output_type="ndarray")
+    pairs, ov = pair_overlaps(x, r)
     where = sim.scene.line_of("grains")
     if len(pairs):
-        d = np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1)
-        ov = (r[pairs[:, 0]] + r[pairs[:, 1]] - d) / np.minimum(r[pairs[:, 0]], r[pairs[:, 1]])
         bad = ov > limit
         if bad.any():
             k = int(np.argmax(ov))
