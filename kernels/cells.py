@@ -145,6 +145,45 @@ def make_cell_kernels(scalar):
         cell = cell_index(wrapped_cell(c[0], box.dim_x), wrapped_cell(c[1], box.dim_y), wrapped_cell(c[2], box.dim_z), box.dim_x, box.dim_y)
         cell_next[i] = wp.atomic_exch(cell_head, cell, i)
 
+    @wp.func
+    def insert_by_id(nbr_index: wp.array(dtype=wp.int32), grain_id: wp.array(dtype=wp.int32), row: int, c: int,
+                     slot_stride: int, j: int, pid: int):
+        """Grain j (stable id ``pid``) into slot c of a row whose first c slots are sorted by stable id: the larger
+        ids shift one slot up (insertion sort)."""
+        s = row + c * slot_stride
+        while s > row:
+            below = s - slot_stride
+            if grain_id[nbr_index[below]] > pid:
+                nbr_index[s] = nbr_index[below]
+                s = below
+            else:
+                break
+        nbr_index[s] = j
+
+    @wp.func
+    def append_walls_and_bodies(xi: vec3, ri: scalar, skin: scalar, walls: types.Walls, bodies: types.Bodies,
+                                row: int, slots: int, slot_stride: int, c: int, total: int,
+                                nbr_index: wp.array(dtype=wp.int32)):
+        """The walls within R_i + skin (index −1 − k) and the projectiles within R_i + R_p + skin (−1 − W − p)
+        appended after the c partners of a row of ``slots`` slots; returns the slots used and the row's true length
+        (``total`` counts those beyond the slots too)."""
+        for k in range(walls.count):  # (keys above every grain's: appended in order)
+            dw, _normal = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], xi, xi)
+            if dw <= ri + skin:
+                total += 1
+                if c < slots:
+                    nbr_index[row + c * slot_stride] = -1 - k
+                    c += 1
+        for p in range(bodies.count):
+            cut = ri + bodies.radius[p] + skin
+            d = xi - bodies.x[p]
+            if wp.dot(d, d) <= cut * cut:
+                total += 1
+                if c < slots:
+                    nbr_index[row + c * slot_stride] = -1 - walls.count - p
+                    c += 1
+        return c, total
+
     @wp.kernel(module="unique", enable_backward=False)
     def fill_neighbors(
         cell_head: wp.array(dtype=wp.int32),
@@ -166,10 +205,9 @@ def make_cell_kernels(scalar):
         count_max: wp.array(dtype=wp.int32),
         need: wp.array(dtype=wp.int32),
     ):
-        """Row i of the list: partners' current indices, sorted by their stable ids (insertion sort), then the walls
-        within R_i + skin (index −1 − k) and the projectiles within R_i + R_p + skin (−1 − W − p); slot k of row i
-        is ``nbr_start[i] + k * slot_stride``, the row has ``row_slots`` slots (``capacity``; 0: compact rows, see
-        :mod:`.rows`).
+        """Row i of the list: partners' current indices, sorted by their stable ids, then the walls and projectiles
+        (``append_walls_and_bodies``); slot k of row i is ``nbr_start[i] + k * slot_stride``, the row has
+        ``row_slots`` slots (``capacity``; 0: compact rows, see :mod:`.rows`).
 
         A row longer than its slots is cut there, count_max[1] is set and, for compact rows, need[i] gets its true
         length; count_max[0] gets the longest row's true length either way.
@@ -180,9 +218,8 @@ def make_cell_kernels(scalar):
         id_i = grain_id[i]
         row = nbr_start[i]
         slots = row_slots(nbr_start, i, capacity)
-        # the 27 cells around grain i's (the cell is 2 R_max + skin wide), each once on axes of fewer than 3 cells,
-        # less those farther from x_i than any partner can be, R_i + R_max + skin (about a third of them; a
-        # partner lies within one cell width, so its cell is one of the 27 and never skipped)
+        # the 27 cells around i's (2 R_max + skin wide; each once on axes of fewer than 3 cells), less those farther
+        # than any partner can be, R_i + R_max + skin (about a third; a partner's cell is one of the 27, never skipped)
         q = (xi - box.origin) * box.inv_cell
         fx = q[0] - wp.floor(q[0])
         fy = q[1] - wp.floor(q[1])
@@ -217,35 +254,11 @@ def make_cell_kernels(scalar):
                         is_listed = listed(i, j, id_i, pid, half, xi, ri, x, radius, skin)
                         if is_listed:
                             total += 1
-                        if is_listed and c < slots:
-                            # insertion: shift larger ids one slot up
-                            # (Warp's `and` does not short-circuit, so the bound test is a separate branch)
-                            s = row + c * slot_stride
-                            while s > row:
-                                below = s - slot_stride
-                                if grain_id[nbr_index[below]] > pid:
-                                    nbr_index[s] = nbr_index[below]
-                                    s = below
-                                else:
-                                    break
-                            nbr_index[s] = j
+                        if is_listed and c < slots:  # (Warp's `and` does not short-circuit: a separate branch)
+                            insert_by_id(nbr_index, grain_id, row, c, slot_stride, j, pid)
                             c += 1
                         j = cell_next[j]
-        for k in range(walls.count):  # (keys above every grain's: appended in order)
-            dw, _normal = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], xi, xi)
-            if dw <= ri + skin:
-                total += 1
-                if c < slots:
-                    nbr_index[row + c * slot_stride] = -1 - k
-                    c += 1
-        for p in range(bodies.count):
-            cut = ri + bodies.radius[p] + skin
-            d = xi - bodies.x[p]
-            if wp.dot(d, d) <= cut * cut:
-                total += 1
-                if c < slots:
-                    nbr_index[row + c * slot_stride] = -1 - walls.count - p
-                    c += 1
+        c, total = append_walls_and_bodies(xi, ri, skin, walls, bodies, row, slots, slot_stride, c, total, nbr_index)
         nbr_count[i] = c
         wp.atomic_max(count_max, 0, total)
         if total > slots:

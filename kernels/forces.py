@@ -20,12 +20,14 @@ projectile with atomics (deterministic on the CPU, order-dependent in the last b
 
 import warp as wp
 
-from .contact import make_contact_law
-from .types import ERROR_OVERLAP, ContactSwitches, make_types
+from .contact import make_spring_contact
+from .types import ERROR_OVERLAP, ContactSwitches, Namespace, make_types
 from .walls import make_wall_geometry
 
 _kernels = {}
 _wall_sums = {}
+_sphere_contacts = {}
+_spheres = {}
 
 # Registers per thread the CUDA compiler may give the grain force kernel: 3 blocks of 256 threads per SM in float32
 # (80), 2 in float64 (128). Unbounded, the kernel with walls and projectiles takes 92 (float32) and 156 (float64), so
@@ -33,102 +35,71 @@ _wall_sums = {}
 # missing warps would hide (H100, 10^6 grains: 0.585 -> 0.495 ms per launch; NOTES §14). No effect on the CPU.
 FORCE_KERNEL_REGISTERS = {wp.float32: 80, wp.float64: 128}
 
+# The mixed precision's residuals change a distance by at most √3·2⁻²⁴ ≈ 1.03e-7 per metre of |x_i|∞ + |x_j|∞ ≤
+# 2|x_i|∞ + reach (see ``grain_pair``); 4e-7 leaves a factor 4 to spare.
+RESIDUAL_SLACK = 4.0e-7
+
+
+def _report(scalar):
+    types = make_types(scalar)
+
+    @wp.func
+    def report(checks: types.Checks, worst: scalar, touching: int):
+        """Grain i's largest δ/min(R_i, R_j) (``worst``) and its touching contacts (``touching``) into ``checks``."""
+        if worst > checks.overlap_limit:
+            checks.error[ERROR_OVERLAP] = 1
+        if checks.measure != 0:
+            # (atomics on one address: only on the steps where the observables are sampled)
+            if touching > 0:
+                wp.atomic_add(checks.contact_count, 0, touching)
+            if worst > scalar(0.0):
+                wp.atomic_max(checks.max_overlap_ratio, 0, worst)
+
+    return report
+
 def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool = False):
     """Return the ``wp.func`` pair (``wall_contact``, ``wall_sum``): one wall's contact with a sphere, and every wall's
-    on a sphere (a projectile); ``compensated``: the sphere's centre is x + x_lo (the mixed precision's residual
-    ``lo_i`` enters the distances), else ``lo_i`` is not read."""
+    on a sphere (a projectile); ``compensated``: the sphere's centre is x + lo (the mixed precision's residual enters
+    the distances), else ``lo`` is not read."""
     key = (scalar, int(rolling_model), bool(friction), bool(compensated))
     if key in _wall_sums:
         return _wall_sums[key]
     vec3 = wp.types.vector(3, scalar)
     types = make_types(scalar)
-    law = make_contact_law(scalar, rolling_model, friction)
+    spring = make_spring_contact(scalar, rolling_model, friction)
+    touch, release = spring.touch, spring.release
     wall_distance = make_wall_geometry(scalar, compensated)
 
     @wp.func
-    def wall_contact(
-        k: int,
-        s: int,
-        xi: vec3,
-        lo_i: vec3,
-        vi: vec3,
-        wi: vec3,
-        ri: scalar,
-        mi: scalar,
-        mat_i: int,
-        walls: types.Walls,
-        tables: types.PairTables,
-        dt: scalar,
-        sw: ContactSwitches,
-        spring_t: wp.array(dtype=vec3),
-        spring_r: wp.array(dtype=vec3),
-    ):
-        """Whether wall k touches sphere i (1 or 0), its force [N] and torque [N m] on the sphere, and δ/R_i; the
-        contact's springs are slot ``s`` of ``spring_t``/``spring_r`` (read and written), zeroed on a step without
-        overlap (docs/physics.md §5).
+    def wall_contact(k: int, s: int, me: types.Sphere, walls: types.Walls, tables: types.PairTables, dt: scalar,
+                     sw: ContactSwitches, springs: types.Springs):
+        """Whether wall k touches sphere ``me`` (1 or 0), its force [N] and torque [N m] on the sphere, and δ/R; the
+        contact's springs are slot ``s`` of ``springs``, zeroed on a step without overlap (docs/physics.md §5).
 
         Walls are partners of infinite radius and mass (R* = R_i, m* = m_i) with their own material; the
         rolling ω_rel is ω_i (R_i − δ/2)/(R_i − δ) (docs/physics.md §4.0, §5).
         """
         zero = scalar(0.0)
-        dw, n = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], xi, lo_i)
-        delta = ri - dw
+        dw, n = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], me.x, me.lo)
+        delta = me.r - dw
         if delta <= zero:
-            if sw.update_history != 0:
-                spring_t[s] = vec3(zero)
-                spring_r[s] = vec3(zero)
+            release(springs, s, sw, 0)
             return int(0), vec3(zero), vec3(zero), zero
-        p = mat_i * tables.count + walls.material[k]
-        lever_i = ri - scalar(0.5) * delta
-        fc, tc, st, sr, _fn = law(
-            n,
-            delta,
-            ri,
-            mi,
-            tables.e[p],
-            tables.g[p],
-            tables.beta[p],
-            tables.mu[p],
-            tables.mu_r[p],
-            vi,
-            lever_i * wi,
-            wi * (lever_i / (ri - delta)),
-            lever_i,
-            spring_t[s],
-            spring_r[s],
-            dt,
-            sw,
-        )
-        if sw.update_history != 0:
-            spring_t[s] = st
-            spring_r[s] = sr
-        return int(1), fc, tc, delta / ri
+        lever_i = me.r - scalar(0.5) * delta
+        fc, tc = touch(n, delta, me.r, me.m, me.material * tables.count + walls.material[k], tables, me.v,
+                              lever_i * me.w, me.w * (lever_i / (me.r - delta)), lever_i, springs, s, dt, sw)
+        return int(1), fc, tc, delta / me.r
 
     @wp.func
-    def wall_sum(
-        i: int,
-        xi: vec3,
-        lo_i: vec3,
-        vi: vec3,
-        wi: vec3,
-        ri: scalar,
-        mi: scalar,
-        mat_i: int,
-        walls: types.Walls,
-        tables: types.PairTables,
-        dt: scalar,
-        sw: ContactSwitches,
-        wall_spring_t: wp.array(dtype=vec3),
-        wall_spring_r: wp.array(dtype=vec3),
-    ):
-        """Force [N] and torque [N m] of every wall on sphere i (its springs: row i of ``wall_spring_*``, one slot per
-        wall; see ``wall_contact``)."""
+    def wall_sum(i: int, me: types.Sphere, walls: types.Walls, tables: types.PairTables, dt: scalar,
+                 sw: ContactSwitches, wall_springs: types.Springs):
+        """Force [N] and torque [N m] of every wall on sphere ``me``, number i (its springs: row i of
+        ``wall_springs``, one slot per wall; see ``wall_contact``)."""
         zero = scalar(0.0)
         fi = vec3(zero)
         ti = vec3(zero)
         for k in range(walls.count):
-            hit, fc, tc, _ratio = wall_contact(k, i * walls.count + k, xi, lo_i, vi, wi, ri, mi, mat_i, walls, tables,
-                                               dt, sw, wall_spring_t, wall_spring_r)
+            hit, fc, tc, _ratio = wall_contact(k, i * walls.count + k, me, walls, tables, dt, sw, wall_springs)
             if hit != 0:
                 fi = fi + fc
                 ti = ti + tc
@@ -136,6 +107,155 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool 
 
     _wall_sums[key] = (wall_contact, wall_sum)
     return _wall_sums[key]
+
+
+def make_spheres(scalar, compensated: bool):
+    """Return the namespace of ``grain`` and ``body``: grain i's or projectile k's :class:`Sphere` (``compensated``:
+    with the residual of its position, else lo = 0)."""
+    key = (scalar, bool(compensated))
+    if key in _spheres:
+        return _spheres[key]
+    types = make_types(scalar)
+    vec3 = wp.types.vector(3, scalar)
+    Sphere = types.Sphere
+    has_residual = bool(compensated)
+
+    @wp.func
+    def grain(grains: types.Grains, i: int):
+        """Grain i as a sphere."""
+        me = Sphere()
+        me.x = grains.x[i]
+        me.lo = vec3(scalar(0.0))
+        if wp.static(has_residual):
+            me.lo = grains.x_lo[i]
+        me.v = grains.v[i]
+        me.w = grains.w[i]
+        me.r = grains.radius[i]
+        me.m = grains.mass[i]
+        me.material = grains.material[i]
+        return me
+
+    @wp.func
+    def body(bodies: types.Bodies, k: int):
+        """Projectile k as a sphere."""
+        me = Sphere()
+        me.x = bodies.x[k]
+        me.lo = vec3(scalar(0.0))
+        if wp.static(has_residual):
+            me.lo = bodies.x_lo[k]
+        me.v = bodies.v[k]
+        me.w = bodies.w[k]
+        me.r = bodies.radius[k]
+        me.m = bodies.mass[k]
+        me.material = bodies.material[k]
+        return me
+
+    _spheres[key] = Namespace(grain=grain, body=body)
+    return _spheres[key]
+
+
+def make_sphere_contacts(scalar, rolling_model: int, friction: bool, half: bool = False, compensated: bool = False):
+    """Return the namespace of ``grain_pair`` and ``body_contact``: a grain's contact with another grain (slot of a
+    neighbour row), and with a projectile; the arguments as :func:`make_grain_force_kernel`'s."""
+    key = (scalar, int(rolling_model), bool(friction), bool(half), bool(compensated))
+    if key in _sphere_contacts:
+        return _sphere_contacts[key]
+    vec3 = wp.types.vector(3, scalar)
+    types = make_types(scalar)
+    spring = make_spring_contact(scalar, rolling_model, friction)
+    touch, release = spring.touch, spring.release
+    has_residual = bool(compensated)
+    scatter = bool(half)
+    has_friction = bool(friction)
+
+    @wp.func
+    def sphere_pair(me: types.Sphere, d: vec3, dist: scalar, delta: scalar, rj: scalar, mj: scalar, vj: vec3, wj: vec3,
+                    p: int, tables: types.PairTables, springs: types.Springs, s: int, dt: scalar, sw: ContactSwitches):
+        """Contact of sphere ``me`` (i) with sphere j (a grain or a projectile), d = x_i − x_j, overlap δ > 0:
+        R* = R_i R_j/(R_i + R_j), m* = m_i m_j/(m_i + m_j), lever arms R − δ/2 (docs/physics.md §1.3, §3.1).
+
+        Returns (n, cr_i, cr_j, force on i, torque on i) for pair-table entry ``p``; the springs of slot ``s`` updated.
+        """
+        n = d / dist
+        half_delta = scalar(0.5) * delta
+        lever_i = me.r - half_delta
+        lever_j = rj - half_delta
+        fc, tc = touch(n, delta, me.r * rj / (me.r + rj), me.m * mj / (me.m + mj), p, tables, me.v - vj,
+                              lever_i * me.w + lever_j * wj, me.w - wj, lever_i, springs, s, dt, sw)
+        return n, lever_i, lever_j, fc, tc
+
+    @wp.func
+    def body_contact(k: int, s: int, me: types.Sphere, bodies: types.Bodies, tables: types.PairTables, dt: scalar,
+                     sw: ContactSwitches, springs: types.Springs, body_loads: types.Loads, keep_separated: int):
+        """Whether projectile k touches grain ``me`` (1 or 0), its force [N] and torque [N m] on the grain and
+        δ/min(R_i, R_p); the springs are slot ``s`` (zeroed on a step apart, unless ``keep_separated``: a pair of
+        spheres, as a grain pair, docs/physics.md §7.2), the reaction is added to ``body_loads`` (§3.4, §4.0)."""
+        zero = scalar(0.0)
+        rp = bodies.radius[k]
+        d = me.x - bodies.x[k]
+        if wp.static(has_residual):
+            d = d + (me.lo - bodies.x_lo[k])
+        dist = wp.length(d)
+        delta = me.r + rp - dist
+        if delta <= zero:
+            release(springs, s, sw, keep_separated)
+            return int(0), vec3(zero), vec3(zero), zero
+        n, lever_i, lever_p, fc, tc = sphere_pair(
+            me, d, dist, delta, rp, bodies.mass[k], bodies.v[k], bodies.w[k],
+            me.material * tables.count + bodies.material[k], tables, springs, s, dt, sw,
+        )
+        # reaction on the projectile: −F; torque −cr_p (n × F_t) + M, with F_t and the rolling torque M recovered
+        # from the force and torque on the grain
+        f_t = fc - wp.dot(fc, n) * n
+        m_roll = -tc - lever_i * wp.cross(n, f_t)
+        wp.atomic_add(body_loads.f, k, -fc)
+        wp.atomic_add(body_loads.t, k, m_roll - lever_p * wp.cross(n, f_t))
+        return int(1), fc, tc, delta / wp.min(me.r, rp)
+
+    @wp.func
+    def grain_pair(j: int, s: int, me: types.Sphere, slack_i: scalar, grains: types.Grains, tables: types.PairTables,
+                   dt: scalar, sw: ContactSwitches, springs: types.Springs, keep_separated: int, loads: types.Loads):
+        """Whether grain j touches grain ``me`` (1 or 0), its force [N] and torque [N m] on ``me`` and
+        δ/min(R_i, R_j); the springs are slot ``s`` (zeroed on a step apart unless ``keep_separated``, docs/physics.md
+        §7.2); the scatter loop adds the reaction to j's ``loads`` (§3.4). ``slack_i``: the residuals' share of a
+        distance from i beyond the reach's (compensated only, see the kernel)."""
+        zero = scalar(0.0)
+        d = me.x - grains.x[j]
+        rj = grains.radius[j]
+        reach = me.r + rj
+        dist_sq = wp.dot(d, d)
+        if wp.static(has_residual):
+            # |x_lo_i − x_lo_j| ≤ √3·2⁻²⁴(|x_i|∞ + |x_j|∞), each residual below half an ulp of its coordinate:
+            # only a pair within reach + that slack can touch, so only its partner's residual is gathered
+            # (the pairs apart, most of the list, are decided as before: the same forces bit for bit)
+            near = scalar(1.0 + RESIDUAL_SLACK) * reach + slack_i
+            if dist_sq < near * near:
+                d = d + (me.lo - grains.x_lo[j])
+                dist_sq = wp.dot(d, d)
+        dist = zero
+        delta = zero
+        if dist_sq < reach * reach:  # (apart is the common case: it needs no square root)
+            dist = wp.sqrt(dist_sq)
+            delta = reach - dist
+        if delta <= zero:
+            release(springs, s, sw, keep_separated)
+            return int(0), vec3(zero), vec3(zero), zero
+        n, lever_i, lever_j, fc, tc = sphere_pair(
+            me, d, dist, delta, rj, grains.mass[j], grains.v[j], grains.w[j],
+            me.material * tables.count + grains.material[j], tables, springs, s, dt, sw,
+        )
+        if wp.static(scatter):
+            # reaction on j (docs/physics.md §3.4): −F, and torque −cr_j (n × F_t) + M where the torque on i is
+            # −cr_i (n × F_t) − M; n × F_t = n × F, so T_j = −T_i − (cr_i + cr_j)(n × F)
+            wp.atomic_add(loads.f, j, -fc)
+            if wp.static(has_friction):
+                wp.atomic_add(loads.t, j, -tc - (lever_i + lever_j) * wp.cross(n, fc))
+            else:
+                wp.atomic_add(loads.t, j, -tc)
+        return int(1), fc, tc, delta / wp.min(me.r, rj)
+
+    _sphere_contacts[key] = Namespace(grain_pair=grain_pair, body_contact=body_contact)
+    return _sphere_contacts[key]
 
 
 def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: bool, projectiles: bool = False,
@@ -150,272 +270,95 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         projectiles: compile the contacts with the large projectiles (slots of the rows that list them; the
             reaction is summed on the projectile with atomics).
         half: the scatter loop over a half list (each pair once, the reaction added to the partner with
-            atomics; ``f`` and ``t`` must be zero before the launch), else the gather loop over a full list.
+            atomics; ``loads`` must be zero before the launch), else the gather loop over a full list.
         compensated: positions are x + x_lo (the mixed precision): every contact distance takes the residuals in,
             (x_i − x_j) + (x_lo_i − x_lo_j), so overlaps are not rounded to the coordinates' float32 ulp (a
-            difference of neighbours' coordinates is exact in float32); else ``x_lo`` is not read (pass None).
+            difference of neighbours' coordinates is exact in float32); else ``grains.x_lo`` is not read.
     """
     key = (scalar, int(rolling_model), bool(friction), bool(walls), bool(projectiles), bool(half), bool(compensated))
     if key in _kernels:
         return _kernels[key]
     vec3 = wp.types.vector(3, scalar)
     types = make_types(scalar)
-    law = make_contact_law(scalar, rolling_model, friction)
     wall_contact, _wall_sum = make_wall_sum(scalar, rolling_model, friction, compensated)
-    has_walls = bool(walls)
-    has_residual = bool(compensated)
-    # the residuals change a distance by at most √3·2⁻²⁴ ≈ 1.03e-7 per metre of |x_i|∞ + |x_j|∞ ≤ 2|x_i|∞ + reach
-    # (see the pair loop); 4e-7 leaves a factor 4 to spare
-    residual_slack = 4.0e-7
-    has_projectiles = bool(projectiles)
-    scatter = bool(half)
-    has_friction = bool(friction)
-
-    @wp.func
-    def sphere_pair(
-        d: vec3,
-        dist: scalar,
-        delta: scalar,
-        ri: scalar,
-        rj: scalar,
-        mi: scalar,
-        mj: scalar,
-        vi: vec3,
-        vj: vec3,
-        wi: vec3,
-        wj: vec3,
-        p: int,
-        tables: types.PairTables,
-        spring_t: vec3,
-        spring_r: vec3,
-        dt: scalar,
-        sw: ContactSwitches,
-    ):
-        """Contact of sphere i with sphere j (a grain or a projectile), d = x_i − x_j, overlap δ > 0:
-        R* = R_i R_j/(R_i + R_j), m* = m_i m_j/(m_i + m_j), lever arms R − δ/2 (docs/physics.md §1.3, §3.1).
-
-        Returns (n, cr_i, cr_j, force on i, torque on i, new ξ, new M_hist) for pair-table entry ``p``.
-        """
-        n = d / dist
-        half_delta = scalar(0.5) * delta
-        lever_i = ri - half_delta
-        lever_j = rj - half_delta
-        fc, tc, st, sr, _fn = law(
-            n, delta, ri * rj / (ri + rj), mi * mj / (mi + mj), tables.e[p], tables.g[p], tables.beta[p],
-            tables.mu[p], tables.mu_r[p], vi - vj, lever_i * wi + lever_j * wj, wi - wj, lever_i, spring_t,
-            spring_r, dt, sw,
-        )
-        return n, lever_i, lever_j, fc, tc, st, sr
-
-    @wp.func
-    def body_contact(
-        k: int,
-        s: int,
-        xi: vec3,
-        lo_i: vec3,
-        vi: vec3,
-        wi: vec3,
-        ri: scalar,
-        mi: scalar,
-        mat_i: int,
-        bodies: types.Bodies,
-        tables: types.PairTables,
-        dt: scalar,
-        sw: ContactSwitches,
-        spring_t: wp.array(dtype=vec3),
-        spring_r: wp.array(dtype=vec3),
-        proj_f: wp.array(dtype=vec3),
-        proj_t: wp.array(dtype=vec3),
-        keep_separated: int,
-    ):
-        """Whether projectile k touches grain i (1 or 0), its force [N] and torque [N m] on the grain and
-        δ/min(R_i, R_p); the springs are slot ``s`` (zeroed on a step apart, unless ``keep_separated``: a pair of
-        spheres, as a grain pair, docs/physics.md §7.2), the reaction is added to proj_f and proj_t (§3.4, §4.0)."""
-        zero = scalar(0.0)
-        rp = bodies.radius[k]
-        d = xi - bodies.x[k]
-        if wp.static(has_residual):
-            d = d + (lo_i - bodies.x_lo[k])
-        dist = wp.length(d)
-        delta = ri + rp - dist
-        if delta <= zero:
-            if sw.update_history != 0 and keep_separated == 0:
-                spring_t[s] = vec3(zero)
-                spring_r[s] = vec3(zero)
-            return int(0), vec3(zero), vec3(zero), zero
-        n, lever_i, lever_p, fc, tc, st, sr = sphere_pair(
-            d, dist, delta, ri, rp, mi, bodies.mass[k], vi, bodies.v[k], wi, bodies.w[k],
-            mat_i * tables.count + bodies.material[k], tables, spring_t[s], spring_r[s], dt, sw,
-        )
-        if sw.update_history != 0:
-            spring_t[s] = st
-            spring_r[s] = sr
-        # reaction on the projectile: −F; torque −cr_p (n × F_t) + M, with F_t and the rolling torque M recovered
-        # from the force and torque on the grain
-        f_t = fc - wp.dot(fc, n) * n
-        m_roll = -tc - lever_i * wp.cross(n, f_t)
-        wp.atomic_add(proj_f, k, -fc)
-        wp.atomic_add(proj_t, k, m_roll - lever_p * wp.cross(n, f_t))
-        return int(1), fc, tc, delta / wp.min(ri, rp)
+    contacts = make_sphere_contacts(scalar, rolling_model, friction, half, compensated)
+    grain_pair, body_contact = contacts.grain_pair, contacts.body_contact
+    grain_sphere = make_spheres(scalar, compensated).grain
+    report = _report(scalar)
+    has_walls, has_residual, has_projectiles, scatter = bool(walls), bool(compensated), bool(projectiles), bool(half)
 
     @wp.kernel(module="unique", enable_backward=False, cuda_max_registers=FORCE_KERNEL_REGISTERS[scalar])
-    def grain_forces(
-        x: wp.array(dtype=vec3),
-        x_lo: wp.array(dtype=vec3),
-        v: wp.array(dtype=vec3),
-        w: wp.array(dtype=vec3),
-        radius: wp.array(dtype=scalar),
-        mass: wp.array(dtype=scalar),
-        material: wp.array(dtype=wp.int32),
-        nbr_index: wp.array(dtype=wp.int32),
-        nbr_count: wp.array(dtype=wp.int32),
-        nbr_start: wp.array(dtype=wp.int32),
-        slot_stride: int,
-        walls: types.Walls,
-        bodies: types.Bodies,
-        tables: types.PairTables,
-        gravity: vec3,
-        dt: scalar,
-        sw: ContactSwitches,
-        keep_separated: int,
-        overlap_limit: scalar,
-        measure: int,
-        # outputs (springs are read and written)
-        spring_t: wp.array(dtype=vec3),
-        spring_r: wp.array(dtype=vec3),
-        proj_f: wp.array(dtype=vec3),
-        proj_t: wp.array(dtype=vec3),
-        f: wp.array(dtype=vec3),
-        t: wp.array(dtype=vec3),
-        max_overlap_ratio: wp.array(dtype=scalar),
-        contact_count: wp.array(dtype=wp.int32),
-        error: wp.array(dtype=wp.int32),
-    ):
-        """Total force F_i [N] and torque T_i [N m] on grain i (docs/physics.md §2-5), and its springs.
+    def grain_forces(grains: types.Grains, rows: types.Rows, walls: types.Walls, bodies: types.Bodies,
+                     tables: types.PairTables, gravity: vec3, dt: scalar, sw: ContactSwitches, keep_separated: int,
+                     springs: types.Springs, body_loads: types.Loads, loads: types.Loads, checks: types.Checks):
+        """Total force F_i [N] and torque T_i [N m] on grain i into ``loads`` (docs/physics.md §2-5), its springs, the
+        projectiles' reactions into ``body_loads``, and the ``checks`` (see :class:`Checks`).
 
-        ``tables`` holds the pair coefficients (E*, G*, β, μ, μ_r; docs/physics.md §1.2), ``walls`` the walls and
-        ``bodies`` the projectiles (see :mod:`demwarp.kernels.types`).
-        Springs of pairs that no longer overlap are zeroed unless ``keep_separated`` (LIGGGHTS keeps
-        them until the next rebuild, docs/physics.md §7.2). A wall within reach is a slot of the row too, its partner
-        index −1 − k for wall k (after the grains: see :mod:`demwarp.kernels.cells`), its springs the slot's; they are
-        zeroed at once when apart (§5). So is a projectile within reach (index −1 − W − p, see ``body_contact``), its
-        springs kept apart as a grain pair's.
-        The walls' force is summed apart and added after the pairs', in wall order (``post_force``, docs/physics.md
-        §6.2), the projectiles' after the walls'.
-        With ``measure``, ``max_overlap_ratio`` gets max δ/min(R_i, R_j) and ``contact_count`` the number of
-        touching pairs and wall contacts; error[ERROR_OVERLAP] is set above ``overlap_limit`` on every step.
+        Slot k of row i is a grain (``grain_pair``), a wall −1 − k (after the grains: see
+        :mod:`demwarp.kernels.cells`; its springs zeroed at once when apart, §5) or a projectile −1 − W − p
+        (``body_contact``). Springs of grain pairs apart are zeroed unless ``keep_separated`` (LIGGGHTS keeps
+        them until the next rebuild, docs/physics.md §7.2). The walls' force is summed apart and added after the
+        pairs', in wall order (``post_force``, §6.2), the projectiles' after the walls', then gravity.
         """
         i = wp.tid()
-        xi = x[i]
-        lo_i = vec3(scalar(0.0))
-        slack_i = scalar(0.0)  # the residuals' share of a distance from i [m] beyond the reach's (compensated only)
-        if wp.static(has_residual):
-            lo_i = x_lo[i]
-            slack_i = scalar(2.0 * residual_slack) * wp.max(wp.max(wp.abs(xi[0]), wp.abs(xi[1])), wp.abs(xi[2]))
-        vi = v[i]
-        wi = w[i]
-        ri = radius[i]
-        mi = mass[i]
-        mat_i = material[i]
+        me = grain_sphere(grains, i)
         zero = scalar(0.0)
+        slack_i = zero  # the residuals' share of a distance from i [m] beyond the reach's (compensated only)
+        if wp.static(has_residual):
+            slack_i = scalar(2.0 * RESIDUAL_SLACK) * wp.max(wp.max(wp.abs(me.x[0]), wp.abs(me.x[1])), wp.abs(me.x[2]))
         fi = vec3(zero)
         ti = vec3(zero)
-        worst = zero
-        touching = int(0)
-        row = nbr_start[i]  # slot k of row i: row + k * slot_stride (see demwarp.kernels.rows)
         fw = vec3(zero)  # the walls' and the projectiles' sums, added after the pairs' (docs/physics.md §6.2)
         tw = vec3(zero)
         fp = vec3(zero)
         tp = vec3(zero)
-        for k in range(nbr_count[i]):
-            s = row + k * slot_stride
-            j = nbr_index[s]
-            if j < 0:  # wall −1 − j, or projectile −1 − j − W (a variant without them skips it: benchmarks time
-                # the pairs alone)
-                k_w = -1 - j
-                if k_w < walls.count:
-                    if wp.static(has_walls):
-                        hit, fc, tc, ratio = wall_contact(k_w, s, xi, lo_i, vi, wi, ri, mi, mat_i, walls, tables, dt,
-                                                          sw, spring_t, spring_r)
-                        if hit != 0:
-                            fw = fw + fc
-                            tw = tw + tc
-                            worst = wp.max(worst, ratio)
-                            touching += 1
-                elif wp.static(has_projectiles):
-                    hit, fc, tc, ratio = body_contact(k_w - walls.count, s, xi, lo_i, vi, wi, ri, mi, mat_i, bodies,
-                                                      tables, dt, sw, spring_t, spring_r, proj_f, proj_t,
-                                                      keep_separated)
+        worst = zero
+        touching = int(0)
+        row = rows.start[i]
+        for k in range(rows.count[i]):
+            s = row + k * rows.slot_stride
+            j = rows.index[s]
+            if j >= 0:
+                hit, fc, tc, ratio = grain_pair(j, s, me, slack_i, grains, tables, dt, sw, springs,
+                                                         keep_separated, loads)
+                if hit != 0:
+                    fi = fi + fc
+                    ti = ti + tc
+                    worst = wp.max(worst, ratio)
+                    if wp.static(scatter):
+                        touching += 1
+                    elif i < j:
+                        touching += 1
+            elif -1 - j < walls.count:  # (a variant without walls or projectiles skips their slots: benchmarks time
+                if wp.static(has_walls):  # the pairs alone)
+                    hit, fc, tc, ratio = wall_contact(-1 - j, s, me, walls, tables, dt, sw, springs)
                     if hit != 0:
-                        fp = fp + fc
-                        tp = tp + tc
+                        fw = fw + fc
+                        tw = tw + tc
                         worst = wp.max(worst, ratio)
                         touching += 1
-                continue
-            d = xi - x[j]
-            rj = radius[j]
-            reach = ri + rj
-            dist_sq = wp.dot(d, d)
-            if wp.static(has_residual):
-                # |x_lo_i − x_lo_j| ≤ √3·2⁻²⁴(|x_i|∞ + |x_j|∞), each residual below half an ulp of its coordinate:
-                # only a pair within reach + that slack can touch, so only its partner's residual is gathered
-                # (the pairs apart, most of the list, are decided as before: the same forces bit for bit)
-                near = scalar(1.0 + residual_slack) * reach + slack_i
-                if dist_sq < near * near:
-                    d = d + (lo_i - x_lo[j])
-                    dist_sq = wp.dot(d, d)
-            dist = zero
-            delta = zero
-            if dist_sq < reach * reach:  # (apart is the common case: it needs no square root)
-                dist = wp.sqrt(dist_sq)
-                delta = reach - dist
-            if delta <= zero:
-                if sw.update_history != 0 and keep_separated == 0:
-                    spring_t[s] = vec3(zero)
-                    spring_r[s] = vec3(zero)
-                continue
-            n, lever_i, lever_j, fc, tc, st, sr = sphere_pair(
-                d, dist, delta, ri, rj, mi, mass[j], vi, v[j], wi, w[j], mat_i * tables.count + material[j], tables,
-                spring_t[s], spring_r[s], dt, sw,
-            )
-            fi = fi + fc
-            ti = ti + tc
-            if sw.update_history != 0:
-                spring_t[s] = st
-                spring_r[s] = sr
-            worst = wp.max(worst, delta / wp.min(ri, rj))
-            if wp.static(scatter):
-                # reaction on j (docs/physics.md §3.4): −F, and torque −cr_j (n × F_t) + M where the torque on i is
-                # −cr_i (n × F_t) − M; n × F_t = n × F, so T_j = −T_i − (cr_i + cr_j)(n × F)
-                wp.atomic_add(f, j, -fc)
-                if wp.static(has_friction):
-                    wp.atomic_add(t, j, -tc - (lever_i + lever_j) * wp.cross(n, fc))
-                else:
-                    wp.atomic_add(t, j, -tc)
-                touching += 1
-            elif i < j:
-                touching += 1
+            elif wp.static(has_projectiles):
+                hit, fc, tc, ratio = body_contact(-1 - j - walls.count, s, me, bodies, tables, dt, sw, springs,
+                                                           body_loads, keep_separated)
+                if hit != 0:
+                    fp = fp + fc
+                    tp = tp + tc
+                    worst = wp.max(worst, ratio)
+                    touching += 1
         if wp.static(has_walls):
             fi = fi + fw
             ti = ti + tw
         if wp.static(has_projectiles):
             fi = fi + fp
             ti = ti + tp
-        fi = fi + mi * gravity
+        fi = fi + me.m * gravity
         if wp.static(scatter):
-            wp.atomic_add(f, i, fi)
-            wp.atomic_add(t, i, ti)
+            wp.atomic_add(loads.f, i, fi)
+            wp.atomic_add(loads.t, i, ti)
         else:
-            f[i] = fi
-            t[i] = ti
-        if worst > overlap_limit:
-            error[ERROR_OVERLAP] = 1
-        if measure != 0:
-            # (atomics on one address: only on the steps where the observables are sampled)
-            if touching > 0:
-                wp.atomic_add(contact_count, 0, touching)
-            if worst > zero:
-                wp.atomic_max(max_overlap_ratio, 0, worst)
+            loads.f[i] = fi
+            loads.t[i] = ti
+        report(checks, worst, touching)
 
     _kernels[key] = grain_forces
     return grain_forces

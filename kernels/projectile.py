@@ -8,7 +8,7 @@ by the same velocity-Verlet kernels as the grains (``demwarp.kernels.integrate``
 
 import warp as wp
 
-from .forces import make_wall_sum
+from .forces import make_spheres, make_wall_sum
 from .types import ContactSwitches, Namespace, make_types
 
 _kernels = {}
@@ -25,6 +25,7 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensa
     vec3 = wp.types.vector(3, scalar)
     types = make_types(scalar)
     _wall_contact, wall_sum = make_wall_sum(scalar, rolling_model, friction, residual_contacts)
+    body_sphere = make_spheres(scalar, residual_contacts).body
 
     @wp.kernel(module="unique", enable_backward=False)
     def projectile_walls_gravity(
@@ -35,8 +36,7 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensa
         dt: scalar,
         sw: ContactSwitches,
         # outputs (f, t hold the grains' contact sum on entry and the total on exit)
-        wall_spring_t: wp.array(dtype=vec3),
-        wall_spring_r: wp.array(dtype=vec3),
+        wall_springs: types.Springs,
         f: wp.array(dtype=vec3),
         t: wp.array(dtype=vec3),
         contact_f: wp.array(dtype=vec3),
@@ -45,13 +45,7 @@ def make_projectile_kernels(scalar, rolling_model: int, friction: bool, compensa
         """Projectile k: keeps the grains' contact force [N] and torque [N m] (gravity excluded, the
         ``/observables/projectile/force`` of docs/design.md §7), then adds its wall contacts and gravity."""
         k = wp.tid()
-        lo = vec3(scalar(0.0))
-        if wp.static(residual_contacts):
-            lo = bodies.x_lo[k]
-        fw, tw = wall_sum(
-            k, bodies.x[k], lo, bodies.v[k], bodies.w[k], bodies.radius[k], bodies.mass[k], bodies.material[k], walls,
-            tables, dt, sw, wall_spring_t, wall_spring_r,
-        )
+        fw, tw = wall_sum(k, body_sphere(bodies, k), walls, tables, dt, sw, wall_springs)
         contact_f[k] = f[k]
         contact_t[k] = t[k]
         f[k] = f[k] + fw + bodies.mass[k] * gravity

@@ -1,6 +1,6 @@
 """The architecture's rules (docs/design.md §1, §11), each a test: kernels import only Warp; `import demwarp` stays
 light; notebooks use only the public API; no import circle; no module reaches into another's private names; no
-file over 500 lines and no function over 80 in demwarp/."""
+file over 500 lines and no function over 80 in demwarp/ or kernels/."""
 
 import ast
 import collections
@@ -125,17 +125,26 @@ def test_no_reach_into_private_names():
     assert not found, found
 
 
-@pytest.mark.parametrize("limit_file,limit_function", [(500, 80)])
-def test_modules_and_functions_stay_short(limit_file, limit_function):
-    """No file in demwarp/ over 500 lines, no function over 80."""
+def _own_length(node) -> int:
+    """A function's lines less those of the functions and classes it defines (a kernel factory is measured by its
+    own code; each kernel, ``wp.func`` or struct in it by itself)."""
+    nested = sum(c.end_lineno - c.lineno + 1 + len(c.decorator_list) for c in node.body
+                 if isinstance(c, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)))
+    return node.end_lineno - node.lineno + 1 - nested
+
+
+@pytest.mark.parametrize("folder,limit_file,limit_function", [("demwarp", 500, 80), ("kernels", 500, 80)])
+def test_modules_and_functions_stay_short(folder, limit_file, limit_function):
+    """No file in demwarp/ or kernels/ over 500 lines, no function over 80 (in kernels/, a factory without the
+    kernels and functions it defines, which are measured each by itself)."""
     long_files, long_functions = [], []
-    for path in sorted((ROOT / "demwarp").rglob("*.py")):
+    for path in sorted((ROOT / folder).rglob("*.py")):
         text = path.read_text()
         if len(text.splitlines()) > limit_file:
             long_files.append((path.name, len(text.splitlines())))
         for node in ast.walk(ast.parse(text)):
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
-                length = node.end_lineno - node.lineno + 1
+                length = _own_length(node) if folder == "kernels" else node.end_lineno - node.lineno + 1
                 if length > limit_function:
                     long_functions.append((path.name, node.name, length))
     assert not long_files and not long_functions, (long_files, long_functions)

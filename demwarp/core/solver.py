@@ -31,6 +31,7 @@ from demwarp.kernels.types import (
 
 from .control import Control
 from .instability import diagnose, instability
+from .kernel_args import KernelArgs
 from .observables import Observables
 from .projectile import Projectiles
 from .restore import RestorePoints
@@ -103,7 +104,7 @@ class Solver:
         self.tables = self._pair_tables()
         self.walls = self.contacts.walls
         self._switches = {update: self._contact_switches(update) for update in (False, True)}
-        self._bodies_key = None
+        self.kernel_args = KernelArgs(self.types, s)
         self.error = wp.zeros(4, dtype=wp.int32, device=device)
         self.max_overlap = wp.zeros(1, dtype=s, device=device)
         self.contact_count = wp.zeros(1, dtype=wp.int32, device=device)
@@ -307,18 +308,18 @@ class Solver:
             if c.half:  # (the scatter loop adds every pair's reaction to the partner's force)
                 st.f.zero_()
                 st.t.zero_()
+        a = self.kernel_args
         wp.launch(self.force_kernel, dim=st.grain_count, inputs=[
-            st.x, st.x_lo if m.residual_contacts else None, st.v, st.w, st.radius, st.mass, st.material,
-            c.nbr_index, c.nbr_count, c.nbr_start, c.slot_stride, self.walls, self._bodies(), self.tables, self.gravity, self.dt,
-            switches, int(m.keep_separated), self.scalar(m.max_overlap_ratio), int(measure),
-        ], outputs=[
-            c.spring_t, c.spring_r, pj.f,
-            pj.t, st.f, st.t, self.max_overlap, self.contact_count, self.error,
+            a.grains(st, m.residual_contacts), a.rows(c), self.walls, a.bodies(pj), self.tables, self.gravity, self.dt,
+            switches, int(m.keep_separated), a.springs("springs", c.spring_t, c.spring_r),
+            a.loads("body_loads", pj.f, pj.t), a.loads("loads", st.f, st.t),
+            a.checks(measure, self.max_overlap, self.contact_count, self.error, m.max_overlap_ratio),
         ], device=self.device)
         if pj.count:
             wp.launch(self.projectile_kernels.walls_gravity, dim=pj.count,
-                      inputs=[self._bodies(), self.walls, self.tables, self.gravity, self.dt, switches],
-                      outputs=[pj.wall_spring_t, pj.wall_spring_r, pj.f, pj.t, pj.contact_f, pj.contact_t],
+                      inputs=[a.bodies(pj), self.walls, self.tables, self.gravity, self.dt, switches],
+                      outputs=[a.springs("wall_springs", pj.wall_spring_t, pj.wall_spring_r), pj.f, pj.t,
+                               pj.contact_f, pj.contact_t],
                       device=self.device)
 
     def evaluate_forces(self, *, update_history: bool = True, measure: bool = False):
@@ -348,14 +349,6 @@ class Solver:
                    pj.inv_mass, pj.inv_inertia, pj.material, self.error, self.max_overlap, self.contact_count,
                    self.sampler.buffer]
         return (c.uniform_capacity, st.grain_count) + tuple((a.ptr, a.shape) for a in arrays if a is not None)
-
-    def _bodies(self):
-        """The projectiles' struct, rebuilt only when their arrays were replaced (restore, resume)."""
-        pj = self.projectiles
-        key = tuple(id(a) for a in (pj.x, pj.x_lo, pj.v, pj.w, pj.radius, pj.mass, pj.material))
-        if key != self._bodies_key:
-            self._bodies_struct, self._bodies_key = pj.struct(self.types), key
-        return self._bodies_struct
 
     # ---------------------------------------------------------------- between blocks
     def _grow_and_retry(self, restore):
