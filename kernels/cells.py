@@ -168,7 +168,7 @@ def make_cell_kernels(scalar):
         appended after the c partners of a row of ``slots`` slots; returns the slots used and the row's true length
         (``total`` counts those beyond the slots too)."""
         for k in range(walls.count):  # (keys above every grain's: appended in order)
-            dw, _normal = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], xi, xi)
+            dw, _normal = wall_distance(walls, k, xi, xi)
             if dw <= ri + skin:
                 total += 1
                 if c < slots:

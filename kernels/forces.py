@@ -76,18 +76,19 @@ def make_wall_sum(scalar, rolling_model: int, friction: bool, compensated: bool 
         """Whether wall k touches sphere ``me`` (1 or 0), its force [N] and torque [N m] on the sphere, and δ/R; the
         contact's springs are slot ``s`` of ``springs``, zeroed on a step without overlap (docs/physics.md §5).
 
-        Walls are partners of infinite radius and mass (R* = R_i, m* = m_i) with their own material; the
-        rolling ω_rel is ω_i (R_i − δ/2)/(R_i − δ) (docs/physics.md §4.0, §5).
+        Walls are partners of infinite radius and mass (R* = R_i, m* = m_i) with their own material and velocity
+        (a moving wall's enters v_rel); the rolling ω_rel is ω_i (R_i − δ/2)/(R_i − δ) (docs/physics.md §4.0, §5).
         """
         zero = scalar(0.0)
-        dw, n = wall_distance(walls.kind[k], walls.point[k], walls.axis[k], walls.radius[k], me.x, me.lo)
+        dw, n = wall_distance(walls, k, me.x, me.lo)
         delta = me.r - dw
         if delta <= zero:
             release(springs, s, sw, 0)
             return int(0), vec3(zero), vec3(zero), zero
         lever_i = me.r - scalar(0.5) * delta
-        fc, tc = touch(n, delta, me.r, me.m, me.material * tables.count + walls.material[k], tables, me.v,
-                              lever_i * me.w, me.w * (lever_i / (me.r - delta)), lever_i, springs, s, dt, sw)
+        fc, tc = touch(n, delta, me.r, me.m, me.material * tables.count + walls.material[k], tables,
+                       me.v - walls.velocity[k], lever_i * me.w, me.w * (lever_i / (me.r - delta)), lever_i, springs,
+                       s, dt, sw)
         return int(1), fc, tc, delta / me.r
 
     @wp.func
@@ -325,9 +326,7 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                     fi = fi + fc
                     ti = ti + tc
                     worst = wp.max(worst, ratio)
-                    if wp.static(scatter):
-                        touching += 1
-                    elif i < j:
+                    if wp.static(scatter) or i < j:  # (a full list holds each pair twice: counted once)
                         touching += 1
             elif -1 - j < walls.count:  # (a variant without walls or projectiles skips their slots: benchmarks time
                 if wp.static(has_walls):  # the pairs alone)

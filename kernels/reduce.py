@@ -20,10 +20,13 @@ def make_reductions(scalar):
         # outputs
         energy: wp.array(dtype=wp.float64),
     ):
-        """Kinetic energy [J]: energy[0] += ½ m v², energy[1] += ½ I ω² (I = 0.4 m R²), in float64."""
+        """Kinetic energy [J]: energy[0] += ½ m v², energy[1] += ½ I ω² (I = 0.4 m R²), in float64 (a glued grain,
+        1/I = 0, does not turn)."""
         i = wp.tid()
         et = wp.float64(scalar(0.5) * mass[i] * wp.dot(v[i], v[i]))
-        er = wp.float64(scalar(0.5) * wp.dot(w[i], w[i]) / inv_inertia[i])
+        er = wp.float64(0.0)
+        if inv_inertia[i] > scalar(0.0):
+            er = wp.float64(scalar(0.5) * wp.dot(w[i], w[i]) / inv_inertia[i])
         wp.atomic_add(energy, 0, et)
         wp.atomic_add(energy, 1, er)
 

@@ -54,13 +54,18 @@ def make_types(scalar):
 
     @wp.struct
     class Walls:
-        """Analytic walls (docs/physics.md §5): kind (WALL_*), point [m], unit axis, radius [m], material."""
+        """Analytic walls (docs/physics.md §5): kind (WALL_*), point [m], unit axis, radius [m], material, velocity
+        [m/s] (a moving wall's, in the contacts' relative velocity), and a cylinder's ends along its axis from
+        ``point``, span_lo ≤ s ≤ span_hi [m] (±inf: unbounded)."""
 
         kind: wp.array(dtype=wp.int32)
         point: wp.array(dtype=vec3)
         axis: wp.array(dtype=vec3)
         radius: wp.array(dtype=scalar)
         material: wp.array(dtype=wp.int32)
+        velocity: wp.array(dtype=vec3)
+        span_lo: wp.array(dtype=scalar)
+        span_hi: wp.array(dtype=scalar)
         count: int
 
     @wp.struct

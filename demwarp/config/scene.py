@@ -47,13 +47,14 @@ class ContactOptions:
 
 @dataclass(frozen=True)
 class Container:
-    """Analytic walls: ``cylinder`` (floor z = 0 + cylinder about the z axis), ``box`` (floor + four
-    planes), ``floor`` (the plane z = 0 alone) or ``none``. Lengths [m]."""
+    """Analytic walls: ``cylinder`` (floor z = 0 + cylinder about the z axis, ``height`` tall from the floor, or
+    unbounded when None), ``box`` (floor + four planes), ``floor`` (the plane z = 0 alone) or ``none``. Lengths [m]."""
 
     shape: str = "none"
     diameter: float | None = None
     size: tuple | None = None
     material: str | None = None
+    height: float | None = None
 
 
 @dataclass(frozen=True)
@@ -149,6 +150,42 @@ class StageRelax:
 
 
 @dataclass(frozen=True)
+class StageMoveWall:
+    """``move_wall``: the container's wall ``wall`` (``cylinder``, ``floor``, ``x_min`` …) moves at ``velocity``
+    [m/s] for ``time`` [s] while the grains run (a lifted cylinder, a pushed plate), then stops there, or is removed
+    with ``remove`` (``velocity`` zero and ``remove``: the wall is taken away at once, a column's release)."""
+
+    kind = "move_wall"
+    wall: str = "cylinder"
+    velocity: tuple = (0.0, 0.0, 0.0)
+    time: float = 0.0
+    remove: bool = False
+
+
+@dataclass(frozen=True)
+class StageGlue:
+    """``glue``: fix the grains whose centre is below ``below`` [m] (z) where they are: they keep their place, touch
+    as grains do and move no more (zero velocity, infinite mass and inertia to the integrator; LIGGGHTS' ``fix
+    freeze``): a rough base."""
+
+    kind = "glue"
+    below: float = 0.0
+
+
+@dataclass(frozen=True)
+class StageHeap:
+    """``heap``: measure the heap on the floor (:func:`demwarp.analysis.angle_of_repose`): its angle of repose [°]
+    from a fit of the flank between ``low`` and ``high`` of its height in each of ``sectors`` sectors about the
+    highest column, and atan(H/R), on columns ``cell`` [m] wide (None: one largest diameter), into ``/results``."""
+
+    kind = "heap"
+    sectors: int = 8
+    low: float = 0.2
+    high: float = 0.8
+    cell: float | None = None
+
+
+@dataclass(frozen=True)
 class ProjectileSpec:
     """The projectile of an ``impact``: ``material``, ``diameter`` [m], ``drop_height`` h [m] (its bottom above
     the surface at release; it starts just above the grains with V_p = sqrt(2 g h)), its spin: a vector
@@ -232,7 +269,7 @@ class Scene:
 
 
 STAGE_KINDS = {"run": StageRun, "settle": StageSettle, "trim": StageTrim, "relax": StageRelax,
-               "impact": StageImpact}
+               "impact": StageImpact, "move_wall": StageMoveWall, "glue": StageGlue, "heap": StageHeap}
 
 
 def default(cls, name: str):

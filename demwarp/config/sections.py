@@ -24,7 +24,10 @@ from .scene import (
     ProjectileSpec,
     Scene,
     SolverOptions,
+    StageGlue,
+    StageHeap,
     StageImpact,
+    StageMoveWall,
     StageRelax,
     StageRun,
     StageSettle,
@@ -190,7 +193,10 @@ def read_container(c, top, names: MaterialNames) -> Container:
         elif min(size) <= 0:
             c.fail("container.size", c.line(kd, "size", kline), f"lengths must be > 0, got {list(size)}")
     material = names(kd, "material", "container", None, required=shape != "none")
-    return Container(shape=shape, diameter=diameter, size=size, material=material)
+    height = c.number(kd, "height", "container", None, lo=0.0, lo_open=True, allow_none=True)
+    if height is not None and shape != "cylinder":
+        c.fail("container.height", c.line(kd, "height", kline), f"only a cylinder has a height (shape is {shape})")
+    return Container(shape=shape, diameter=diameter, size=size, material=material, height=height)
 
 
 def read_grains(c, top, names: MaterialNames, container: Container) -> GrainSource:
@@ -378,7 +384,40 @@ def _projectile(c, bd, path, line, names) -> ProjectileSpec:
     )
 
 
-STAGE_READERS = {"run": _run, "settle": _settle, "trim": _trim, "relax": _relax, "impact": _impact}
+def _move_wall(c, bd, path, line, names) -> StageMoveWall:
+    d = lambda name: default(StageMoveWall, name)
+    stage = StageMoveWall(wall=c.string(bd, "wall", path, d("wall")),
+                          velocity=c.vector(bd, "velocity", path, d("velocity")),
+                          time=c.number(bd, "time", path, d("time"), lo=0.0),
+                          remove=c.boolean(bd, "remove", path, d("remove")))
+    if any(stage.velocity) and stage.time <= 0:
+        c.fail(f"{path}.time", line, "a moving wall needs a time > 0 (s) to move")
+    if not any(stage.velocity) and not stage.remove:
+        c.fail(path, line, "give a velocity (m/s) and a time, or remove: true")
+    return stage
+
+
+def _glue(c, bd, path, line, names) -> StageGlue:
+    below = c.number(bd, "below", path, None, lo=0.0, lo_open=True)
+    if below is None:
+        c.fail(f"{path}.below", line, "required: the height (m) below which the grains' centres are glued")
+        below = 0.0
+    return StageGlue(below=below)
+
+
+def _heap(c, bd, path, line, names) -> StageHeap:
+    d = lambda name: default(StageHeap, name)
+    stage = StageHeap(sectors=c.number(bd, "sectors", path, d("sectors"), integer=True, lo=2),
+                      low=c.number(bd, "low", path, d("low"), lo=0.0),
+                      high=c.number(bd, "high", path, d("high"), lo=0.0),
+                      cell=c.number(bd, "cell", path, d("cell"), lo=0.0, lo_open=True, allow_none=True))
+    if not 0 <= stage.low < stage.high <= 1:
+        c.fail(path, line, f"needs 0 <= low < high <= 1 (fractions of the heap's height), got {stage.low}, {stage.high}")
+    return stage
+
+
+STAGE_READERS = {"run": _run, "settle": _settle, "trim": _trim, "relax": _relax, "impact": _impact,
+                 "move_wall": _move_wall, "glue": _glue, "heap": _heap}
 
 
 def read_output(c, top, name: str) -> Output:

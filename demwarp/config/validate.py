@@ -39,7 +39,8 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
 
 def check_stages(c, stages, raw, line, *, generated, container):
     """Stage order and geometry that no single key shows: one impact per scene; a generated bed (a loose lattice
-    column) must fall first (settle or run); the projectile must fit in the container."""
+    column) must fall first (settle or run); a moved wall must be the container's; the projectile must fit in the
+    container."""
     kinds = [st.kind for st in stages]
     if len(stages) != len(raw):
         return  # a malformed stage was reported already
@@ -51,6 +52,11 @@ def check_stages(c, stages, raw, line, *, generated, container):
     if generated and kinds and kinds[0] not in ("settle", "run"):
         c.fail("stages[0]", c.line(raw, 0, line), f"a generated bed is a loose column of grains: the first stage must "
                f"be settle (or run), not {kinds[0]}")
+    walls = WALL_NAMES[container.shape]
+    for k, st in enumerate(stages):
+        if st.kind == "move_wall" and st.wall not in walls:
+            c.fail(f"stages[{k}].move_wall.wall", c.line(raw, k, line),
+                   f"no wall '{st.wall}' in a {container.shape} container (its walls: {', '.join(walls) or 'none'})")
     width = container.diameter if container.shape == "cylinder" else (
         min(container.size) if container.shape == "box" and container.size else None)
     for k in impacts:
@@ -63,6 +69,11 @@ def check_stages(c, stages, raw, line, *, generated, container):
             c.fail(f"stages[{k}].impact.projectile.position", c.line(raw, k, line),
                    f"a {d:g} m projectile at (x, y) = ({p.position[0]:g}, {p.position[1]:g}) m does not fit in the "
                    f"container")
+
+
+#: the walls of each container shape, by name (demwarp.core.model.container_walls builds them)
+WALL_NAMES = {"none": (), "floor": ("floor",), "cylinder": ("floor", "cylinder"),
+              "box": ("floor", "x_min", "x_max", "y_min", "y_max")}
 
 
 def _outside(container, xy, radius) -> bool:

@@ -27,6 +27,7 @@ from .list_settings import grid_dims, half_list, resolved_layout
 from .packed_history import PackedHistory
 from .projectile import Projectiles
 from .state import permute_in_place
+from .walls import DeviceWalls
 
 #: compact rows' arrays are allocated this factor above the slots their rows need, and again when they outgrow that
 #: (or shrink below 1/SHRINK of it: after a trim, a settle's loose start)
@@ -54,7 +55,7 @@ class Contacts:
             lay-out (zero else).
         spring_t: (slots,) vec3, tangential spring ξ [m] of each pair, grain i's view.
         spring_r: (slots,) vec3, EPSD2 rolling torque history [N m], grain i's view.
-        walls: the model's walls as the kernels' struct (:func:`wall_struct`).
+        walls: the model's walls as the kernels' struct (``wall_state.struct``, :class:`DeviceWalls`: their motion).
         projectiles: the :class:`~demwarp.core.projectile.Projectiles` the rows list (:meth:`use_projectiles`; none at
             first), ``bodies`` their struct.
         x_at_build: (N,) vec3, positions at the last build [m].
@@ -74,7 +75,8 @@ class Contacts:
         self.cell = max(2.0 * model.radius_max + model.skin, 1e-12)
         self.wall_count = len(model.walls)
         self.wall_list = tuple(model.walls)
-        self.walls = wall_struct(model.walls, self.types, self.scalar, self.vec3, device)
+        self.wall_state = DeviceWalls(model.walls, self.types, self.scalar, self.vec3, device)
+        self.walls = self.wall_state.struct
         self.use_projectiles(Projectiles.empty(self.scalar, device))
         self.half = half_list(model.pair_list)
         self.layout = resolved_layout(model.slot_layout, device)
@@ -297,6 +299,7 @@ class Contacts:
     def _fill(self, state):
         """The new rows into the scratch buffers (cells linked); the longest row's true length into count_max[0], a
         cut row into count_max[1] (and its length into :attr:`need`, compact rows)."""
+        self.wall_state.at_build()  # (the walls are listed where they are now)
         new_index, new_count = self.refresh_buffers()
         wp.launch(self.kernels.fill_neighbors, dim=self.grain_count,
                   inputs=[self.cell_head, self.cell_next, self._grid_box(), state.x, state.radius, state.grain_id,
@@ -472,8 +475,7 @@ class Contacts:
         def total(arrays):
             return int(sum(a.capacity for a in arrays if a is not None and a.capacity))
 
-        walls = [self.walls.kind, self.walls.point, self.walls.axis, self.walls.radius, self.walls.material]
-        return {"contacts": total([*self.arrays().values(), *walls, self.flag, self._count_max, self._lengths]),
+        return {"contacts": total([*self.arrays().values(), *self.wall_state.arrays(), self.flag, self._count_max, self._lengths]),
                 "scratch": total(self._scratch.values()), "cell_grid": total([self.cell_head, self.cell_next])}
 
     def layout_arrays(self) -> list:
@@ -484,17 +486,3 @@ class Contacts:
     def kernel_list(self) -> list:
         """The kernels a step block may launch (loaded before a capture)."""
         return list(vars(self.kernels).values())
-
-
-def wall_struct(walls, types, scalar, vec3, device):
-    """The walls (a sequence of :class:`~demwarp.core.model.Wall`) as the kernels' ``Walls`` struct of ``types`` (arrays in
-    ``scalar``/``vec3`` on ``device``)."""
-    np_s = np.float64 if scalar == wp.float64 else np.float32
-    w = types.Walls()
-    w.kind = wp.array(np.array([int(x.kind) for x in walls], dtype=np.int32), dtype=wp.int32, device=device)
-    w.point = wp.array(np.array([x.point for x in walls], dtype=np_s).reshape(-1, 3), dtype=vec3, device=device)
-    w.axis = wp.array(np.array([x.axis for x in walls], dtype=np_s).reshape(-1, 3), dtype=vec3, device=device)
-    w.radius = wp.array(np.array([x.radius for x in walls], dtype=np_s), dtype=scalar, device=device)
-    w.material = wp.array(np.array([x.material for x in walls], dtype=np.int32), dtype=wp.int32, device=device)
-    w.count = len(walls)
-    return w

@@ -46,7 +46,8 @@ class WallKind(IntEnum):
 @dataclass(frozen=True)
 class Wall:
     """One analytic wall: a plane through ``point`` with unit normal ``axis``, or a cylinder of
-    ``radius`` [m] about the line through ``point`` along ``axis``; ``material`` is an index."""
+    ``radius`` [m] about the line through ``point`` along ``axis``, between ``span`` = (lo, hi) [m] along the axis
+    from ``point`` (±inf: unbounded); ``material`` is an index."""
 
     kind: WallKind
     point: tuple
@@ -54,6 +55,7 @@ class Wall:
     radius: float
     material: int
     name: str
+    span: tuple = (-math.inf, math.inf)
 
     def distance(self, x) -> np.ndarray:
         """Distance [m] of the centres x ((N, 3) [m], float64 on the host) to the wall's surface, either side (the
@@ -63,7 +65,9 @@ class Wall:
         along = rel @ axis
         if self.kind == WallKind.PLANE:
             return np.abs(along)
-        return np.abs(np.linalg.norm(rel - along[:, None] * axis, axis=1) - self.radius)
+        radial = np.linalg.norm(rel - along[:, None] * axis, axis=1) - self.radius
+        beyond = along - np.clip(along, *self.span)  # (beyond an end: the distance to the rim circle)
+        return np.hypot(radial, beyond)
 
 
 def floor_gap(walls, centres, radius) -> np.ndarray:
@@ -183,7 +187,9 @@ def container_walls(scene, material_names) -> tuple:
     if c.shape == "floor":
         return (floor,)
     if c.shape == "cylinder":
-        return (floor, Wall(WallKind.CYLINDER, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), 0.5 * c.diameter, mat, "cylinder"))
+        span = (0.0, c.height) if c.height is not None else (-math.inf, math.inf)
+        return (floor, Wall(WallKind.CYLINDER, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), 0.5 * c.diameter, mat, "cylinder",
+                            span))
     lx, ly = c.size
     return (
         floor,

@@ -362,6 +362,9 @@ def restore(scene, data, device, *, needs=None) -> Simulation:
     clock = Clock(step=int(a["step"]), time_origin=float(a["time_origin"]),
                   rebuilds_at_reorder=int(ha["rebuilds_at_reorder"]), forces_valid=bool(a["forces_valid"]))
     # the same grid box as the run that wrote it: the reordering keys (and so the memory order) follow it
-    return assemble(scene, grains, dev, model=model, grid=Grid(origin=ha["grid_origin"], dims=tuple(ha["grid_dims"])),
-                    history=History(h, x_at_build=h["x_at_build"], rebuilds=int(ha["rebuilds"])), clock=clock,
-                    exact=exact, projectiles=projectiles)
+    sim = assemble(scene, grains, dev, model=model, grid=Grid(origin=ha["grid_origin"], dims=tuple(ha["grid_dims"])),
+                   history=History(h, x_at_build=h["x_at_build"], rebuilds=int(ha["rebuilds"])), clock=clock,
+                   exact=exact, projectiles=projectiles)
+    if "walls" in data:  # (a checkpoint written before the walls could move has none: they stood still)
+        sim.contacts.wall_state.from_host(data["walls"])
+    return sim

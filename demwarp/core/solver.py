@@ -253,6 +253,7 @@ class Solver:
                       inputs=[pj.f, pj.t, pj.inv_mass, pj.inv_inertia, self.dt, 1, pj.x_at_build,
                               c.displacement_limit_sq],
                       outputs=[pj.x, pj.x_lo, pj.v, pj.w, c.flag], device=dev)
+        c.wall_state.launch(self.model.time_step, c.displacement_limit_sq, c.flag)  # (moving walls only)
         wp.capture_if(c.flag, on_true=self._rebuild)  # (the rebuild zeroes the flag)
         # 3-5. pair forces, walls, projectile contacts, gravity (with the half-step velocities)
         self._forces(update_history=True, measure=measure, zeroed=True)
@@ -343,12 +344,13 @@ class Solver:
     def _layout_key(self) -> tuple:
         """What a captured block depends on: the address and length of every array it touches, and the rows' width
         (compact rows: 0, their widths are data)."""
-        st, c, pj, t, w = self.state, self.contacts, self.projectiles, self.tables, self.walls
+        st, c, pj, t = self.state, self.contacts, self.projectiles, self.tables
         arrays = [getattr(st, name) for name in st.per_grain] + c.layout_arrays() + list(pj.arrays().values())
-        arrays += [t.e, t.g, t.beta, t.mu, t.mu_r, w.kind, w.point, w.axis, w.radius, w.material, pj.radius, pj.mass,
+        arrays += [t.e, t.g, t.beta, t.mu, t.mu_r, *c.wall_state.arrays(), pj.radius, pj.mass,
                    pj.inv_mass, pj.inv_inertia, pj.material, self.error, self.max_overlap, self.contact_count,
                    self.sampler.buffer]
-        return (c.uniform_capacity, st.grain_count) + tuple((a.ptr, a.shape) for a in arrays if a is not None)
+        return (c.uniform_capacity, st.grain_count, c.wall_state.moving) + tuple(
+            (a.ptr, a.shape) for a in arrays if a is not None)
 
     # ---------------------------------------------------------------- between blocks
     def _grow_and_retry(self, restore):
@@ -403,6 +405,29 @@ class Solver:
     def restore_friction(self):
         """Back to the scene's μ and μ_r."""
         self.override_friction(None, None)
+
+    def move_wall(self, name: str, velocity):
+        """Move the container's wall ``name`` at ``velocity`` (3,) [m/s] from where it is (zero: stop it there)."""
+        self.contacts.wall_state.set_velocity(name, velocity)
+        self.clock.forces_valid = False  # (the next advance starts as a LIGGGHTS `run` does: setup forces)
+
+    def remove_wall(self, name: str):
+        """Take the container's wall ``name`` away (it touches nothing from now on)."""
+        self.contacts.wall_state.remove(name)
+        self.clock.forces_valid = False
+
+    def glue(self, selected) -> int:
+        """Fix the grains ``selected`` ((N,) bool, stable-id order) where they are (v = ω = 0, zero inverse mass and
+        inertia; they touch with their mass and radius: LIGGGHTS' ``fix freeze``); returns how many."""
+        st = self.state
+        mask = np.asarray(selected, dtype=bool)[st.grain_id.numpy()]  # (memory order)
+        for name in ("v", "w", "inv_mass", "inv_inertia"):
+            a = getattr(st, name)
+            values = a.numpy().copy()
+            values[mask] = 0
+            a.assign(values)
+        self.clock.forces_valid = False
+        return int(mask.sum())
 
     # ---------------------------------------------------------------- samples
     @property

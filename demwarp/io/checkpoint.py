@@ -4,7 +4,7 @@
 spins, the forces and torques of the last evaluation (so that a resumed run continues the
 velocity-Verlet step exactly), radii and materials; every pair's springs keyed by the partners'
 stable ids; each (grain, wall) and (grain, projectile) contact's springs, and the projectiles' positions at the
-last neighbour build; the step count, the time origin, the stage being run and the steps
+last neighbour build; the walls' state (where each is, its velocity, whether removed); the step count, the time origin, the stage being run and the steps
 done in it; the resolved scene and the versions. It is written to a temporary file and renamed,
 so a crash never leaves half a checkpoint. Running N steps straight equals N/2 + checkpoint + N/2,
 bit for bit on the CPU.
@@ -130,6 +130,11 @@ def _write(tmp, sim, *, stage_index, stage_steps, scene_yaml, run_id):
                 q.create_dataset(name, data=getattr(pj, name).numpy())
             for name, value in projectile_springs.items():  # ((N, P, 3), stable-id order)
                 q.create_dataset(name, data=value)
+        walls = c.wall_state.to_host()  # (where the walls are, moving or removed: a resumed lift goes on exactly)
+        if len(walls["kind"]):
+            w = f.create_group("walls")
+            for name, value in walls.items():
+                w.create_dataset(name, data=value)
 
 
 def read_checkpoint(path, where=None):
@@ -144,7 +149,7 @@ def read_checkpoint(path, where=None):
             if f.attrs.get("format") != FORMAT:
                 raise ConfigError([(where, f"{path} is not a demwarp checkpoint of format {FORMAT}")])
             data = {"attrs": dict(f.attrs)}
-            for group in ("grains", "contacts", "projectiles"):
+            for group in ("grains", "contacts", "projectiles", "walls"):
                 if group in f:
                     data[group] = {k: f[group][k][...] for k in f[group]}
                     data[group + "_attrs"] = dict(f[group].attrs)

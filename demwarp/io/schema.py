@@ -41,7 +41,7 @@ RESULT_UNITS = {
     "penetration_depth": "m", "final_depth": "m", "rebound": "m", "first_stop_time": "s", "final_stop_time": "s",
     "stopping_time": "s", "peak_deceleration": "m s-2", "crater_diameter": "m", "floor_gap": "m",
     "reached_floor": "1", "angle_of_repose": "degree", "angle_of_repose_sd": "degree", "angle_height_ratio": "degree",
-    "heap_height": "m", "heap_radius": "m",
+    "heap_height": "m", "heap_radius": "m", "glued_grains": "1",
 }
 RESULTS = "results"
 RESULT_UNITS_GROUP = "results/units"

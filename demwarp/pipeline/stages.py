@@ -15,6 +15,7 @@ from ..core.model import StageNeeds, floor_gap
 from ..core.simulation import remove_grains
 from ..errors import ConfigError
 from ..io import schema
+from .lab_stages import LAB_STAGES
 
 log = logging.getLogger(__name__)
 
@@ -239,4 +240,4 @@ def impact_results(runner, spec, z_s, rest_speed) -> dict:
 
 
 STAGES = {"run": stage_run, "settle": stage_settle, "trim": stage_trim, "relax": stage_relax,
-          "impact": stage_impact}
+          "impact": stage_impact, **LAB_STAGES}

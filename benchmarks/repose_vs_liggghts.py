@@ -1,0 +1,192 @@
+"""The angle of repose in demwarp and in LIGGGHTS 3.8 on the same protocol (issue 34; docs/validation.md).
+
+    python -m demwarp.scenario scenarios/validation/angle_of_repose.yaml --device cpu    # demwarp's heap
+    python benchmarks/repose_vs_liggghts.py liggghts        # LIGGGHTS' twin from demwarp's glued bed, and the table
+
+demwarp's run settles the grains in the cylinder, glues the base and writes that bed as a frame; LIGGGHTS
+(``benchmarks/liggghts/repose/repose.in``) starts from exactly that frame: the same grains, the same glued base, the
+cylinder (a 128-gon mesh of the same radius and height) lifted at the same speed for the same time and taken away,
+the heap left to settle for as long as demwarp's settle ran, the same Δt. Both heaps are measured by the same
+function (:func:`demwarp.analysis.angle_of_repose`, the scene's ``heap`` stage settings). What stays:
+``benchmarks/liggghts/repose/`` (the deck, ``log.liggghts``, ``result.json`` with both engines' measures and
+commands, and the heap's grains, ``final.npz``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import pathlib
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parent
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+SCENE = ROOT / "scenarios" / "validation" / "angle_of_repose.yaml"
+RUN = ROOT / "runs" / "angle-of-repose"
+LIG = ROOT / "benchmarks" / "liggghts" / "repose"
+DECK = LIG / "repose.in"
+SEGMENTS = 128  # the mesh cylinder's sides (its flats sit R(1 − cos(π/128)) = 3e-4 R inside the circle)
+
+
+def _stage(scene, kind, nth=0):
+    return [s for s in scene.stages if s.kind == kind][nth]
+
+
+def _friction(scene, a, b):
+    for it in scene.interactions:
+        if set(it.between) == {a, b}:
+            return it.friction, it.rolling_friction
+    raise SystemExit(f"error: the scene has no interaction between {a} and {b}")
+
+
+def cylinder_stl(path, radius, height, segments=SEGMENTS, layers=3):
+    """An open tube (ASCII STL [m]): ``segments`` flat sides of ``layers`` rows of two triangles each."""
+    phi = np.linspace(0.0, 2 * math.pi, segments + 1)
+    z = np.linspace(0.0, height, layers + 1)
+    out = ["solid cylinder"]
+
+    def facet(a, b, c):
+        n = np.cross(np.subtract(b, a), np.subtract(c, a))
+        n = n / np.linalg.norm(n)
+        out.append(f"facet normal {n[0]:.9e} {n[1]:.9e} {n[2]:.9e}\n outer loop")
+        out.extend(f"  vertex {p[0]:.9e} {p[1]:.9e} {p[2]:.9e}" for p in (a, b, c))
+        out.append(" endloop\nendfacet")
+
+    for k in range(segments):
+        for m in range(layers):
+            p = [(radius * math.cos(phi[k + i]), radius * math.sin(phi[k + i]), z[m + j]) for j in (0, 1)
+                 for i in (0, 1)]
+            facet(p[0], p[1], p[3])
+            facet(p[0], p[3], p[2])
+    out.append("endsolid cylinder")
+    pathlib.Path(path).write_text("\n".join(out) + "\n")
+
+
+def glued_bed(run_dir):
+    """demwarp's run: the grains of its glue frame, its scene, the stages' records and its heap's measures."""
+    from demwarp.results import open_result
+
+    path = pathlib.Path(run_dir) / "result.h5"
+    if not path.is_file():
+        raise SystemExit(f"error: no run at {path}: python -m demwarp.scenario {SCENE.relative_to(ROOT)} first")
+    with open_result(path) as r:
+        stages = r.stages
+        glue = [v for k, v in stages.items() if k.endswith("_glue")]
+        if not glue:
+            raise SystemExit(f"error: {path} has no glue stage")
+        frame = r.frame_near(float(glue[0]["t_start"]))
+        final = r.frame(-1)
+        return {"scene": r.scene, "stages": stages, "frame": frame, "final": final, "results": r.results,
+                "density": r.grain_density()}
+
+
+def write_data(path, frame, density, half_width, top):
+    """The LIGGGHTS data file of the grains (type 1) of ``frame``, in a box ``half_width`` [m] wide about the axis."""
+    x, v, w, r = frame["x"], frame["v"], frame["w"], frame["radius"]
+
+    def f(a):
+        return " ".join(repr(float(c)) for c in a)
+
+    lines = ["demwarp glued bed for the heap", "", f"{len(r)} atoms", "2 atom types", "",
+             f"{-half_width} {half_width} xlo xhi", f"{-half_width} {half_width} ylo yhi", f"-0.001 {top} zlo zhi",
+             "", "Atoms", ""]
+    lines += [f"{k + 1} 1 {float(2 * r[k])!r} {float(density)!r} {f(x[k])}" for k in range(len(r))]
+    lines += ["", "Velocities", ""]
+    lines += [f"{k + 1} {f(v[k])} {f(w[k])}" for k in range(len(r))]
+    pathlib.Path(path).write_text("\n".join(lines) + "\n")
+
+
+def read_dump(path):
+    """x (N, 3) [m] and radius (N,) [m] of a write_dump custom file (id type x y z radius vx vy vz), by id."""
+    rows = []
+    lines = pathlib.Path(path).read_text().splitlines()
+    start = next(k for k, line in enumerate(lines) if line.startswith("ITEM: ATOMS")) + 1
+    for line in lines[start:]:
+        if line.strip():
+            rows.append([float(c) for c in line.split()])
+    a = np.array(rows)
+    a = a[np.argsort(a[:, 0])]
+    return a[:, 2:5], a[:, 5], a[:, 6:9]
+
+
+def heap_measures(x, radius, heap):
+    """:func:`demwarp.analysis.angle_of_repose` with the scene's heap stage settings (on the floor)."""
+    from demwarp import analysis
+    from demwarp.config.scene import Container
+
+    cell = heap.cell if heap.cell is not None else 2 * float(np.max(radius))
+    return analysis.angle_of_repose(x, radius, Container(shape="floor", material="-"), cell=cell, sectors=heap.sectors,
+                                    low=heap.low, high=heap.high)
+
+
+def cmd_liggghts(args):
+    run = glued_bed(args.run)
+    scene = run["scene"]
+    move, heap = _stage(scene, "move_wall"), _stage(scene, "heap")
+    settle = [v for k, v in run["stages"].items() if k.endswith("_settle")][-1]
+    c, dt = scene.container, scene.time_step.seconds
+    if dt is None or c.shape != "cylinder" or c.height is None:
+        raise SystemExit("error: the twin needs time_step in seconds and a cylinder container with a height")
+    mu_gg, mur_gg = _friction(scene, "sand", "sand")
+    mu_gw, mur_gw = _friction(scene, "sand", "wall")
+    glue = _stage(scene, "glue")
+    var = {"DT": dt, "SKIN": scene.solver.skin, "GLUE": glue.below, "VLIFT": move.velocity[2],
+           "LIFT": int(round(move.time / dt)), "SETTLE": int(settle["steps"]),
+           "MU_GG": mu_gg, "MUR_GG": mur_gg, "MU_GW": mu_gw, "MUR_GW": mur_gw}
+    with tempfile.TemporaryDirectory() as tmp:
+        work = pathlib.Path(tmp)
+        write_data(work / "heap.data", run["frame"], run["density"], half_width=0.06, top=2 * c.height + 0.05)
+        cylinder_stl(work / "cylinder.stl", 0.5 * c.diameter, c.height)
+        var.update({"DATA": "heap.data", "STL": "cylinder.stl", "FINAL": "final.dump"})
+        cmd = ["liggghts", "-in", str(DECK), "-log", "log.liggghts"]
+        for k, v in var.items():
+            cmd += ["-var", k, repr(v) if isinstance(v, float) else str(v)]
+        print("LIGGGHTS:", " ".join(cmd[:5]), f"({var['LIFT']} + {var['SETTLE']} steps)", flush=True)
+        t0 = time.perf_counter()
+        r = subprocess.run(cmd, cwd=work, capture_output=True, text=True, check=False)
+        wall = time.perf_counter() - t0
+        log = (work / "log.liggghts").read_text() if (work / "log.liggghts").is_file() else r.stdout
+        (LIG / "log.liggghts").write_text("\n".join(line for line in log.splitlines() if "WARNING" not in line)
+                                          + "\n")
+        if r.returncode != 0 or not (work / "final.dump").is_file():
+            raise SystemExit(f"error: LIGGGHTS failed ({r.returncode}): {r.stdout[-800:]}{r.stderr[-400:]}")
+        x, radius, v = read_dump(work / "final.dump")
+    np.savez_compressed(LIG / "final.npz", x=x, radius=radius, v=v)
+    ours = heap_measures(run["final"]["x"], run["final"]["radius"], heap)
+    theirs = heap_measures(x, radius, heap)
+    out = {"date": time.strftime("%Y-%m-%d"), "machine": "this project's 2-core CPU machine, one core",
+           "demwarp": {**ours, "command": f"python -m demwarp.scenario {SCENE.relative_to(ROOT)} --device cpu",
+                       "results_h5": run["results"].get("angle_of_repose")},
+           "liggghts": {**theirs, "command": "python benchmarks/repose_vs_liggghts.py liggghts",
+                        "wall_seconds": wall, "steps": var["LIFT"] + var["SETTLE"],
+                        "translational_speed_max": float(np.max(np.linalg.norm(v, axis=1)))},
+           "protocol": {k: var[k] for k in ("DT", "GLUE", "VLIFT", "LIFT", "SETTLE")},
+           "grains": int(len(radius))}
+    (LIG / "result.json").write_text(json.dumps(out, indent=1) + "\n")
+    for name in ("demwarp", "liggghts"):
+        m = out[name]
+        print(f"{name:9s} angle of repose {m['angle_of_repose']:.2f} ± {m['angle_of_repose_sd']:.2f}°, atan(H/R) "
+              f"{m['angle_height_ratio']:.2f}°, H {1e3 * m['heap_height']:.2f} mm, R {1e3 * m['heap_radius']:.2f} mm")
+    print(f"wrote {LIG / 'result.json'} (LIGGGHTS {wall:.0f} s)")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("liggghts", help="LIGGGHTS' heap from demwarp's glued bed, and both engines' measures")
+    p.add_argument("--run", default=str(RUN), help="demwarp's run folder (default runs/angle-of-repose)")
+    args = ap.parse_args(argv)
+    cmd_liggghts(args)
+
+
+if __name__ == "__main__":
+    main()

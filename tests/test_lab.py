@@ -1,0 +1,158 @@
+"""The lab protocols (issue 34): a wall that moves or is removed, a finite cylinder, glued grains, the heap stage.
+
+Closed forms where there are: a wall moving into a resting grain throws it as a grain thrown at the still wall
+rebounds, seen from the wall (Galilean invariance: the wall's velocity is in the contact's relative velocity); the
+finite cylinder's distance on the device equals its host mirror. The heap stage runs a small lifted-cylinder heap;
+a run stopped mid-lift resumes to the straight run bit for bit.
+"""
+
+import h5py
+import numpy as np
+import pytest
+from test_checkpoint import _run_until
+
+from demwarp.config import load_scene_text
+from demwarp.errors import ConfigError
+from demwarp.scenario import run_scene
+
+WALL_HIT = """
+name: moving-wall
+precision: float64
+gravity: [0.0, 0.0, 0.0]
+time_step: 1.0e-7
+materials:
+  sand: {youngs_modulus: 1.0e8, poisson_ratio: 0.3, density: 2600}
+  wall: {youngs_modulus: 2.0e11, poisson_ratio: 0.3, density: 7865}
+interactions:
+  - {between: [sand, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}
+container: {shape: floor, material: wall}
+grains:
+  material: sand
+  inline:
+    - {position: [0.0, 0.0, 0.00055], radius: 0.0005, velocity: [0.0, 0.0, VZ]}
+stages:
+  - STAGE
+output: {observables_every: 100, vtk: false}
+"""
+
+
+def _last_velocity(path):
+    with h5py.File(path / "result.h5") as f:
+        return f["particles/grains/velocity/value"][-1, 0]
+
+
+def test_a_moving_wall_throws_a_grain_as_a_still_wall_returns_one(tmp_path):
+    """The floor moving up at 0.1 m/s into a grain at rest gives it 0.1 + e·0.1 m/s: what the still floor gives a
+    grain that comes at 0.1 m/s, plus the wall's speed (the contact sees v_i − v_wall)."""
+    still = load_scene_text(WALL_HIT.replace("VZ", "-0.1").replace("STAGE", "run: {time: 0.004}"))
+    run_scene(still, out=tmp_path / "still", quiet=True, device="cpu")
+    rebound = _last_velocity(tmp_path / "still")[2]
+    assert 0.055 < rebound < 0.065  # (e = 0.6 at this Δt)
+    moving = load_scene_text(WALL_HIT.replace("VZ", "0.0").replace(
+        "STAGE", "move_wall: {wall: floor, velocity: [0, 0, 0.1], time: 0.004}"))
+    run_scene(moving, out=tmp_path / "moving", quiet=True, device="cpu")
+    v = _last_velocity(tmp_path / "moving")
+    assert v[2] == pytest.approx(0.1 + rebound, rel=2e-3)
+    assert abs(v[0]) < 1e-12 and abs(v[1]) < 1e-12
+
+
+def test_the_finite_cylinder_on_the_device_is_its_host_mirror():
+    """Distances to a cylinder of radius 5 mm between z = 0 and 10 mm, inside, outside and beyond its ends (the rim
+    circle's nearest point there), from the kernel's wall_distance and from model.Wall.distance."""
+    import warp as wp
+    from demwarp.kernels.types import make_types
+    from demwarp.kernels.walls import make_wall_geometry
+
+    from demwarp.core.model import Wall, WallKind
+    from demwarp.core.walls import DeviceWalls
+
+    wp.init()
+    types = make_types(wp.float64)
+    wall = Wall(WallKind.CYLINDER, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), 0.005, 0, "cylinder", (0.0, 0.01))
+    walls = DeviceWalls([wall], types, wp.float64, wp.vec3d, "cpu")
+    distance = make_wall_geometry(wp.float64, False)
+
+    @wp.kernel
+    def measure(walls: types.Walls, x: wp.array(dtype=wp.vec3d), d: wp.array(dtype=wp.float64)):
+        i = wp.tid()
+        di, _n = distance(walls, 0, x[i], x[i])
+        d[i] = di
+
+    rng = np.random.default_rng(4)
+    pts = np.column_stack([rng.uniform(-0.009, 0.009, 400), rng.uniform(-0.009, 0.009, 400),
+                           rng.uniform(-0.006, 0.016, 400)])
+    x = wp.array(pts, dtype=wp.vec3d, device="cpu")
+    d = wp.zeros(len(pts), dtype=wp.float64, device="cpu")
+    wp.launch(measure, dim=len(pts), inputs=[walls.struct, x, d], device="cpu")
+    assert np.allclose(d.numpy(), wall.distance(pts), rtol=0, atol=1e-15)
+    below = np.array([[0.006, 0.0, -0.001]])  # 1 mm out and 1 mm below the rim: √2 mm from it
+    assert wall.distance(below)[0] == pytest.approx(np.sqrt(2) * 1e-3)
+
+
+HEAP = """
+name: heap-test
+precision: mixed
+seed: 3
+time_step: 8.0e-7
+materials:
+  sand: {youngs_modulus: 1.0e8, poisson_ratio: 0.3, density: 2600}
+  wall: {youngs_modulus: 2.0e11, poisson_ratio: 0.3, density: 7865}
+interactions:
+  - {between: [sand, sand], restitution: 0.6, friction: 0.52, rolling_friction: 0.3}
+  - {between: [sand, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}
+container: {shape: cylinder, diameter: 0.006, height: 0.02, material: wall}
+grains:
+  material: sand
+  count: 150
+  diameters: [0.0008, 0.0010, 0.0012]
+solver: {skin: 0.0003}
+stages:
+  - settle: {max_time: 0.06, kinetic_energy_per_grain: 1.0e-9, check_every: 0.01}
+  - glue: {below: 0.0006}
+  - move_wall: {wall: cylinder, velocity: [0, 0, 0.2], time: 0.03, remove: true}
+  - settle: {max_time: 0.05, energy: translational, check_every: 0.01}
+  - heap: {sectors: 4, cell: 0.001}
+output: {observables_every: 500, checkpoint_every: 0, vtk: false}
+"""
+
+
+def test_a_lifted_cylinder_leaves_a_heap_on_a_glued_base(tmp_path, monkeypatch):
+    """Settle, glue the base, lift the cylinder (removed at the end), settle, measure: the glued grains never move,
+    the grains spread beyond the cylinder, /results holds the heap's angle with its unit; stopped mid-lift and
+    resumed, the run ends bit-identical to the straight one (the wall's motion is in the checkpoint)."""
+    scene = load_scene_text(HEAP)
+    run_scene(scene, out=tmp_path / "straight", quiet=True, device="cpu")
+    with h5py.File(tmp_path / "straight" / "result.h5") as f:
+        x, times = f["particles/grains/position/value"], f["particles/grains/position/time"][...]
+        assert len(times) == 3  # (the first frame, the glue's, the last)
+        first_after_glue, last = x[int(np.argmin(np.abs(times - f["stages/01_glue"].attrs["t_start"])))], x[-1]
+        res = f["results"].attrs
+        assert 0 < res["glued_grains"] < 150
+        assert 0 < res["angle_of_repose"] < 60 and np.isfinite(res["angle_height_ratio"])
+        assert f["results/units"].attrs["angle_of_repose"] == "degree"
+        assert np.isfinite(f["observables/kinetic_energy/value"][...]).all()
+    base = first_after_glue[:, 2] < 0.0006
+    assert base.any() and np.array_equal(first_after_glue[base], last[base])  # (glued: not a bit moved)
+    assert not np.array_equal(first_after_glue[~base], last[~base])
+    assert np.hypot(last[:, 0], last[:, 1]).max() > 0.003 + 0.0006  # (out of the lifted cylinder)
+    _run_until(scene, tmp_path / "cut", monkeypatch, lambda r: r.stage_index == 2 and r.stage_steps_done() >= 5000)
+    run_scene(None, resume=tmp_path / "cut", quiet=True, device="cpu")
+    with h5py.File(tmp_path / "cut" / "result.h5") as f:
+        assert np.array_equal(f["particles/grains/position/value"][-1], last)
+
+
+@pytest.mark.parametrize("change,message", [
+    ("move_wall: {wall: cylinder, velocity: [0, 0, 0.2], time: 0.03}", "no wall 'cylinder' in a floor container"),
+    ("move_wall: {wall: floor, time: 0.1}", "give a velocity (m/s) and a time, or remove: true"),
+    ("move_wall: {wall: floor, velocity: [0, 0, 1]}", "a moving wall needs a time > 0"),
+    ("glue: {}", "required: the height (m) below which"),
+])
+def test_lab_stages_name_what_is_wrong(change, message):
+    with pytest.raises(ConfigError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        load_scene_text(WALL_HIT.replace("VZ", "0.0").replace("STAGE", change))
+
+
+def test_only_a_cylinder_has_a_height():
+    with pytest.raises(ConfigError, match="only a cylinder has a height"):
+        load_scene_text(WALL_HIT.replace("VZ", "0.0").replace("STAGE", "run: {time: 0.001}").replace(
+            "{shape: floor, material: wall}", "{shape: floor, material: wall, height: 0.01}"))
