@@ -2,6 +2,7 @@
 
     python -m demwarp.scenario scenarios/validation/angle_of_repose.yaml --device cpu    # demwarp's heap
     python benchmarks/repose_vs_liggghts.py liggghts        # LIGGGHTS' twin from demwarp's glued bed, and the table
+    python benchmarks/repose_vs_liggghts.py calibration     # the calibration sweep's figure
 
 demwarp's run settles the grains in the cylinder, glues the base and writes that bed as a frame; LIGGGHTS
 (``benchmarks/liggghts/repose/repose.in``) starts from exactly that frame: the same grains, the same glued base, the
@@ -179,13 +180,58 @@ def cmd_liggghts(args):
     print(f"wrote {LIG / 'result.json'} (LIGGGHTS {wall:.0f} s)")
 
 
+def cmd_calibration(args):
+    """The calibration sweep's angles against μ and μ_r (its table.csv), the study's choice marked."""
+    import csv
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    table = pathlib.Path(args.table)
+    if not table.is_file():
+        raise SystemExit(f"error: no sweep table at {table}: python -m demwarp.sweep "
+                         f"scenarios/validation/sweep_repose_calibration.yaml first")
+    rows = [r for r in csv.DictReader(table.open()) if r.get("status") == "ok" and r.get("angle_of_repose")]
+    if not rows:
+        raise SystemExit(f"error: {table} holds no finished run yet")
+    mu = np.array([float(r["set:interactions.0.friction"]) for r in rows])
+    mur = np.array([float(r["set:interactions.0.rolling_friction"]) for r in rows])
+    angle = np.array([float(r["angle_of_repose"]) for r in rows])
+    spread = np.array([float(r.get("angle_of_repose_sd") or "nan") for r in rows])
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for value in sorted(set(mur)):
+        sel = mur == value
+        order = np.argsort(mu[sel])
+        ax.errorbar(mu[sel][order], angle[sel][order], yerr=spread[sel][order], marker="o", capsize=3,
+                    label=f"μ_r = {value:g}")
+    study = (mu == 0.52) & (mur == 0.3)
+    if study.any():
+        ax.plot(mu[study], angle[study], "k*", ms=14, label="the study's choice (μ 0.52, μ_r 0.3)")
+    ax.set_xlabel("sand-sand sliding friction μ")
+    ax.set_ylabel("angle of repose [°] (flank fit; bars: spread over sectors)")
+    ax.legend(fontsize=8)
+    ax.set_title(f"lifted-cylinder heap, {len(rows)} of 9 runs", fontsize=9)
+    out = pathlib.Path(args.figure)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    for a, b, c, s in sorted(zip(mu, mur, angle, spread)):
+        print(f"mu {a:g}  mu_r {b:g}  angle {c:.2f} ± {s:.2f}°")
+    print(f"wrote {out}")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
     p = sub.add_parser("liggghts", help="LIGGGHTS' heap from demwarp's glued bed, and both engines' measures")
     p.add_argument("--run", default=str(RUN), help="demwarp's run folder (default runs/angle-of-repose)")
+    p = sub.add_parser("calibration", help="the calibration sweep's figure (the angle against mu and mu_r)")
+    p.add_argument("--table", default=str(ROOT / "runs" / "repose-calibration" / "table.csv"))
+    p.add_argument("--figure", default=str(ROOT / "docs" / "figures" / "repose_calibration.png"))
     args = ap.parse_args(argv)
-    cmd_liggghts(args)
+    {"liggghts": cmd_liggghts, "calibration": cmd_calibration}[args.cmd](args)
 
 
 if __name__ == "__main__":

@@ -18,8 +18,8 @@ A sweep file names a base scene and the overrides to vary, in ``--set`` syntax::
     runs:                             # ...and/or listed runs (each a mapping of overrides)
       - {stages.impact.projectile.spin: "{ratio: 1.0, axis: [0, 1, 0]}"}
 
-The base scene's stages are split at its first ``relax`` or ``impact``: the stages before (settle, trim)
-make the bed, computed once per distinct set of bed overrides (every override whose key is not under an
+The base scene's stages are split at its first ``relax`` or ``impact`` (a scene with neither, a heap, is one run
+whole): the stages before (settle, trim) make the bed, computed once per distinct set of bed overrides (every override whose key is not under an
 ``impact_keys`` prefix); each impact then starts from that bed's checkpoint (``grains: {file: …}``) and runs the
 remaining stages. Every run is ``python -m demwarp.scenario`` in a subprocess of a Dask task: a crash, a bad
 override or an instability fails that run alone (its one-line error goes to the table) and the others go on.
@@ -159,7 +159,7 @@ def plan(sweep: Sweep):
             continue
         stages = raw["stages"]
         kinds = [next(iter(s)) for s in stages]
-        split = next((k for k, kind in enumerate(kinds) if kind in ("relax", "impact")), len(stages))
+        split = next((k for k, kind in enumerate(kinds) if kind in ("relax", "impact")), 0)  # (none: one scene)
         bed_over = {k: v for k, v in overrides.items() if not any(k == p or k.startswith(p + ".")
                                                                   for p in sweep.impact_keys)}
         if split == 0:  # nothing to share: the run is one scene

@@ -94,8 +94,11 @@ def make_contact_law(scalar, rolling_model: int, friction: bool):
     def epsd2_torque(n: vec3, w_rel: vec3, k_t: scalar, r_eff: scalar, m_max: scalar, spring_r: vec3, dt: scalar,
                      sw: ContactSwitches):
         """EPSD2's rolling torque M [N m] and its new history (unchanged in the setup call): an elastic-plastic spring,
-        k_r = k_t R*², |M| ≤ ``m_max`` = μ_r R*|F_n|, no dashpot (docs/physics.md §4.1)."""
-        w_rel_t = w_rel - wp.dot(w_rel, n) * n
+        k_r = k_t R*², |M| ≤ ``m_max`` = μ_r R*|F_n|, no dashpot (docs/physics.md §4.1), on the tangential part of
+        ω_rel (LIGGGHTS), or on all of it with ``resist_torsion`` (twisting resisted by the same spring and cap)."""
+        w_rel_t = w_rel
+        if sw.resist_torsion == 0:  # (LIGGGHTS 3.8: torsion unresisted, the normal part removed)
+            w_rel_t = w_rel - wp.dot(w_rel, n) * n
         m_roll = spring_r
         if sw.update_history != 0:
             m_roll = m_roll + (k_t * r_eff * r_eff * dt) * w_rel_t

@@ -19,12 +19,14 @@ _types = {}
 class ContactSwitches:
     """The contact law's runtime switches (docs/physics.md §11), one branch each instead of a kernel variant:
     ``update_history`` (0 in the setup evaluation: springs read, not written), ``limit_force`` (clamp F_n ≥ 0),
-    ``tangential_damping`` (the sticking dashpot on) and ``cap_total`` (``friction_cap: total``)."""
+    ``tangential_damping`` (the sticking dashpot on), ``cap_total`` (``friction_cap: total``) and ``resist_torsion``
+    (``torsion: resisted``: EPSD2 keeps the normal part of ω_rel)."""
 
     update_history: int
     limit_force: int
     tangential_damping: int
     cap_total: int
+    resist_torsion: int
 
 
 class Namespace:

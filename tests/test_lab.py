@@ -152,7 +152,59 @@ def test_lab_stages_name_what_is_wrong(change, message):
         load_scene_text(WALL_HIT.replace("VZ", "0.0").replace("STAGE", change))
 
 
-def test_only_a_cylinder_has_a_height():
-    with pytest.raises(ConfigError, match="only a cylinder has a height"):
+@pytest.mark.parametrize("container,message", [
+    ("{shape: floor, material: wall, height: 0.01}", "only a cylinder has a height"),
+    ("{shape: cylinder, diameter: 0.01, material: wall, bottom: 0.001}", "a bottom above the floor needs a height"),
+])
+def test_a_finite_cylinder_is_asked_for_whole(container, message):
+    with pytest.raises(ConfigError, match=message):
         load_scene_text(WALL_HIT.replace("VZ", "0.0").replace("STAGE", "run: {time: 0.001}").replace(
-            "{shape: floor, material: wall}", "{shape: floor, material: wall, height: 0.01}"))
+            "{shape: floor, material: wall}", container))
+
+
+SPINNER = """
+name: spinner
+precision: float64
+time_step: 1.0e-7
+materials:
+  sand: {youngs_modulus: 1.0e8, poisson_ratio: 0.3, density: 2600}
+  wall: {youngs_modulus: 2.0e11, poisson_ratio: 0.3, density: 7865}
+interactions:
+  - {between: [sand, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}
+contact: {rolling_model: epsd2, torsion: TORSION}
+container: {shape: floor, material: wall}
+grains:
+  material: sand
+  inline:
+    - {position: [0.0, 0.0, 0.000499], radius: 0.0005, angular_velocity: [0.0, 0.0, 50.0]}
+stages:
+  - run: {time: 0.03}
+output: {observables_every: 1000, vtk: false}
+"""
+
+
+@pytest.mark.parametrize("torsion", ["free", "resisted"])
+def test_torsion_is_free_as_in_liggghts_or_resisted(tmp_path, torsion):
+    """A grain spinning about the floor's normal on the floor: LIGGGHTS' EPSD2 (torsion free) never slows it;
+    with ``contact.torsion: resisted`` the rolling spring takes the normal part of ω too, and its cap μ_r R m g
+    stops it at the rate μ_r g/(0.4 R) = 2453 rad/s², in about 20 ms."""
+    run_scene(load_scene_text(SPINNER.replace("TORSION", torsion)), out=tmp_path / torsion, quiet=True, device="cpu")
+    with h5py.File(tmp_path / torsion / "result.h5") as f:
+        w_z = f["particles/grains/angular_velocity/value"][-1, 0, 2]
+    if torsion == "free":
+        assert w_z == pytest.approx(50.0, rel=1e-9)
+    else:
+        assert abs(w_z) < 0.5
+
+
+def test_a_heap_sweep_runs_each_scene_whole():
+    """The calibration sweep (a scene with no relax or impact: no bed to share) plans 9 whole scenes."""
+    from pathlib import Path
+
+    from demwarp import sweep
+
+    root = Path(__file__).resolve().parents[1]
+    s = sweep.load_sweep(root / "scenarios" / "validation" / "sweep_repose_calibration.yaml")
+    beds, runs = sweep.plan(s)
+    assert not beds and len(runs) == 9
+    assert all([next(iter(st)) for st in r["scene"]["stages"]][-1] == "heap" for r in runs)

@@ -17,8 +17,10 @@ VALIDATION = ROOT / "scenarios" / "validation"
 #: the campaigns' scenes (paper/: the full-scale study, for a GPU; reduced/: the reduced campaign, hours on a CPU and
 #: its impacts from the bed's file) are validated below, not run
 CAMPAIGNS = ("paper", "reduced")
+#: the full-size variants (``*_full.yaml``, for a GPU; their grains are written first) are validated, not run
 SCENES = sorted(p for p in (ROOT / "scenarios").rglob("*.yaml")
-                if not set(CAMPAIGNS) & set(p.parts) and not p.stem.startswith("sweep_") or p.stem == "sweep_small_base")
+                if not set(CAMPAIGNS) & set(p.parts) and not p.stem.startswith("sweep_") and not p.stem.endswith("_full")
+                or p.stem == "sweep_small_base")
 
 
 @pytest.mark.parametrize("path", SCENES, ids=[p.stem for p in SCENES])
@@ -28,7 +30,9 @@ def test_scene_runs_and_writes_h5md(path, tmp_path, device, capsys):
                "bed_small": ["stages.settle.max_time=0.02", "grains.count=300", "stages.relax.time=0.002"],
                "impact": ["grains.count=600", "container.diameter=0.03", "stages.settle.max_time=0.06",
                           "stages.relax.time=0.002", "stages.impact.duration=0.01"],
-               "sweep_small_base": ["grains.count=600", "stages.settle.max_time=0.06", "stages.impact.duration=0.005"]}
+               "sweep_small_base": ["grains.count=600", "stages.settle.max_time=0.06", "stages.impact.duration=0.005"],
+               "angle_of_repose": ["stages.1.settle.max_time=0.01", "stages.2.move_wall.time=0.002",
+                                   "stages.3.settle.max_time=0.002"]}
     shorten = shorten.get(path.stem, [])
     code = main([str(path), "--quiet", "--device", device, "--out", str(tmp_path), *[a for s in shorten
                                                                                      for a in ("--set", s)]])
@@ -124,3 +128,11 @@ def test_reduced_campaign_scenes_validate():
     assert not beds and len(impacts) == 50 and not [j for j in impacts if j.get("status") == "invalid"]
     assert sum("contact.pair_history" in j["overrides"] for j in impacts) == 16
 
+
+
+def test_the_full_size_variants_validate():
+    """The GPU variants (``*_full.yaml``): valid scenes, the same protocol as their CPU scene, larger."""
+    for path in sorted((ROOT / "scenarios").rglob("*_full.yaml")):
+        full, small = load_scene(path), load_scene(path.with_name(path.stem[:-len("_full")] + ".yaml"))
+        assert [s.kind for s in full.stages] == [s.kind for s in small.stages]
+        assert full.container.diameter > small.container.diameter and full.time_step == small.time_step

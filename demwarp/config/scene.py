@@ -43,18 +43,21 @@ class ContactOptions:
     tangential_damping: bool = True
     friction_cap: str = "spring"
     pair_history: str = "zero_at_separation"
+    torsion: str = "free"
 
 
 @dataclass(frozen=True)
 class Container:
-    """Analytic walls: ``cylinder`` (floor z = 0 + cylinder about the z axis, ``height`` tall from the floor, or
-    unbounded when None), ``box`` (floor + four planes), ``floor`` (the plane z = 0 alone) or ``none``. Lengths [m]."""
+    """Analytic walls: ``cylinder`` (floor z = 0 + cylinder about the z axis, ``height`` tall from ``bottom`` above
+    the floor, or unbounded when None), ``box`` (floor + four planes), ``floor`` (the plane z = 0 alone) or ``none``.
+    Lengths [m]."""
 
     shape: str = "none"
     diameter: float | None = None
     size: tuple | None = None
     material: str | None = None
     height: float | None = None
+    bottom: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -175,6 +175,7 @@ def read_contact(c, top) -> ContactOptions:
         friction_cap=c.choice(cd, "friction_cap", "contact", d("friction_cap"), ("spring", "total")),
         pair_history=c.choice(cd, "pair_history", "contact", d("pair_history"),
                               ("zero_at_separation", "keep_until_rebuild")),
+        torsion=c.choice(cd, "torsion", "contact", d("torsion"), ("free", "resisted")),
     )
 
 
@@ -194,9 +195,13 @@ def read_container(c, top, names: MaterialNames) -> Container:
             c.fail("container.size", c.line(kd, "size", kline), f"lengths must be > 0, got {list(size)}")
     material = names(kd, "material", "container", None, required=shape != "none")
     height = c.number(kd, "height", "container", None, lo=0.0, lo_open=True, allow_none=True)
+    bottom = c.number(kd, "bottom", "container", default(Container, "bottom"), lo=0.0)
     if height is not None and shape != "cylinder":
         c.fail("container.height", c.line(kd, "height", kline), f"only a cylinder has a height (shape is {shape})")
-    return Container(shape=shape, diameter=diameter, size=size, material=material, height=height)
+    if bottom and height is None:
+        c.fail("container.bottom", c.line(kd, "bottom", kline), "a bottom above the floor needs a height (a finite "
+               "cylinder)")
+    return Container(shape=shape, diameter=diameter, size=size, material=material, height=height, bottom=bottom)
 
 
 def read_grains(c, top, names: MaterialNames, container: Container) -> GrainSource:

@@ -107,13 +107,18 @@ def check_grains(scene, grains, max_speed: float):
 
 
 def _outside(container, x, r):
-    """Grains reaching more than a tenth of their radius through the container's walls (None: no container)."""
+    """Grains reaching more than a tenth of their radius through the container's walls (None: no container; a finite
+    cylinder is a wall with grains on either side: those that overlap it)."""
     slack = 0.1 * r
     if container.shape == "none":
         return None
     below = x[:, 2] - r < -slack
     if container.shape == "floor":
         return below
+    if container.shape == "cylinder" and container.height is not None:  # a finite cylinder: a wall, either side
+        radial = np.hypot(x[:, 0], x[:, 1]) - 0.5 * container.diameter
+        beyond = x[:, 2] - np.clip(x[:, 2], container.bottom, container.bottom + container.height)
+        return below | (np.hypot(radial, beyond) < r - slack)
     if container.shape == "cylinder":
         return below | (np.hypot(x[:, 0], x[:, 1]) + r > 0.5 * container.diameter + slack)
     half = 0.5 * np.asarray(container.size)

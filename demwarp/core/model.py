@@ -124,7 +124,8 @@ class Model:
         rayleigh_time: smallest Rayleigh time over the grains [s].
         rolling_model: the rolling code compiled (NONE when every used μ_r is 0).
         friction: whether tangential code is compiled (False when every used μ is 0).
-        limit_force, tangential_damping, cap_total, keep_separated: runtime switches (docs/physics.md §11).
+        limit_force, tangential_damping, cap_total, resist_torsion, keep_separated: runtime switches (docs/physics.md
+            §11).
         skin: Verlet skin [m]; radius_max: largest grain radius [m].
         max_overlap_ratio: δ/min(R) that stops the run as unstable; max_speed [m/s]: a faster body is an explosion.
         pair_list: ``solver.pair_list``: ``full``, ``half`` or ``auto`` (see :func:`demwarp.core.list_settings.half_list`).
@@ -150,6 +151,7 @@ class Model:
     limit_force: bool
     tangential_damping: bool
     cap_total: bool
+    resist_torsion: bool
     keep_separated: bool
     skin: float
     radius_max: float
@@ -187,7 +189,7 @@ def container_walls(scene, material_names) -> tuple:
     if c.shape == "floor":
         return (floor,)
     if c.shape == "cylinder":
-        span = (0.0, c.height) if c.height is not None else (-math.inf, math.inf)
+        span = (c.bottom, c.bottom + c.height) if c.height is not None else (-math.inf, math.inf)
         return (floor, Wall(WallKind.CYLINDER, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), 0.5 * c.diameter, mat, "cylinder",
                             span))
     lx, ly = c.size
@@ -248,6 +250,7 @@ def build_model(scene, grains, *, radius_max=None, needs=StageNeeds()) -> Model:
         limit_force=scene.contact.limit_force,
         tangential_damping=scene.contact.tangential_damping,
         cap_total=scene.contact.friction_cap == "total",
+        resist_torsion=scene.contact.torsion == "resisted",
         keep_separated=scene.contact.pair_history == "keep_until_rebuild",
         skin=float(skin),
         radius_max=radius_max,

@@ -131,8 +131,9 @@ class Solver:
     def _contact_switches(self, update_history: bool):
         """The contact law's runtime switches: the model's, with the history updated or not (the setup call)."""
         m, sw = self.model, ContactSwitches()
-        sw.update_history, sw.limit_force = int(update_history), int(m.limit_force)
-        sw.tangential_damping, sw.cap_total = int(m.tangential_damping), int(m.cap_total)
+        sw.update_history, sw.limit_force, sw.tangential_damping = int(update_history), int(m.limit_force), int(
+            m.tangential_damping)
+        sw.cap_total, sw.resist_torsion = int(m.cap_total), int(m.resist_torsion)
         return sw
 
     def add_projectiles(self, projectiles: Projectiles, *, sample_every: int = 1):
@@ -406,15 +407,12 @@ class Solver:
         """Back to the scene's μ and μ_r."""
         self.override_friction(None, None)
 
-    def move_wall(self, name: str, velocity):
-        """Move the container's wall ``name`` at ``velocity`` (3,) [m/s] from where it is (zero: stop it there)."""
-        self.contacts.wall_state.set_velocity(name, velocity)
+    def move_wall(self, name: str, velocity=None):
+        """Move the container's wall ``name`` at ``velocity`` (3,) [m/s] from where it is (zero: stop it there; None:
+        take it away, it touches nothing from now on)."""
+        walls = self.contacts.wall_state
+        walls.set_velocity(name, velocity) if velocity is not None else walls.remove(name)
         self.clock.forces_valid = False  # (the next advance starts as a LIGGGHTS `run` does: setup forces)
-
-    def remove_wall(self, name: str):
-        """Take the container's wall ``name`` away (it touches nothing from now on)."""
-        self.contacts.wall_state.remove(name)
-        self.clock.forces_valid = False
 
     def glue(self, selected) -> int:
         """Fix the grains ``selected`` ((N,) bool, stable-id order) where they are (v = ω = 0, zero inverse mass and

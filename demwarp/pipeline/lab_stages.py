@@ -18,21 +18,25 @@ from ..errors import ConfigError
 
 log = logging.getLogger(__name__)
 
+#: what the heap stage writes to /results (NaN where the heap could not be measured)
+HEAP_RESULTS = ("angle_of_repose", "angle_of_repose_sd", "angle_height_ratio", "heap_height", "heap_radius")
+
 
 def stage_move_wall(runner, stage, index):
     """``move_wall``: the wall moves at ``stage.velocity`` for ``stage.time`` (whole steps) with the grains, then
-    stops where it is, or is removed (``remove``; with no velocity, at once)."""
+    stops where it is, or is removed (``remove``; with no velocity, at once); a grain frame as it starts."""
     solver = runner.solver
     steps = int(round(stage.time / runner.sim.model.time_step))
     wall = 0.0
     if steps > 0:
         if runner.stage_steps_done() == 0:  # (a resumed stage has its wall moving already: the checkpoint's)
+            runner.frame()  # (the bed as the wall starts: a twin run elsewhere starts from it)
             solver.move_wall(stage.wall, stage.velocity)
             log.info("move_wall: %s at %s m/s for %g s", stage.wall, list(stage.velocity), stage.time)
         wall = runner.advance(steps - runner.stage_steps_done(), f"move_wall[{index}]")
     solver.move_wall(stage.wall, (0.0, 0.0, 0.0))
     if stage.remove:
-        solver.remove_wall(stage.wall)
+        solver.move_wall(stage.wall, None)
         log.info("move_wall: %s removed at t = %.4g s", stage.wall, solver.time)
     moved = [v * steps * runner.sim.model.time_step for v in stage.velocity]
     return runner.record(f"{index:02d}_move_wall", runner.stage_steps_done(), runner.stage_t_start(), wall,
@@ -72,8 +76,9 @@ def stage_heap(runner, stage, index):
     try:
         out = analysis.angle_of_repose(h["x"], h["radius"], Container(shape="floor", material="-"), cell=cell,
                                        sectors=stage.sectors, low=stage.low, high=stage.high)
-    except ValueError as exc:
-        raise ConfigError([(sim.scene.line_of(f"stages[{index}].heap"), str(exc))]) from None
+    except ValueError as exc:  # (no heap to fit is a result, not bad input: NaN, and the cause said)
+        log.warning("heap: no angle of repose measured: %s", exc)
+        out = dict.fromkeys(HEAP_RESULTS, float("nan"))
     runner.results.update(out)
     runner.writer.results(runner.results)
     log.info("heap: angle of repose %.2f ± %.2f° (flank fit, %d sectors), atan(H/R) %.2f°, H %.4g m, R %.4g m",
