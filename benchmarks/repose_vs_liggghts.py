@@ -4,8 +4,8 @@
     python benchmarks/repose_vs_liggghts.py liggghts        # LIGGGHTS' twin from demwarp's glued bed, and the table
     python benchmarks/repose_vs_liggghts.py calibration     # the calibration sweep's figure
 
-demwarp's run settles the grains in the cylinder, glues the base and writes that bed as a frame; LIGGGHTS
-(``benchmarks/liggghts/repose/repose.in``) starts from exactly that frame: the same grains, the same glued base, the
+demwarp's run glues the base, settles the column in the cylinder and writes that bed as a frame as the lift starts;
+LIGGGHTS (``benchmarks/liggghts/repose/repose.in``) starts from exactly that frame: the same grains, the same glued base, the
 cylinder (a 128-gon mesh of the same radius and height) lifted at the same speed for the same time and taken away,
 the heap left to settle for as long as demwarp's settle ran, the same Δt. Both heaps are measured by the same
 function (:func:`demwarp.analysis.angle_of_repose`, the scene's ``heap`` stage settings). What stays:
@@ -49,10 +49,11 @@ def _friction(scene, a, b):
     raise SystemExit(f"error: the scene has no interaction between {a} and {b}")
 
 
-def cylinder_stl(path, radius, height, segments=SEGMENTS, layers=3):
-    """An open tube (ASCII STL [m]): ``segments`` flat sides of ``layers`` rows of two triangles each."""
+def cylinder_stl(path, radius, height, bottom=0.0, segments=SEGMENTS, layers=3):
+    """An open tube (ASCII STL [m]) from z = ``bottom`` up ``height``: ``segments`` flat sides of ``layers`` rows of
+    two triangles each."""
     phi = np.linspace(0.0, 2 * math.pi, segments + 1)
-    z = np.linspace(0.0, height, layers + 1)
+    z = np.linspace(bottom, bottom + height, layers + 1)
     out = ["solid cylinder"]
 
     def facet(a, b, c):
@@ -73,7 +74,8 @@ def cylinder_stl(path, radius, height, segments=SEGMENTS, layers=3):
 
 
 def glued_bed(run_dir):
-    """demwarp's run: the grains of its glue frame, its scene, the stages' records and its heap's measures."""
+    """demwarp's run: the grains as its lift starts (the move_wall stage's first frame: settled on the glued base),
+    its scene, the stages' records and its heap's measures."""
     from demwarp.results import open_result
 
     path = pathlib.Path(run_dir) / "result.h5"
@@ -81,10 +83,10 @@ def glued_bed(run_dir):
         raise SystemExit(f"error: no run at {path}: python -m demwarp.scenario {SCENE.relative_to(ROOT)} first")
     with open_result(path) as r:
         stages = r.stages
-        glue = [v for k, v in stages.items() if k.endswith("_glue")]
-        if not glue:
-            raise SystemExit(f"error: {path} has no glue stage")
-        frame = r.frame_near(float(glue[0]["t_start"]))
+        lift = [v for k, v in stages.items() if k.endswith("_move_wall")]
+        if not lift:
+            raise SystemExit(f"error: {path} has no move_wall stage (finished)")
+        frame = r.frame_near(float(lift[0]["t_start"]))
         final = r.frame(-1)
         return {"scene": r.scene, "stages": stages, "frame": frame, "final": final, "results": r.results,
                 "density": r.grain_density()}
@@ -146,7 +148,7 @@ def cmd_liggghts(args):
     with tempfile.TemporaryDirectory() as tmp:
         work = pathlib.Path(tmp)
         write_data(work / "heap.data", run["frame"], run["density"], half_width=0.06, top=2 * c.height + 0.05)
-        cylinder_stl(work / "cylinder.stl", 0.5 * c.diameter, c.height)
+        cylinder_stl(work / "cylinder.stl", 0.5 * c.diameter, c.height, c.bottom)
         var.update({"DATA": "heap.data", "STL": "cylinder.stl", "FINAL": "final.dump"})
         cmd = ["liggghts", "-in", str(DECK), "-log", "log.liggghts"]
         for k, v in var.items():
