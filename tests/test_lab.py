@@ -145,7 +145,7 @@ def test_a_lifted_cylinder_leaves_a_heap_on_a_glued_base(tmp_path, monkeypatch):
     ("move_wall: {wall: cylinder, velocity: [0, 0, 0.2], time: 0.03}", "no wall 'cylinder' in a floor container"),
     ("move_wall: {wall: floor, time: 0.1}", "give a velocity (m/s) and a time, or remove: true"),
     ("move_wall: {wall: floor, velocity: [0, 0, 1]}", "a moving wall needs a time > 0"),
-    ("glue: {}", "required: the height (m) below which"),
+    ("glue: {}", "give one of below or above"),
 ])
 def test_lab_stages_name_what_is_wrong(change, message):
     with pytest.raises(ConfigError, match=message.replace("(", r"\(").replace(")", r"\)")):
@@ -208,3 +208,42 @@ def test_a_heap_sweep_runs_each_scene_whole():
     beds, runs = sweep.plan(s)
     assert not beds and len(runs) == 9
     assert all([next(iter(st)) for st in r["scene"]["stages"]][-1] == "heap" for r in runs)
+
+
+POUR = """
+name: pour-test
+precision: mixed
+seed: 2
+time_step: 8.0e-7
+materials:
+  sand: {youngs_modulus: 1.0e8, poisson_ratio: 0.3, density: 2600}
+  wall: {youngs_modulus: 2.0e11, poisson_ratio: 0.3, density: 7865}
+interactions:
+  - {between: [sand, sand], restitution: 0.6, friction: 0.52, rolling_friction: 0.3}
+  - {between: [sand, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}
+container: {shape: floor, material: wall}
+grains:
+  material: sand
+  inline: GRAINS
+solver: {skin: 0.0003}
+stages:
+  - glue: {above: 0.01}
+  - pour: {above: 0.01, rate: 2000, time: 0.01, velocity: [0, 0, -0.2]}
+  - run: {time: 0.005}
+output: {observables_every: 500, checkpoint_every: 0, vtk: false}
+"""
+
+
+def test_a_pour_lets_held_grains_fall_at_its_rate_lowest_first(tmp_path):
+    """40 grains held on a lattice above 10 mm; a pour at 2000 grains/s for 10 ms lets 20 go, the lowest first,
+    at the pour's velocity; the others stay where they are, still glued."""
+    lattice = [(0.0015 * (i % 2), 0.0015 * ((i // 2) % 2), 0.011 + 0.0015 * (i // 4)) for i in range(40)]
+    grains = "[" + ", ".join(f"{{position: [{x}, {y}, {z}], radius: 0.0005}}" for x, y, z in lattice) + "]"
+    run_scene(load_scene_text(POUR.replace("GRAINS", grains)), out=tmp_path, quiet=True, device="cpu")
+    with h5py.File(tmp_path / "result.h5") as f:
+        first, last = f["particles/grains/position/value"][0], f["particles/grains/position/value"][-1]
+        record = f["stages/01_pour"].attrs
+        assert record["released"] == 20 and record["glued_left"] == 20
+    fell = last[:, 2] < first[:, 2] - 1e-4
+    assert fell.sum() == 20 and first[fell, 2].max() < first[~fell, 2].min()  # (the lowest 20)
+    assert np.array_equal(first[~fell], last[~fell])

@@ -167,12 +167,26 @@ class StageMoveWall:
 
 @dataclass(frozen=True)
 class StageGlue:
-    """``glue``: fix the grains whose centre is below ``below`` [m] (z) where they are: they keep their place, touch
-    as grains do and move no more (zero velocity, infinite mass and inertia to the integrator; LIGGGHTS' ``fix
-    freeze``): a rough base."""
+    """``glue``: fix the grains whose centre is below ``below`` [m] (z), or above ``above`` [m], where they are: they
+    keep their place, touch as grains do and move no more (zero velocity, infinite mass and inertia to the
+    integrator; LIGGGHTS' ``fix freeze``): a rough base, or a hopper's grains held until a ``pour``."""
 
     kind = "glue"
-    below: float = 0.0
+    below: float | None = None
+    above: float | None = None
+
+
+@dataclass(frozen=True)
+class StagePour:
+    """``pour``: the glued grains whose centre is above ``above`` [m] are let go at ``rate`` [grains/s], the lowest
+    first, each at ``velocity`` [m/s], while the grains run for ``time`` [s] (a pour from a hopper region: the grains
+    wait there on a lattice, glued, and fall in turn)."""
+
+    kind = "pour"
+    above: float = 0.0
+    rate: float = 1.0e4
+    time: float = 0.1
+    velocity: tuple = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -272,7 +286,7 @@ class Scene:
 
 
 STAGE_KINDS = {"run": StageRun, "settle": StageSettle, "trim": StageTrim, "relax": StageRelax,
-               "impact": StageImpact, "move_wall": StageMoveWall, "glue": StageGlue, "heap": StageHeap}
+               "impact": StageImpact, "move_wall": StageMoveWall, "glue": StageGlue, "pour": StagePour, "heap": StageHeap}
 
 
 def default(cls, name: str):

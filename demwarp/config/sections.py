@@ -28,6 +28,7 @@ from .scene import (
     StageHeap,
     StageImpact,
     StageMoveWall,
+    StagePour,
     StageRelax,
     StageRun,
     StageSettle,
@@ -403,11 +404,20 @@ def _move_wall(c, bd, path, line, names) -> StageMoveWall:
 
 
 def _glue(c, bd, path, line, names) -> StageGlue:
-    below = c.number(bd, "below", path, None, lo=0.0, lo_open=True)
-    if below is None:
-        c.fail(f"{path}.below", line, "required: the height (m) below which the grains' centres are glued")
-        below = 0.0
-    return StageGlue(below=below)
+    below = c.number(bd, "below", path, None, lo=0.0, lo_open=True, allow_none=True)
+    above = c.number(bd, "above", path, None, lo=0.0, allow_none=True)
+    if (below is None) == (above is None):
+        c.fail(path, line, "give one of below or above: the height (m) below or above which the grains' centres are "
+               "glued")
+    return StageGlue(below=below, above=above)
+
+
+def _pour(c, bd, path, line, names) -> StagePour:
+    d = lambda name: default(StagePour, name)
+    return StagePour(above=c.number(bd, "above", path, d("above"), lo=0.0),
+                     rate=c.number(bd, "rate", path, d("rate"), lo=0.0, lo_open=True),
+                     time=c.number(bd, "time", path, d("time"), lo=0.0, lo_open=True),
+                     velocity=c.vector(bd, "velocity", path, d("velocity")))
 
 
 def _heap(c, bd, path, line, names) -> StageHeap:
@@ -422,7 +432,7 @@ def _heap(c, bd, path, line, names) -> StageHeap:
 
 
 STAGE_READERS = {"run": _run, "settle": _settle, "trim": _trim, "relax": _relax, "impact": _impact,
-                 "move_wall": _move_wall, "glue": _glue, "heap": _heap}
+                 "move_wall": _move_wall, "glue": _glue, "pour": _pour, "heap": _heap}
 
 
 def read_output(c, top, name: str) -> Output:

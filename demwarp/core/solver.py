@@ -30,6 +30,7 @@ from demwarp.kernels.types import (
 )
 
 from .control import Control
+from .glue import glue_grains, release_grains
 from .instability import diagnose, instability
 from .kernel_args import KernelArgs
 from .observables import Observables
@@ -415,17 +416,13 @@ class Solver:
         self.clock.forces_valid = False  # (the next advance starts as a LIGGGHTS `run` does: setup forces)
 
     def glue(self, selected) -> int:
-        """Fix the grains ``selected`` ((N,) bool, stable-id order) where they are (v = ω = 0, zero inverse mass and
-        inertia; they touch with their mass and radius: LIGGGHTS' ``fix freeze``); returns how many."""
-        st = self.state
-        mask = np.asarray(selected, dtype=bool)[st.grain_id.numpy()]  # (memory order)
-        for name in ("v", "w", "inv_mass", "inv_inertia"):
-            a = getattr(st, name)
-            values = a.numpy().copy()
-            values[mask] = 0
-            a.assign(values)
+        """Fix the grains ``selected`` ((N,) bool, stable-id order) where they are (:func:`.glue.glue_grains`)."""
         self.clock.forces_valid = False
-        return int(mask.sum())
+        return glue_grains(self.state, selected)
+
+    def release(self, selected, mass, inertia, velocity):
+        """Let glued grains ``selected`` go at ``velocity`` [m/s] (:func:`.glue.release_grains`)."""
+        release_grains(self.state, selected, mass, inertia, velocity)
 
     # ---------------------------------------------------------------- samples
     @property

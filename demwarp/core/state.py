@@ -37,6 +37,16 @@ def split_positions(position, np_scalar):
     return hi, (position - hi.astype(np.float64)).astype(np_scalar)
 
 
+def mass_properties(radius, material, material_density) -> tuple:
+    """Mass m = ρ (4/3) π R³ [kg] and moment of inertia I = 0.4 m R² [kg m²] of spheres (float64, (N,)): the State's
+    (and a released grain's, :meth:`demwarp.core.solver.Solver.release`) from ``radius`` [m], ``material`` (indices)
+    and the density of each material [kg/m³]."""
+    r = np.asarray(radius, dtype=np.float64)
+    density = np.asarray(material_density, dtype=np.float64)[np.asarray(material)] if len(r) else np.zeros(0)
+    mass = density * (4.0 / 3.0) * math.pi * r**3
+    return mass, 0.4 * mass * r * r
+
+
 class State:
     """Grain arrays on the device.
 
@@ -61,9 +71,7 @@ class State:
         n = grains.count
         self.grain_count = n
         r = grains.radius
-        density = np.asarray(material_density, dtype=np.float64)[grains.material] if n else np.zeros(0)
-        mass = density * (4.0 / 3.0) * math.pi * r**3
-        inertia = 0.4 * mass * r * r
+        mass, inertia = mass_properties(r, grains.material, material_density)
 
         def vec(a):
             return wp.array(np.asarray(a, dtype=np_scalar).reshape(n, 3), dtype=self.vec3, device=device)

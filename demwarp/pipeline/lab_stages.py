@@ -1,4 +1,4 @@
-"""The granular lab's stages (docs/design.md §2): a wall moved or removed, a glued base, a heap measured.
+"""The granular lab's stages (docs/design.md §2): a wall moved or removed, glued grains, a pour, a heap measured.
 
 Together with ``settle`` they make the standard protocols: a lifted-cylinder heap (settle in a cylinder, ``glue`` the
 base layer, ``move_wall`` the cylinder up, settle on the translational energy, ``heap``), a column collapse
@@ -44,23 +44,59 @@ def stage_move_wall(runner, stage, index):
 
 
 def stage_glue(runner, stage, index):
-    """``glue``: the grains whose centre is below ``stage.below`` are fixed where they are (a rough base); a grain frame
-    of the bed so based is written."""
+    """``glue``: the grains whose centre is below ``stage.below`` (or above ``stage.above``) are fixed where they are
+    (a rough base, a hopper's held grains); a grain frame of the bed so glued is written."""
     t_wall = time.perf_counter()
     sim = runner.sim
-    h = sim.state.to_host(("x",))
-    selected = h["x"][:, 2] < stage.below
+    z = sim.state.to_host(("x",))["x"][:, 2]
+    selected = z < stage.below if stage.below is not None else z > stage.above
     if not selected.any():
-        lowest = float(h["x"][:, 2].min()) if len(selected) else float("nan")
-        raise ConfigError([(sim.scene.line_of(f"stages[{index}].glue.below"),
-                            f"no grain has its centre below {stage.below:g} m (the lowest is at {lowest:.4g} m)")])
+        key, where = ("below", f"below {stage.below:g} m (the lowest is at {z.min():.4g} m)") if stage.below is not None \
+            else ("above", f"above {stage.above:g} m (the highest is at {z.max():.4g} m)")
+        raise ConfigError([(sim.scene.line_of(f"stages[{index}].glue.{key}"), f"no grain has its centre {where}")])
     count = runner.solver.glue(selected)
     runner.frame()  # (the bed with its base, as a twin run elsewhere starts from it)
-    log.info("glue: %d grains below %.4g m fixed (%d left free)", count, stage.below, len(selected) - count)
+    log.info("glue: %d grains fixed (%d left free)", count, len(selected) - count)
     runner.results["glued_grains"] = float(count)
     runner.writer.results(runner.results)
-    return runner.record(f"{index:02d}_glue", 0, runner.solver.time, time.perf_counter() - t_wall,
-                         glued=count, below=stage.below)
+    return runner.record(f"{index:02d}_glue", 0, runner.solver.time, time.perf_counter() - t_wall, glued=count)
+
+
+def stage_pour(runner, stage, index):
+    """``pour``: the glued grains above ``stage.above`` fall in turn, the lowest first, ``stage.rate`` per second at
+    ``stage.velocity``, every millisecond a batch, while the grains run for ``stage.time``."""
+    from ..core.state import mass_properties
+
+    sim, solver = runner.sim, runner.solver
+    dt = sim.model.time_step
+    total = int(round(stage.time / dt))
+    batch = max(1, int(round(1e-3 / dt)))  # steps between releases
+    names = sim.model.material_names
+    mass, inertia = mass_properties(sim.grains.radius, sim.grains.material,
+                                    [sim.scene.materials[n].density for n in names])
+    released = 0
+    wall = 0.0
+    while runner.stage_steps_done() < total:
+        done = runner.stage_steps_done()
+        if done % batch:  # (resumed within a batch: its release was done; on to the next)
+            wall += runner.advance(min(batch - done % batch, total - done), f"pour[{index}]")
+            continue
+        h = sim.state.to_host(("x", "inv_mass"))
+        held = (h["inv_mass"] == 0) & (h["x"][:, 2] > stage.above)
+        k = runner.stage_steps_done() // batch  # (the batch's quota from its number alone: a resume takes the same)
+        quota = int(round(stage.rate * (k + 1) * batch * dt)) - int(round(stage.rate * k * batch * dt))
+        take = min(quota, int(held.sum()))
+        if take:
+            order = np.flatnonzero(held)[np.argsort(h["x"][held, 2], kind="stable")[:take]]
+            go = np.zeros(len(held), dtype=bool)
+            go[order] = True
+            solver.release(go, mass, inertia, stage.velocity)
+            released += take
+        wall += runner.advance(min(batch, total - runner.stage_steps_done()), f"pour[{index}]")
+    left = int(np.count_nonzero(sim.state.to_host(("inv_mass",))["inv_mass"] == 0))
+    log.info("pour: %d grains released in %g s (%d still glued)", released, stage.time, left)
+    return runner.record(f"{index:02d}_pour", runner.stage_steps_done(), runner.stage_t_start(), wall,
+                         released=released, glued_left=left)
 
 
 def stage_heap(runner, stage, index):
@@ -87,4 +123,4 @@ def stage_heap(runner, stage, index):
     return runner.record(f"{index:02d}_heap", 0, sim.solver.time, time.perf_counter() - t_wall, **out)
 
 
-LAB_STAGES = {"move_wall": stage_move_wall, "glue": stage_glue, "heap": stage_heap}
+LAB_STAGES = {"move_wall": stage_move_wall, "glue": stage_glue, "pour": stage_pour, "heap": stage_heap}
