@@ -134,7 +134,7 @@ def heap_measures(x, radius, heap):
 def cmd_liggghts(args):
     run = glued_bed(args.run)
     scene = run["scene"]
-    move, heap = _stage(scene, "move_wall"), _stage(scene, "heap")
+    move = _stage(scene, "move_wall")
     settle = [v for k, v in run["stages"].items() if k.endswith("_settle")][-1]
     c, dt = scene.container, scene.time_step.seconds
     if dt is None or c.shape != "cylinder" or c.height is None:
@@ -164,22 +164,38 @@ def cmd_liggghts(args):
             raise SystemExit(f"error: LIGGGHTS failed ({r.returncode}): {r.stdout[-800:]}{r.stderr[-400:]}")
         x, radius, v = read_dump(work / "final.dump")
     np.savez_compressed(LIG / "final.npz", x=x, radius=radius, v=v)
+    protocol = {k: var[k] for k in ("DT", "GLUE", "VLIFT", "LIFT", "SETTLE")}
+    write_measures(run, {"wall_seconds": wall, "steps": var["LIFT"] + var["SETTLE"], "protocol": protocol})
+
+
+def write_measures(run, liggghts_run):
+    """Both heaps measured alike (the final frame of demwarp's run, LIGGGHTS' kept ``final.npz``) into
+    ``result.json``, and printed; ``liggghts_run``: LIGGGHTS' wall time, steps and protocol."""
+    heap = _stage(run["scene"], "heap")
+    kept = np.load(LIG / "final.npz")
+    x, radius, v = kept["x"], kept["radius"], kept["v"]
     ours = heap_measures(run["final"]["x"], run["final"]["radius"], heap)
     theirs = heap_measures(x, radius, heap)
-    out = {"date": time.strftime("%Y-%m-%d"), "machine": "this project's 2-core CPU machine, one core",
+    out = {"date": time.strftime("%Y-%m-%d"), "machine": "this project's 2-core CPU machine, one core each",
            "demwarp": {**ours, "command": f"python -m demwarp.scenario {SCENE.relative_to(ROOT)} --device cpu",
                        "results_h5": run["results"].get("angle_of_repose")},
            "liggghts": {**theirs, "command": "python benchmarks/repose_vs_liggghts.py liggghts",
-                        "wall_seconds": wall, "steps": var["LIFT"] + var["SETTLE"],
+                        "wall_seconds": liggghts_run["wall_seconds"], "steps": liggghts_run["steps"],
                         "translational_speed_max": float(np.max(np.linalg.norm(v, axis=1)))},
-           "protocol": {k: var[k] for k in ("DT", "GLUE", "VLIFT", "LIFT", "SETTLE")},
-           "grains": int(len(radius))}
+           "protocol": liggghts_run["protocol"], "grains": int(len(radius))}
     (LIG / "result.json").write_text(json.dumps(out, indent=1) + "\n")
     for name in ("demwarp", "liggghts"):
         m = out[name]
         print(f"{name:9s} angle of repose {m['angle_of_repose']:.2f} ± {m['angle_of_repose_sd']:.2f}°, atan(H/R) "
               f"{m['angle_height_ratio']:.2f}°, H {1e3 * m['heap_height']:.2f} mm, R {1e3 * m['heap_radius']:.2f} mm")
-    print(f"wrote {LIG / 'result.json'} (LIGGGHTS {wall:.0f} s)")
+    print(f"wrote {LIG / 'result.json'} (LIGGGHTS {liggghts_run['wall_seconds']:.0f} s)")
+
+
+def cmd_measure(args):
+    """Both heaps measured again (after a change of the analysis) from the kept LIGGGHTS heap, without its run."""
+    old = json.loads((LIG / "result.json").read_text())
+    write_measures(glued_bed(args.run), {"wall_seconds": old["liggghts"]["wall_seconds"],
+                                         "steps": old["liggghts"]["steps"], "protocol": old["protocol"]})
 
 
 def cmd_calibration(args):
@@ -229,11 +245,13 @@ def main(argv=None):
     sub = ap.add_subparsers(dest="cmd", required=True)
     p = sub.add_parser("liggghts", help="LIGGGHTS' heap from demwarp's glued bed, and both engines' measures")
     p.add_argument("--run", default=str(RUN), help="demwarp's run folder (default runs/angle-of-repose)")
+    p = sub.add_parser("measure", help="both heaps measured again from the kept LIGGGHTS heap (no LIGGGHTS run)")
+    p.add_argument("--run", default=str(RUN), help="demwarp's run folder (default runs/angle-of-repose)")
     p = sub.add_parser("calibration", help="the calibration sweep's figure (the angle against mu and mu_r)")
     p.add_argument("--table", default=str(ROOT / "runs" / "repose-calibration" / "table.csv"))
     p.add_argument("--figure", default=str(ROOT / "docs" / "figures" / "repose_calibration.png"))
     args = ap.parse_args(argv)
-    {"liggghts": cmd_liggghts, "calibration": cmd_calibration}[args.cmd](args)
+    {"liggghts": cmd_liggghts, "measure": cmd_measure, "calibration": cmd_calibration}[args.cmd](args)
 
 
 if __name__ == "__main__":

@@ -94,7 +94,10 @@ def run_scene(scene, *, device=None, out=None, quiet=False, resume=None, overwri
 
     sim = Simulation.from_scene(scene, device=device, check_overlaps=True, needs=model_needs(scene))  # (bad input
     # stops before any file)
-    with RunDirectory(out or scene.output_directory, mode="overwrite" if overwrite else "new") as folder:
+    folder = out or scene.output_directory
+    with RunDirectory(folder, mode="overwrite" if overwrite else "new", option="--out",
+                      taken=f"continue it with --resume {folder}, replace it with --overwrite, or choose another "
+                            f"folder") as folder:
         from .io.run_dir import new_run_id
 
         return _run(sim, folder.path, quiet, data=None, run_id=new_run_id())

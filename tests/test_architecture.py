@@ -204,3 +204,21 @@ def test_pyproject_lists_every_package():
     listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
     found = {".".join(p.parent.relative_to(ROOT).parts) for p in (ROOT / "demwarp").rglob("__init__.py")}
     assert listed == found | {"demwarp.kernels"}, (listed, found)
+
+
+def _code_strings(tree) -> list:
+    """The string constants of a module's code, its docstrings left out."""
+    docs = {id(node.body[0].value) for node in ast.walk(tree)
+            if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and node.body
+            and isinstance(node.body[0], ast.Expr) and isinstance(node.body[0].value, ast.Constant)}
+    return [node.value for node in ast.walk(tree)
+            if isinstance(node, ast.Constant) and isinstance(node.value, str) and id(node) not in docs]
+
+
+def test_io_words_nothing_for_the_command_line():
+    """demwarp/io/'s messages name no command-line option: the command line (demwarp.scenario) words its own."""
+    import re
+
+    found = [(path.name, s) for path in sorted((ROOT / "demwarp" / "io").rglob("*.py"))
+             for s in _code_strings(ast.parse(path.read_text())) if re.search(r"--(resume|overwrite|set|out)\b", s)]
+    assert not found, found

@@ -6,9 +6,9 @@ without side walls). Two estimates, as a granular lab gives them:
 - **the flank fit**: in each of ``sectors`` azimuthal sectors about the heap's axis, a straight line through the
   column tops whose height lies between ``low`` and ``high`` of the heap's height; the angle is atan of its slope,
   and its uncertainty the standard deviation over the sectors (the heap's own roughness and asymmetry);
-- **H/R**: atan((H − d)/R) with H the heap's height above the floor, d the largest grain diameter and R the radius
-  at which the surface comes down to d (the foot, where one layer of grains is left), the median over the
-  sectors.
+- **H/R**: atan((H − h_f)/R) with H the heap's height above the floor and R the radius at which the surface comes
+  down to h_f = 1.5 d, d the largest grain diameter (the foot: a layer of grains, a glued base's included, reaches d
+  at most, so a foot at d itself would be decided by rounding), the median over the sectors.
 
 Arrays in SI: positions (N, 3) [m], radii (N,) [m]; angles in degrees.
 """
@@ -20,6 +20,9 @@ import math
 import numpy as np
 
 from .bed import column_tops
+
+#: the foot's height h_f in largest grain diameters (above one layer of grains)
+FOOT_DIAMETERS = 1.5
 
 
 def heap_surface(position, radius, container, cell, centre=None):
@@ -41,7 +44,7 @@ def angle_of_repose(position, radius, container, *, cell, centre=None, sectors=8
     """The angle of repose of a heap on a floor [degree] (the module's docstring).
 
     Returns a dict: ``angle_of_repose`` (the flank fit, mean over the sectors), ``angle_of_repose_sd`` (their
-    standard deviation), ``angle_height_ratio`` (atan((H − d)/R)), ``heap_height`` H [m] and ``heap_radius`` R [m];
+    standard deviation), ``angle_height_ratio`` (atan((H − h_f)/R)), ``heap_height`` H [m] and ``heap_radius`` R [m];
     ValueError where the surface holds too few columns for a fit (a heap narrower than a few ``cell``)."""
     rho, theta, top = heap_surface(position, radius, container, cell, centre)
     d_max = 2.0 * float(np.max(radius))
@@ -55,7 +58,7 @@ def angle_of_repose(position, radius, container, *, cell, centre=None, sectors=8
         if np.count_nonzero(flank) >= 3 and np.ptp(r[flank]) > 0:
             slope = np.polyfit(r[flank], h[flank], 1)[0]
             angles.append(math.degrees(math.atan(abs(slope))))
-        foot = r[h > d_max]
+        foot = r[h > FOOT_DIAMETERS * d_max]
         if foot.size:
             radii.append(float(foot.max()))
     if len(angles) < max(2, sectors // 2):
@@ -63,5 +66,6 @@ def angle_of_repose(position, radius, container, *, cell, centre=None, sectors=8
                          f"({len(angles)} fitted): use a smaller cell or a larger heap")
     r_heap = float(np.median(radii))
     return {"angle_of_repose": float(np.mean(angles)), "angle_of_repose_sd": float(np.std(angles, ddof=1)),
-            "angle_height_ratio": math.degrees(math.atan2(height - d_max, r_heap)), "heap_height": height,
+            "angle_height_ratio": math.degrees(math.atan2(height - FOOT_DIAMETERS * d_max, r_heap)),
+            "heap_height": height,
             "heap_radius": r_heap}

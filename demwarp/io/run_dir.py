@@ -42,11 +42,14 @@ def _alive(pid: int) -> bool:
 
 class RunDirectory:
     """The output folder ``path`` of one run: ``mode`` ``new`` (refuse another run's files), ``overwrite`` (remove
-    them) or ``resume`` (continue the run there). ``option`` names the command-line option for messages."""
+    them) or ``resume`` (continue the run there). ``option`` names where the folder was given, for messages, and
+    ``taken`` says what a user can do about a folder that holds another run (the caller's wording: a command line's
+    options, an API's arguments)."""
 
-    def __init__(self, path, *, mode: str = "new", option: str = "--out"):
+    def __init__(self, path, *, mode: str = "new", option: str = "out", taken: str = "choose another folder"):
         self.path = Path(path)
         self.option = option
+        self.taken = taken
         self._locked = False
         self._make()
         self._lock()
@@ -108,8 +111,7 @@ class RunDirectory:
     def _refuse_existing_run(self):
         found = self._existing()
         if found:
-            self._fail(f"holds a run already ({', '.join(found)}); continue it with --resume {self.path}, replace it "
-                       f"with --overwrite, or choose another folder")
+            self._fail(f"holds a run already ({', '.join(found)}); {self.taken}")
 
     def _clear(self):
         for name in RUN_FILES:
