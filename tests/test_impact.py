@@ -136,6 +136,15 @@ def test_crater_diameter_of_a_synthetic_surface(rim):
     assert analysis.crater_diameter(prof_r, prof_h) == pytest.approx(2 * rim, abs=0.0004)
 
 
+def test_the_rim_is_the_ejectas_crest_not_a_pile_at_the_wall():
+    """A profile with its rim at 30 mm, a dip, then a higher pile of ejecta against the wall at 58 mm (the study's
+    h = 1 m impact): D_c is the rim's, 60 mm, not the wall's."""
+    r = np.arange(0.0005, 0.06, 0.001)
+    h = 0.05 - 0.01 * np.exp(-(r / 0.015) ** 2) + 0.003 * np.exp(-((r - 0.030) / 0.004) ** 2) \
+        + 0.008 * np.exp(-((r - 0.058) / 0.003) ** 2)
+    assert analysis.crater_diameter(r, h) == pytest.approx(0.060, abs=0.0006)
+
+
 def test_flat_surface_has_no_crater():
     """A flat surface has no rim: D_c is NaN."""
     assert math.isnan(analysis.crater_diameter(np.arange(10.0), np.zeros(10)))

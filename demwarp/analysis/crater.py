@@ -53,12 +53,18 @@ def crater_profile(position, radius, container, *, cell, margin, bin_width, cent
     return (np.arange(nbins) + 0.5) * bin_width, heights
 
 
-def crater_diameter(profile_r, profile_h) -> float:
-    """Rim-to-rim crater diameter D_c [m]: twice the radius of the highest point of the azimuthally
-    averaged profile outside the crater's lowest point (NaN when the profile has no depression).
+#: rings outward that a rim must stand above (a bump of the crater's slope is passed within them)
+RIM_RINGS = 3
 
-    The rim's radius is the vertex of the parabola through the highest ring and its two neighbours (kept
-    within them), so D_c does not move in steps of the rings' width."""
+
+def crater_diameter(profile_r, profile_h) -> float:
+    """Rim-to-rim crater diameter D_c [m]: twice the radius of the rim of the azimuthally averaged profile, the first
+    ring outside the crater's lowest point that stands above the next :data:`RIM_RINGS` rings outward (the crest
+    of the ejecta, not a pile the ejecta made farther out, at a wall), or the highest ring outside the lowest point
+    where there is no such crest (NaN when the profile has no depression).
+
+    The rim's radius is the vertex of the parabola through the rim's ring and its two neighbours (kept within
+    them), so D_c does not move in steps of the rings' width."""
     h = np.asarray(profile_h, dtype=float)
     r = np.asarray(profile_r, dtype=float)
     ok = np.isfinite(h)
@@ -66,7 +72,9 @@ def crater_diameter(profile_r, profile_h) -> float:
         return float("nan")
     r, h = r[ok], h[ok]
     k_min = int(np.argmin(h[: max(1, len(h) // 2)]))
-    k_rim = k_min + int(np.argmax(h[k_min:]))
+    crests = [k for k in range(k_min + 1, len(h) - RIM_RINGS) if h[k] > h[k - 1] and h[k] >= h[k + 1: k + 1 +
+                                                                                       RIM_RINGS].max()]
+    k_rim = crests[0] if crests else k_min + int(np.argmax(h[k_min:]))
     if k_rim == k_min or h[k_rim] <= h[k_min]:
         return float("nan")
     return float(2 * _peak_position(r, h, k_rim))
