@@ -39,8 +39,8 @@ def validate(raw, source="<scene>", base_dir=".") -> Scene:
 
 def check_stages(c, stages, raw, line, *, generated, container):
     """Stage order and geometry that no single key shows: one impact per scene; a generated bed (a loose lattice
-    column) must fall first (settle or run); a moved wall must be the container's; the projectile must fit in the
-    container."""
+    column) must fall first (settle or run; a glue may hold some first); a moved wall must be the container's; the
+    projectile must fit in the container."""
     kinds = [st.kind for st in stages]
     if len(stages) != len(raw):
         return  # a malformed stage was reported already
@@ -49,9 +49,9 @@ def check_stages(c, stages, raw, line, *, generated, container):
         k = impacts[1]
         c.fail(f"stages[{k}]", c.line(raw, k, line), "only one impact stage per scene (one projectile); run the next "
                "impact as its own scene on the bed: grains: {file: …/checkpoint.h5}")
-    if generated and kinds and kinds[0] not in ("settle", "run"):
+    if generated and kinds and kinds[0] not in ("settle", "run", "glue"):
         c.fail("stages[0]", c.line(raw, 0, line), f"a generated bed is a loose column of grains: the first stage must "
-               f"be settle (or run), not {kinds[0]}")
+               f"be settle (or run, or a glue that holds some), not {kinds[0]}")
     walls = WALL_NAMES[container.shape]
     for k, st in enumerate(stages):
         if st.kind == "move_wall" and st.wall not in walls:
