@@ -23,6 +23,7 @@ class GrainSet:
         ids: each grain's id in the output, (N,) int64: ``0 … N−1`` for a new bed; a trim removes ids and
             renumbers none, and a bed read from a demwarp file keeps the ids it had there (the H5MD ``id``). The
             solver's stable ids are the rows' ranks; these label the rows in every output.
+        marked: the grains a file marks to be glued (its ``glued`` column), (N,) bool, or None (no such column).
     """
 
     position: np.ndarray
@@ -31,6 +32,7 @@ class GrainSet:
     velocity: np.ndarray
     angular_velocity: np.ndarray
     ids: np.ndarray | None = None
+    marked: np.ndarray | None = None
 
     def __post_init__(self):
         n = int(np.shape(self.radius)[0])

@@ -213,3 +213,27 @@ def crater_top_view(x_centres, y_centres, heights, *, surface_height=None):
     fig.colorbar(image, ax=ax, label="surface height" + (" − $z_s$" if surface_height is not None else "") + " (mm)")
     ax.set(xlabel="x (mm)", ylabel="y (mm)", aspect="equal", title="crater, top view")
     return fig
+
+
+def heap(position, radius, *, cell, measures=None, low=0.2, high=0.8):
+    """The heap's free surface against the distance from its axis (the column tops of
+    :func:`demwarp.analysis.heap_surface`, on the floor), the flank band between ``low`` and ``high`` of its height,
+    and, with ``measures`` (:func:`demwarp.analysis.angle_of_repose`'s dict, or a run's ``/results``), the angle of
+    repose as a line down from the apex [mm]."""
+    from .config.scene import Container
+
+    rho, _theta, top = analysis.heap_surface(position, radius, Container(shape="floor", material="-"), cell)
+    fig, (ax,) = _figure(width=5.0, height=3.2)
+    height = float(top.max())
+    ax.axhspan(low * height * 1e3, high * height * 1e3, color="0.92", label="the flank fitted")
+    ax.plot(rho * 1e3, top * 1e3, ".", ms=3, color="tab:brown", label="column tops")
+    title = "heap"
+    if measures:
+        angle, sd = measures["angle_of_repose"], measures.get("angle_of_repose_sd", float("nan"))
+        r = np.linspace(0.0, height / np.tan(np.radians(angle)), 50)
+        ax.plot(r * 1e3, (height - r * np.tan(np.radians(angle))) * 1e3, "k--",
+                label=f"{angle:.1f}° from the apex")
+        title = f"angle of repose {angle:.1f} ± {sd:.1f}°"
+    ax.set(xlabel="distance from the axis (mm)", ylabel="surface height (mm)", title=title, ylim=(0, None))
+    ax.legend(fontsize="small")
+    return fig

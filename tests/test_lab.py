@@ -60,11 +60,11 @@ def test_the_finite_cylinder_on_the_device_is_its_host_mirror():
     """Distances to a cylinder of radius 5 mm between z = 0 and 10 mm, inside, outside and beyond its ends (the rim
     circle's nearest point there), from the kernel's wall_distance and from model.Wall.distance."""
     import warp as wp
-    from demwarp.kernels.types import make_types
-    from demwarp.kernels.walls import make_wall_geometry
 
     from demwarp.core.model import Wall, WallKind
     from demwarp.core.walls import DeviceWalls
+    from demwarp.kernels.types import make_types
+    from demwarp.kernels.walls import make_wall_geometry
 
     wp.init()
     types = make_types(wp.float64)
@@ -247,3 +247,21 @@ def test_a_pour_lets_held_grains_fall_at_its_rate_lowest_first(tmp_path):
     fell = last[:, 2] < first[:, 2] - 1e-4
     assert fell.sum() == 20 and first[fell, 2].max() < first[~fell, 2].min()  # (the lowest 20)
     assert np.array_equal(first[~fell], last[~fell])
+
+
+def test_a_grains_file_marks_the_grains_to_glue(tmp_path):
+    """A CSV's glued column chooses the grains ``glue: {marked: true}`` fixes: the marked one hangs where it was,
+    the other falls; without the column the stage says so."""
+    (tmp_path / "g.csv").write_text("x,y,z,radius,glued\n0,0,0.005,0.0005,1\n0.003,0,0.005,0.0005,0\n")
+    scene = WALL_HIT.replace("  inline:\n    - {position: [0.0, 0.0, 0.00055], radius: 0.0005, velocity: [0.0, 0.0, VZ]}",
+                             "  file: g.csv").replace("gravity: [0.0, 0.0, 0.0]", "gravity: [0.0, 0.0, -9.81]")
+    scene = scene.replace("STAGE", "glue: {marked: true}\n  - run: {time: 0.01}").replace(
+        "interactions:\n", "interactions:\n  - {between: [sand, sand], restitution: 0.6, friction: 0.5, rolling_friction: 0.1}\n")
+    run_scene(load_scene_text(scene, base_dir=str(tmp_path)), out=tmp_path / "run", quiet=True, device="cpu")
+    with h5py.File(tmp_path / "run" / "result.h5") as f:
+        z = f["particles/grains/position/value"][-1, :, 2]
+    assert z[0] == 0.005 and z[1] < 0.005 - 4e-4
+    (tmp_path / "h.csv").write_text("x,y,z,radius\n0,0,0.005,0.0005\n")
+    with pytest.raises(ConfigError, match="no glued column"):
+        run_scene(load_scene_text(scene.replace("g.csv", "h.csv"), base_dir=str(tmp_path)), out=tmp_path / "r2",
+                  quiet=True, device="cpu")

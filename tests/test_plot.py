@@ -64,3 +64,19 @@ def test_temperature_spin_and_top_view():
     mx, my, h = np.arange(3.0), np.arange(3.0), np.ones((3, 3))
     fig = plot.crater_top_view(mx, my, h, surface_height=1.0)
     assert fig.axes[0].collections[0].get_array().max() == pytest.approx(0.0)
+
+
+def test_heap_figure_of_a_cone():
+    """A cone of grains at 30°: the heap figure draws its surface and the measured angle's line."""
+    rng = np.random.default_rng(3)
+    n = 6000
+    rho = 0.02 * np.sqrt(rng.uniform(0, 1, n))
+    phi = rng.uniform(0, 2 * np.pi, n)
+    z = np.maximum(0.0005, (0.02 - rho) * np.tan(np.radians(30.0))) * rng.uniform(0.0, 1.0, n) ** 0.05
+    x = np.column_stack([rho * np.cos(phi), rho * np.sin(phi), z])
+    r = np.full(n, 0.0005)
+    from demwarp.config import Container
+
+    m = analysis.angle_of_repose(x, r, Container(shape="floor", material="-"), cell=0.001)
+    fig = plot.heap(x, r, cell=0.001, measures=m)
+    assert "angle of repose" in fig.axes[0].get_title() and len(fig.axes[0].lines) == 2

@@ -167,13 +167,15 @@ class StageMoveWall:
 
 @dataclass(frozen=True)
 class StageGlue:
-    """``glue``: fix the grains whose centre is below ``below`` [m] (z), or above ``above`` [m], where they are: they
-    keep their place, touch as grains do and move no more (zero velocity, infinite mass and inertia to the
-    integrator; LIGGGHTS' ``fix freeze``): a rough base, or a hopper's grains held until a ``pour``."""
+    """``glue``: fix the grains whose centre is below ``below`` [m] (z), or above ``above`` [m], or those the grains
+    file ``marked`` (its ``glued`` column nonzero), where they are: they keep their place, touch as grains do and
+    move no more (zero velocity, infinite mass and inertia to the integrator; LIGGGHTS' ``fix freeze``): a rough
+    base, or a hopper's grains held until a ``pour``."""
 
     kind = "glue"
     below: float | None = None
     above: float | None = None
+    marked: bool = False
 
 
 @dataclass(frozen=True)

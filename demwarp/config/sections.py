@@ -406,10 +406,11 @@ def _move_wall(c, bd, path, line, names) -> StageMoveWall:
 def _glue(c, bd, path, line, names) -> StageGlue:
     below = c.number(bd, "below", path, None, lo=0.0, lo_open=True, allow_none=True)
     above = c.number(bd, "above", path, None, lo=0.0, allow_none=True)
-    if (below is None) == (above is None):
-        c.fail(path, line, "give one of below or above: the height (m) below or above which the grains' centres are "
-               "glued")
-    return StageGlue(below=below, above=above)
+    marked = c.boolean(bd, "marked", path, False)
+    if (below is not None) + (above is not None) + marked != 1:
+        c.fail(path, line, "give one of below or above (the height, m, below or above which the grains' centres are "
+               "glued) or marked: true (the grains file's glued column)")
+    return StageGlue(below=below, above=above, marked=marked)
 
 
 def _pour(c, bd, path, line, names) -> StagePour:

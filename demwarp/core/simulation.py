@@ -280,7 +280,8 @@ def remove_grains(sim: Simulation, remove) -> Simulation:
     # radii and materials from the host set (full precision), motion from the device
     grains = GrainSet(position=h["x"][keep], radius=np.asarray(sim.grains.radius)[keep],
                       material=np.asarray(sim.grains.material)[keep].astype(np.int32),
-                      velocity=h["v"][keep], angular_velocity=h["w"][keep], ids=sim.grains.ids[keep])
+                      velocity=h["v"][keep], angular_velocity=h["w"][keep], ids=sim.grains.ids[keep],
+                      marked=None if sim.grains.marked is None else sim.grains.marked[keep])
     rows = drop_grains(sim.contacts.history_rows(sim.state), keep)
     clock = Clock(step=old.step_count, time_origin=old.time_origin)
     return assemble(sim.scene, grains, sim.device, model=sim.model,

@@ -11,7 +11,7 @@ from ..errors import ConfigError
 from ..grainset import GrainSet
 from . import schema
 
-CSV_COLUMNS = ("x", "y", "z", "radius", "material", "vx", "vy", "vz", "wx", "wy", "wz")
+CSV_COLUMNS = ("x", "y", "z", "radius", "material", "vx", "vy", "vz", "wx", "wy", "wz", "glued")
 
 
 def material_index(name, material_names, where) -> int:
@@ -106,7 +106,8 @@ def _check_ids(path, where, ids, n):
 
 
 def read_grain_csv(path, material_names, default_material, where) -> GrainSet:
-    """Read a CSV with a header row naming columns x,y,z,radius[,material][,vx,vy,vz][,wx,wy,wz]."""
+    """Read a CSV with a header row naming columns x,y,z,radius[,material][,vx,vy,vz][,wx,wy,wz][,glued] (glued:
+    nonzero marks a grain that a ``glue: {marked: true}`` stage fixes)."""
     try:
         return _read_csv(path, material_names, default_material, where)
     except UnicodeDecodeError as exc:
@@ -137,7 +138,7 @@ def _read_csv(path, material_names, default_material, where) -> GrainSet:
             if any(present) and not all(present):
                 raise ConfigError([(where, f"{path}:1: columns {', '.join(group)} go together")])
         col = {h: k for k, h in enumerate(header)}
-        pos, rad, mat, vel, ang = [], [], [], [], []
+        pos, rad, mat, vel, ang, glued = [], [], [], [], [], []
         for lineno, row in enumerate(reader, start=2):
             if not row or all(not c.strip() for c in row):
                 continue
@@ -159,6 +160,7 @@ def _read_csv(path, material_names, default_material, where) -> GrainSet:
             rad.append(num["radius"])
             vel.append((num.get("vx", 0.0), num.get("vy", 0.0), num.get("vz", 0.0)))
             ang.append((num.get("wx", 0.0), num.get("wy", 0.0), num.get("wz", 0.0)))
+            glued.append(num.get("glued", 0.0) != 0.0)
     n = len(rad)
     return GrainSet(
         position=np.array(pos, dtype=np.float64).reshape(n, 3),
@@ -166,6 +168,7 @@ def _read_csv(path, material_names, default_material, where) -> GrainSet:
         material=np.array(mat, dtype=np.int32).reshape(n),
         velocity=np.array(vel, dtype=np.float64).reshape(n, 3),
         angular_velocity=np.array(ang, dtype=np.float64).reshape(n, 3),
+        marked=np.array(glued, dtype=bool).reshape(n) if "glued" in col else None,
     )
 
 

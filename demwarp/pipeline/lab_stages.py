@@ -44,12 +44,21 @@ def stage_move_wall(runner, stage, index):
 
 
 def stage_glue(runner, stage, index):
-    """``glue``: the grains whose centre is below ``stage.below`` (or above ``stage.above``) are fixed where they are
-    (a rough base, a hopper's held grains); a grain frame of the bed so glued is written."""
+    """``glue``: the grains whose centre is below ``stage.below`` (or above ``stage.above``, or those the grains file
+    marks) are fixed where they are (a rough base, a hopper's held grains); a grain frame of the bed so glued is
+    written."""
     t_wall = time.perf_counter()
     sim = runner.sim
     z = sim.state.to_host(("x",))["x"][:, 2]
-    selected = z < stage.below if stage.below is not None else z > stage.above
+    if stage.marked:
+        if sim.grains.marked is None:
+            raise ConfigError([(sim.scene.line_of(f"stages[{index}].glue.marked"),
+                                "the grains have no glued column (a grains file with a column 'glued' marks them)")])
+        selected = np.asarray(sim.grains.marked, dtype=bool)
+    else:
+        selected = z < stage.below if stage.below is not None else z > stage.above
+    if stage.marked and not selected.any():
+        raise ConfigError([(sim.scene.line_of(f"stages[{index}].glue.marked"), "the grains file marks no grain")])
     if not selected.any():
         key, where = ("below", f"below {stage.below:g} m (the lowest is at {z.min():.4g} m)") if stage.below is not None \
             else ("above", f"above {stage.above:g} m (the highest is at {z.max():.4g} m)")
