@@ -11,7 +11,7 @@ from ..errors import ConfigError
 from ..grainset import GrainSet
 from . import schema
 
-CSV_COLUMNS = ("x", "y", "z", "radius", "material", "vx", "vy", "vz", "wx", "wy", "wz", "glued")
+CSV_COLUMNS = ("x", "y", "z", "radius", "material", "vx", "vy", "vz", "wx", "wy", "wz", "glued")  # ("glued" last)
 
 
 def material_index(name, material_names, where) -> int:
@@ -173,12 +173,15 @@ def _read_csv(path, material_names, default_material, where) -> GrainSet:
 
 
 def write_grain_csv(path, grains: GrainSet, material_names):
-    """Write grains as a CSV that :func:`read_grain_csv` reads back (full float64 precision)."""
+    """Write grains as a CSV that :func:`read_grain_csv` reads back (full float64 precision; the ``glued`` column
+    where the grains carry marks)."""
+    marked = grains.marked
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(CSV_COLUMNS)
+        w.writerow(CSV_COLUMNS if marked is not None else CSV_COLUMNS[:-1])
         for k in range(grains.count):
             w.writerow([*(repr(float(c)) for c in grains.position[k]), repr(float(grains.radius[k])),
                         material_names[grains.material[k]],
                         *(repr(float(c)) for c in grains.velocity[k]),
-                        *(repr(float(c)) for c in grains.angular_velocity[k])])
+                        *(repr(float(c)) for c in grains.angular_velocity[k]),
+                        *((int(marked[k]),) if marked is not None else ())])
