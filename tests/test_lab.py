@@ -60,11 +60,11 @@ def test_the_finite_cylinder_on_the_device_is_its_host_mirror():
     """Distances to a cylinder of radius 5 mm between z = 0 and 10 mm, inside, outside and beyond its ends (the rim
     circle's nearest point there), from the kernel's wall_distance and from model.Wall.distance."""
     import warp as wp
+    from demwarp.kernels.types import make_types
+    from demwarp.kernels.walls import make_wall_geometry
 
     from demwarp.core.model import Wall, WallKind
     from demwarp.core.walls import DeviceWalls
-    from demwarp.kernels.types import make_types
-    from demwarp.kernels.walls import make_wall_geometry
 
     wp.init()
     types = make_types(wp.float64)
