@@ -26,13 +26,14 @@ def _study_modules(scalar):
     from demwarp.kernels.integrate import make_integrators
     from demwarp.kernels.projectile import make_projectile_kernels
     from demwarp.kernels.reduce import make_reductions
+    from demwarp.kernels.walls import make_wall_motion
 
     from demwarp.core.model import RollingModel
 
     epsd2 = int(RollingModel.EPSD2)
     kernels = [make_grain_force_kernel(scalar, epsd2, True, True, projectiles, half)
                for projectiles, half in ((False, True), (True, True), (False, False), (True, False))]
-    kernels += _kernels(make_projectile_kernels(scalar, epsd2, True))
+    kernels += _kernels(make_projectile_kernels(scalar, epsd2, True)) + [make_wall_motion(scalar)]
     kernels += _kernels(make_integrators(scalar)) + _kernels(make_reductions(scalar)) + _kernels(
         make_grid_kernels(scalar))
     if scalar == wp.float32:  # the mixed precision: compensated drift, samples and contact distances

@@ -15,6 +15,16 @@ from demwarp.config import load_scene_text
 from demwarp.errors import ConfigError
 from demwarp.scenario import run_scene
 
+#: the study's sand and steel walls at its Δt (the heap and pour scenes' materials)
+SAND_ON_STEEL = """time_step: 8.0e-7
+materials:
+  sand: {youngs_modulus: 1.0e8, poisson_ratio: 0.3, density: 2600}
+  wall: {youngs_modulus: 2.0e11, poisson_ratio: 0.3, density: 7865}
+interactions:
+  - {between: [sand, sand], restitution: 0.6, friction: 0.52, rolling_friction: 0.3}
+  - {between: [sand, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}
+"""
+
 WALL_HIT = """
 name: moving-wall
 precision: float64
@@ -93,14 +103,7 @@ HEAP = """
 name: heap-test
 precision: mixed
 seed: 3
-time_step: 8.0e-7
-materials:
-  sand: {youngs_modulus: 1.0e8, poisson_ratio: 0.3, density: 2600}
-  wall: {youngs_modulus: 2.0e11, poisson_ratio: 0.3, density: 7865}
-interactions:
-  - {between: [sand, sand], restitution: 0.6, friction: 0.52, rolling_friction: 0.3}
-  - {between: [sand, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}
-container: {shape: cylinder, diameter: 0.006, height: 0.02, material: wall}
+""" + SAND_ON_STEEL + """container: {shape: cylinder, diameter: 0.006, height: 0.02, material: wall}
 grains:
   material: sand
   count: 150
@@ -214,14 +217,7 @@ POUR = """
 name: pour-test
 precision: mixed
 seed: 2
-time_step: 8.0e-7
-materials:
-  sand: {youngs_modulus: 1.0e8, poisson_ratio: 0.3, density: 2600}
-  wall: {youngs_modulus: 2.0e11, poisson_ratio: 0.3, density: 7865}
-interactions:
-  - {between: [sand, sand], restitution: 0.6, friction: 0.52, rolling_friction: 0.3}
-  - {between: [sand, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}
-container: {shape: floor, material: wall}
+""" + SAND_ON_STEEL + """container: {shape: floor, material: wall}
 grains:
   material: sand
   inline: GRAINS

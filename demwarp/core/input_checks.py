@@ -116,9 +116,11 @@ def _outside(container, x, r):
     if container.shape == "floor":
         return below
     if container.shape == "cylinder" and container.height is not None:  # a finite cylinder: a wall, either side
-        radial = np.hypot(x[:, 0], x[:, 1]) - 0.5 * container.diameter
-        beyond = x[:, 2] - np.clip(x[:, 2], container.bottom, container.bottom + container.height)
-        return below | (np.hypot(radial, beyond) < r - slack)
+        from .model import Wall, WallKind
+
+        wall = Wall(WallKind.CYLINDER, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), 0.5 * container.diameter, 0, "cylinder",
+                    (container.bottom, container.bottom + container.height))
+        return below | (wall.distance(x) < r - slack)
     if container.shape == "cylinder":
         return below | (np.hypot(x[:, 0], x[:, 1]) + r > 0.5 * container.diameter + slack)
     half = 0.5 * np.asarray(container.size)

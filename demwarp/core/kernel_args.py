@@ -48,21 +48,22 @@ class KernelArgs:
             return r
         return self._struct("rows", (c.nbr_index, c.nbr_count, c.nbr_start, int(c.slot_stride)), build)
 
+    def _fields(self, name: str, cls, **fields):
+        """Struct ``name`` of type ``cls`` with the arrays ``fields`` (its key: their identities)."""
+        def build():
+            s = cls()
+            for field, value in fields.items():
+                setattr(s, field, value)
+            return s
+        return self._struct(name, tuple(fields.values()), build)
+
     def springs(self, name: str, spring_t, spring_r):
         """The ``Springs`` struct ``name`` over ξ [m] and M_hist [N m] by slot."""
-        def build():
-            s = self.types.Springs()
-            s.t, s.r = spring_t, spring_r
-            return s
-        return self._struct(name, (spring_t, spring_r), build)
+        return self._fields(name, self.types.Springs, t=spring_t, r=spring_r)
 
     def loads(self, name: str, f, t):
         """The ``Loads`` struct ``name`` over force [N] and torque [N m]."""
-        def build():
-            loads = self.types.Loads()
-            loads.f, loads.t = f, t
-            return loads
-        return self._struct(name, (f, t), build)
+        return self._fields(name, self.types.Loads, f=f, t=t)
 
     def checks(self, measure: bool, max_overlap, contact_count, error, limit: float):
         """The ``Checks`` of a step that measures or not, the overlap limit δ/min(R_i, R_j) ``limit``."""
