@@ -261,3 +261,22 @@ def test_a_grains_file_marks_the_grains_to_glue(tmp_path):
     with pytest.raises(ConfigError, match="no glued column"):
         run_scene(load_scene_text(scene.replace("g.csv", "h.csv"), base_dir=str(tmp_path)), out=tmp_path / "r2",
                   quiet=True, device="cpu")
+
+
+def test_a_resumed_run_keeps_the_grains_files_marks(tmp_path, monkeypatch):
+    """Stopped before its glue stage and resumed from the checkpoint, a run still knows which grains the file marked
+    (the checkpoint stores the glued column): it glues them and ends as the straight run, bit for bit."""
+    (tmp_path / "g.csv").write_text("x,y,z,radius,glued\n0,0,0.005,0.0005,1\n0.003,0,0.005,0.0005,0\n")
+    scene = WALL_HIT.replace("  inline:\n    - {position: [0.0, 0.0, 0.00055], radius: 0.0005, velocity: [0.0, 0.0, VZ]}",
+                             "  file: g.csv").replace("gravity: [0.0, 0.0, 0.0]", "gravity: [0.0, 0.0, -9.81]")
+    scene = scene.replace("STAGE", "run: {time: 0.002}\n  - glue: {marked: true}\n  - run: {time: 0.004}").replace(
+        "output: {observables_every: 100, vtk: false}", "output: {observables_every: 100, checkpoint_every: 500, vtk: false}").replace(
+        "interactions:\n", "interactions:\n  - {between: [sand, sand], restitution: 0.6, friction: 0.5, rolling_friction: 0.1}\n")
+    scene = load_scene_text(scene, base_dir=str(tmp_path))
+    run_scene(scene, out=tmp_path / "straight", quiet=True, device="cpu")
+    _run_until(scene, tmp_path / "cut", monkeypatch, lambda r: r.solver.step_count >= 1000)
+    run_scene(None, resume=tmp_path / "cut", quiet=True, device="cpu")
+    with h5py.File(tmp_path / "straight" / "result.h5") as a, h5py.File(tmp_path / "cut" / "result.h5") as b:
+        assert a["stages/01_glue"].attrs["glued"] == 1 == b["stages/01_glue"].attrs["glued"]
+        za, zb = (f["particles/grains/position/value"][-1] for f in (a, b))
+    assert np.array_equal(za, zb)

@@ -160,6 +160,25 @@ def test_remove_grains_keeps_history(bed_simulation, random_bed, tmp_path):
         assert np.array_equal(after[k], v)
 
 
+def test_glued_grains_stay_glued_through_a_trim(bed_simulation, random_bed, tmp_path):
+    """A trim (remove_grains) keeps the glued survivors glued: zero inverse mass and inertia, at rest."""
+    from demwarp.core.simulation import remove_grains
+
+    g = random_bed(64, d_min=1.2e-3, spacing=1.0, speed=0.3)
+    sim = bed_simulation(tmp_path, g, "cpu")
+    glued = np.zeros(64, dtype=bool)
+    glued[::4] = True
+    assert sim.solver.glue(glued) == 16
+    remove = np.zeros(64, dtype=bool)
+    remove[::8] = True  # (half of the glued ones among them)
+    new = remove_grains(sim, remove)
+    h = new.state.to_host(("inv_mass", "inv_inertia", "v"))
+    kept = glued[~remove]
+    assert kept.sum() == 8
+    assert np.all(h["inv_mass"][kept] == 0) and np.all(h["inv_inertia"][kept] == 0) and np.all(h["v"][kept] == 0)
+    assert np.all(h["inv_mass"][~kept] > 0)
+
+
 def test_settled_bed_seeds_new_scenes(bed_run, tmp_path, capsys):
     """grains.file may be a checkpoint or a result file: the bed of one run seeds another (one bed, many impacts)."""
     for name in ("checkpoint.h5", "result.h5"):

@@ -276,7 +276,8 @@ def remove_grains(sim: Simulation, remove) -> Simulation:
 
     keep = ~np.asarray(remove, dtype=bool)
     old = sim.solver
-    h = sim.state.to_host(("x", "v", "w"))
+    h = sim.state.to_host(("x", "v", "w", "inv_mass"))
+    glued = (h["inv_mass"] == 0)[keep]  # (a glued grain stays glued: demwarp.core.glue)
     # radii and materials from the host set (full precision), motion from the device
     grains = GrainSet(position=h["x"][keep], radius=np.asarray(sim.grains.radius)[keep],
                       material=np.asarray(sim.grains.material)[keep].astype(np.int32),
@@ -284,9 +285,12 @@ def remove_grains(sim: Simulation, remove) -> Simulation:
                       marked=None if sim.grains.marked is None else sim.grains.marked[keep])
     rows = drop_grains(sim.contacts.history_rows(sim.state), keep)
     clock = Clock(step=old.step_count, time_origin=old.time_origin)
-    return assemble(sim.scene, grains, sim.device, model=sim.model,
-                    grid=Grid(origin=sim.contacts.origin, dims=tuple(sim.contacts.dims)), history=History(rows),
-                    clock=clock, friction=old.control.overrides)
+    new = assemble(sim.scene, grains, sim.device, model=sim.model,
+                   grid=Grid(origin=sim.contacts.origin, dims=tuple(sim.contacts.dims)), history=History(rows),
+                   clock=clock, friction=old.control.overrides)
+    if glued.any():
+        new.solver.glue(glued)
+    return new
 
 
 def check_initial_overlaps(sim, limit=INITIAL_OVERLAP_LIMIT):
@@ -341,7 +345,8 @@ def restore(scene, data, device, *, needs=None) -> Simulation:
     g, a = data["grains"], data["attrs"]
     grains = GrainSet(position=g["x"].astype(np.float64), radius=g["radius_host"],
                       material=g["material"].astype(np.int32), velocity=g["v"].astype(np.float64),
-                      angular_velocity=g["w"].astype(np.float64), ids=g.get("ids"))
+                      angular_velocity=g["w"].astype(np.float64), ids=g.get("ids"),
+                      marked=g["marked"].astype(bool) if "marked" in g else None)
     model = build_model(scene, grains, radius_max=float(a["radius_max"]), needs=needs or StageNeeds())
     # exact values in the run's precision (the float64 GrainSet above only sizes the arrays; masses recomputed
     # from rounded radii would differ in the last bit), in the memory order of the run that wrote the checkpoint

@@ -5,7 +5,7 @@ spins, the forces and torques of the last evaluation (so that a resumed run cont
 velocity-Verlet step exactly), radii and materials; every pair's springs keyed by the partners'
 stable ids; each (grain, wall) and (grain, projectile) contact's springs, and the projectiles' positions at the
 last neighbour build; the walls' state (where each is, its velocity, whether removed); the step count, the time origin, the stage being run and the steps
-done in it; the resolved scene and the versions. It is written to a temporary file and renamed,
+done in it; the grains file's glued marks, if it had them; the resolved scene and the versions. It is written to a temporary file and renamed,
 so a crash never leaves half a checkpoint. Running N steps straight equals N/2 + checkpoint + N/2,
 bit for bit on the CPU.
 """
@@ -111,6 +111,8 @@ def _write(tmp, sim, *, stage_index, stage_steps, scene_yaml, run_id):
         # the host radii at full precision: the model (largest radius, bins of the analysis) is rebuilt from them
         g.create_dataset("radius_host", data=np.asarray(sim.grains.radius, dtype=np.float64))
         g.create_dataset("ids", data=sim.grains.ids)  # the grains' ids (a trim removes some and renumbers none)
+        if sim.grains.marked is not None:  # the grains file's glued column (a later glue: {marked: true} reads it)
+            g.create_dataset("marked", data=np.asarray(sim.grains.marked, dtype=np.uint8))
         h = f.create_group("contacts")
         h.attrs["capacity"] = c.capacity
         h.attrs["rebuilds"] = c.rebuilds
