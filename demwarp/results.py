@@ -69,12 +69,15 @@ def open_result(path) -> Result:
 
 def run_row(result: Result) -> dict:
     """One row of a results table: the run's name and directory, its impact parameters (drop height h,
-    projectile diameter, V_p, spin ω, K_ω/K_v, spin axis label), the restitution and friction of each material
+    projectile diameter, V_p, spin ω, K_ω/K_v, spin axis label), the grain count (of the last bed, after a trim)
+    and the precision, the restitution and friction of each material
     pair, each material's E, ν and ρ, and every ``/results`` measure, plus the revolution angle α about the spin
     axis."""
     sc = result.scene
     row = {"name": sc.name, "run": str(__import__("pathlib").Path(result.path).parent),
-           "device_name": str(result.file["h5md/creator"].attrs.get("device", ""))}
+           "device_name": str(result.file["h5md/creator"].attrs.get("device", "")),
+           "grain_count": int(result.file[schema.particles(schema.GRAINS)]["radius"].shape[0]),
+           "precision": sc.precision}
     for inter in sc.interactions:
         a, b = inter.between
         row[f"restitution_{a}_{b}"] = inter.restitution

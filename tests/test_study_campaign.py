@@ -126,3 +126,8 @@ def test_ingest_keeps_one_row_per_run(tmp_path):
     got, _ = study_campaign.load_runs(study)
     assert [r["run"] for r in got] == ["a"]
     assert got[0]["penetration_depth"] == pytest.approx(rows[0]["penetration_depth"])
+    assert not got[0].get("code_commit")  # (no gpu.txt: the slot's tree is not known)
+    (src / "gpu.txt").write_text("name, memory.total\nNVIDIA H100, 81559 MiB\ntree: abc1234\n")
+    study_campaign.ingest(src, study)
+    got, _ = study_campaign.load_runs(study)
+    assert got[0]["code_commit"] == "abc1234"

@@ -39,6 +39,7 @@ def test_serial_sweep_in_slots_and_from_an_earlier_table(tmp_path, capsys):
     rows = _table(out)
     assert [r["status"] for r in rows] == ["ok", "ok"]
     assert all(float(r["penetration_depth"]) > 0 and r["device_name"] == "CPU" and r["date"] for r in rows)
+    assert all(int(r["grain_count"]) > 0 and r["precision"] for r in rows)  # (what each row stands on)
     assert "one at a time" in capsys.readouterr().out
     # the campaign's pack (on the GPU machine) and ingest (here): rows and trajectories into a study folder
     sys.path.insert(0, str(ROOT / "tools"))

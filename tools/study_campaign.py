@@ -8,8 +8,9 @@ figures and claims redrawn from them.
     python tools/study_campaign.py figures               # docs/study/fig*.png and docs/study/claims.md
 
 ``docs/study/runs.csv`` holds one row per finished full-scale run: the run id (a digest of the sweep overrides,
-what ``python -m demwarp.sweep --skip-done docs/study/runs.csv`` leaves out), its overrides, φ, h, δ, D_c, the
-stopping times, a_peak, the rebound, the GPU, the wall time and the date. ``docs/study/traj/<run>.npz`` holds the
+what ``python -m demwarp.sweep --skip-done docs/study/runs.csv`` leaves out), its overrides, the grain count, φ bulk
+and core, h, δ, D_c, the stopping times, a_peak, the rebound, the precision, the GPU, the code commit (the slot's
+``gpu.txt``), the wall time and the date. ``docs/study/traj/<run>.npz`` holds the
 projectile's trajectory from the first contact, every 50 steps (40 µs at the study's Δt), for Figs. 4, 5 and 7.
 A figure with fewer runs than the issue asks says how many it has.
 """
@@ -106,13 +107,26 @@ def ingest(src, study=STUDY):
     runs = study / "runs.csv"
     rows = {r["run"]: r for r in _read(runs)} if runs.is_file() else {}
     new = [r for r in _read(src / "table.csv") if r.get("status") == "ok"]
+    commit = slot_commit(src)
     for r in new:
+        if commit and not r.get("code_commit"):
+            r["code_commit"] = commit
         rows[r["run"]] = r
         traj = src / "traj" / f"{r['run']}.npz"
         if traj.is_file():
             shutil.copy(traj, study / "traj" / traj.name)
     _write(runs, sorted(rows.values(), key=lambda r: (r.get("date", ""), r["run"])))
     print(f"{len(new)} finished run(s) from {src}: {runs} has {len(rows)}")
+
+
+def slot_commit(src) -> str:
+    """The commit of the tree a slot ran (``tree: <commit>`` in its ``gpu.txt``, from ``DEMWARP_COMMIT`` of
+    tools/gpu_study_slot.sh), or "" when it was not given."""
+    path = pathlib.Path(src) / "gpu.txt"
+    for line in path.read_text().splitlines() if path.is_file() else []:
+        if line.startswith("tree: ") and not line.startswith("tree: not given"):
+            return line.split()[1]
+    return ""
 
 
 def ingest_summary(summary_path, projectile_path, run_id, *, wall_s=None, study=STUDY):
