@@ -2,7 +2,8 @@
 # mu = 1.0, mu_r = 0.8 (benchmarks/bed_packing.py on an H100, 2026-12-17: phi 0.550, surface 75.2 mm at full
 # scale; the grains' own friction gives 0.574). One bed, then the impacts in the order the figures need them:
 #   Figs. 4a/5 (and the phi = 0.554 series of Figs. 2-3): h = 0.075, 0.1, 0.25, 0.5, 1 m on the axis;
-#   Fig. 7: mu = 0 (every friction and rolling friction zero) and mu_gg = 0 (grain-grain only) at h = 0.075 m;
+#   Fig. 7: mu = 0 (every friction and rolling friction zero) and mu_gg = 0 (grain-grain only) at h = 0.075 m,
+#     to rest or 0.2 s (on 2026-12-20 both still sank at 14-39 mm/s at 0.1 s on an H200);
 #   Figs. 8/10: spin about y, K_w/K_v = 0.1, 0.5, 1, 2 at h = 0.1 m (0 is the h = 0.1 run above);
 #   then realisations: the same impacts 15 mm off the axis (+x, then +y), for error bars.
 # A GPU sweep in slots (each call of a lent machine: the bed, then as many impacts as fit):
@@ -24,8 +25,8 @@ runs:
   - {stages.impact.projectile.drop_height: 0.075}
   - {stages.impact.projectile.drop_height: 0.25}
   - {stages.impact.projectile.drop_height: 1.0}
-  - {stages.impact.projectile.drop_height: 0.075, interactions: "[{between: [sand, sand], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}, {between: [sand, steel], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}, {between: [sand, wall], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}, {between: [steel, wall], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}]"}
-  - {stages.impact.projectile.drop_height: 0.075, interactions: "[{between: [sand, sand], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}, {between: [sand, steel], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}, {between: [sand, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}, {between: [steel, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}]"}
+  - {stages.impact.duration: 0.2, stages.impact.projectile.drop_height: 0.075, interactions: "[{between: [sand, sand], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}, {between: [sand, steel], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}, {between: [sand, wall], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}, {between: [steel, wall], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}]"}
+  - {stages.impact.duration: 0.2, stages.impact.projectile.drop_height: 0.075, interactions: "[{between: [sand, sand], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}, {between: [sand, steel], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}, {between: [sand, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}, {between: [steel, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}]"}
   - {stages.impact.projectile.drop_height: 0.1}
   - {stages.impact.projectile.drop_height: 0.1, stages.impact.projectile.spin: "{ratio: 0.5, axis: [0, 1, 0]}"}
   - {stages.impact.projectile.drop_height: 0.1, stages.impact.projectile.spin: "{ratio: 2.0, axis: [0, 1, 0]}"}
