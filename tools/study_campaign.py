@@ -390,6 +390,11 @@ def claims(rows, traj) -> list:
     return out
 
 
+def _count(value) -> str:
+    """A grain count as a table shows it: 919,647, or "not recorded" (NaN: a row from before the column)."""
+    return f"{int(value):,}" if isinstance(value, float) and np.isfinite(value) else "not recorded"
+
+
 def _verdict(measured: bool, holds: bool) -> str:
     return "not measured" if not measured else ("yes" if holds else "no")
 
@@ -462,17 +467,19 @@ def figures(study=STUDY):
     table = claims(rows, traj)
     lines = ["# The study's claims against demwarp's full-scale runs", "",
              f"Drawn by `python tools/study_campaign.py figures` from `runs.csv` ({len(rows)} runs). A claim",
-             "with too few runs says so. Figures: " + ", ".join(f"[{n}]({n})" for n in written) + ".", "",
+             "with too few runs says so; why a claim does not hold, and what the runs stand on:",
+             "[full_scale.md](full_scale.md). Figures: " + ", ".join(f"[{n}]({n})" for n in written) + ".", "",
              "| fig. | the study's claim | the study's value | demwarp's value | holds? |",
              "| --- | --- | --- | --- | --- |"]
     lines += [f"| {f} | {c} | {s} | {d} | {h} |" for f, c, s, d, h in table]
-    lines += ["", "Runs (φ bulk, h, δ, D_c, t_c = final_stop_time, a_peak, rebound, GPU, wall time, date):", "",
-              ("| run | φ | h [m] | friction | K_ω/K_v | impact point [mm] | δ [mm] | D_c [mm] | t_c [ms] | "
+    lines += ["", ("Runs (grains after the trim, φ bulk, h, δ, D_c, t_c = final_stop_time, a_peak, rebound, GPU, wall time, "
+                   "date):"), "",
+              ("| run | grains | φ | h [m] | friction | K_ω/K_v | impact point [mm] | δ [mm] | D_c [mm] | t_c [ms] | "
               "a_peak [m/s²] | rebound [µm] | GPU | wall [s] | date |"),
-              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in sorted(rows, key=lambda r: (r["packing_fraction"], r["drop_height"], r.get("spin_ratio", 0.0))):
         lines.append(
-            f"| {r['run']} | {r['packing_fraction']:.3f} | {r['drop_height']:g} | {_friction_case(r)} | "
+            f"| {r['run']} | {_count(r.get('grain_count'))} | {r['packing_fraction']:.3f} | {r['drop_height']:g} | {_friction_case(r)} | "
             f"{r.get('spin_ratio', 0.0) if r.get('spin_ratio', 0.0) == r.get('spin_ratio', 0.0) else 0:.2g} | "
             f"({1e3 * (r.get('impact_x', 0.0) or 0):.0f}, {1e3 * (r.get('impact_y', 0.0) or 0):.0f}) | "
             f"{r['penetration_depth'] * 1e3:.2f} | {r['crater_diameter'] * 1e3:.1f} | "
