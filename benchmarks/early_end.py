@@ -9,7 +9,7 @@ Two questions, answered from runs already made:
    and the finished demwarp runs of the reduced campaign (``runs/reduced/demwarp/runs/*/``, where present).
 2. **D_c.** For a run with grain frames in time (``--frames RUN``, e.g. the default scene's ``runs/impact-small``,
    which writes a frame every 10 ms), the crater diameter of each frame after the contact, measured as the impact
-   stage measures it (``analysis.crater_profile`` and ``analysis.crater_diameter``).
+   stage measures it (``analysis.bed_crater_diameter``).
 
     python benchmarks/early_end.py [--quiet-times 0.005 0.01 0.015 0.02] [--frames runs/impact-small]
 """
@@ -84,10 +84,9 @@ def crater_in_time(run):
             if t <= t0:
                 continue
             f = r.frame(k)
-            d_max = 2 * float(np.max(f["radius"]))
-            rr, prof = analysis.crater_profile(f["x"], f["radius"], container, cell=d_max, margin=d_max,
-                                               bin_width=d_max, centre=spec.position)
-            print(f"  {1e3 * (t - t0):6.1f} ms after contact: D_c {1e3 * analysis.crater_diameter(rr, prof):7.2f} mm")
+            d_c = analysis.bed_crater_diameter(f["x"], f["radius"], container, centre=spec.position,
+                                               d_max=2 * float(np.max(f["radius"])))
+            print(f"  {1e3 * (t - t0):6.1f} ms after contact: D_c {1e3 * d_c:7.2f} mm")
 
 
 def main(argv=None):

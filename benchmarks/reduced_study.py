@@ -147,9 +147,8 @@ def measure(time, position, velocity, contact_force, *, surface, radius, mass, g
     out["lateral_speed_max"] = float(lateral.max()) if lateral.size else math.nan
     out["lateral_drift"] = float(np.hypot(*(position[-1, :2] - position[k0, :2])))
     d_max = 2 * float(np.max(grains_radius))
-    r, prof = analysis.crater_profile(grains_x, grains_radius, container, cell=d_max, margin=d_max,
-                                      bin_width=d_max, centre=centre)
-    out["crater_diameter"] = analysis.crater_diameter(r, prof)
+    out["crater_diameter"] = analysis.bed_crater_diameter(grains_x, grains_radius, container, centre=centre,
+                                                          d_max=d_max)
     out["surface_height"] = surface
     out["impact_speed"] = float(speed[0])
     out["window"] = float(time[-1] - time[k0])

@@ -53,6 +53,13 @@ def crater_profile(position, radius, container, *, cell, margin, bin_width, cent
     return (np.arange(nbins) + 0.5) * bin_width, heights
 
 
+def bed_crater_diameter(position, radius, container, *, centre, d_max) -> float:
+    """D_c [m] of a bed as the impact stage measures it: :func:`crater_diameter` of the profile about ``centre``
+    (x, y) [m] with columns, wall margin and rings all of the largest grain diameter ``d_max`` [m]."""
+    r, prof = crater_profile(position, radius, container, cell=d_max, margin=d_max, bin_width=d_max, centre=centre)
+    return crater_diameter(r, prof)
+
+
 #: rings outward that a rim must stand above (a bump of the crater's slope is passed within them)
 RIM_RINGS = 3
 

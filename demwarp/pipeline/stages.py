@@ -229,9 +229,8 @@ def impact_results(runner, spec, z_s, rest_speed) -> dict:
                                       rest_speed=rest_speed)
     d_max = 2 * sim.model.radius_max
     h = sim.state.to_host(("x", "radius"))
-    r, prof = analysis.crater_profile(h["x"], h["radius"], sim.scene.container, cell=d_max, margin=d_max,
-                                      bin_width=d_max, centre=spec.position)
-    out["crater_diameter"] = analysis.crater_diameter(r, prof)
+    out["crater_diameter"] = analysis.bed_crater_diameter(h["x"], h["radius"], sim.scene.container,
+                                                          centre=spec.position, d_max=d_max)
     out["surface_height"] = z_s
     gap = float(np.min(floor_gap(sim.model.walls, series["position"], 0.5 * spec.diameter), initial=np.inf))
     out["floor_gap"] = gap if np.isfinite(gap) else float("nan")
