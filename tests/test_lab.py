@@ -245,14 +245,20 @@ def test_a_pour_lets_held_grains_fall_at_its_rate_lowest_first(tmp_path):
     assert np.array_equal(first[~fell], last[~fell])
 
 
-def test_a_grains_file_marks_the_grains_to_glue(tmp_path):
-    """A CSV's glued column chooses the grains ``glue: {marked: true}`` fixes: the marked one hangs where it was,
-    the other falls; without the column the stage says so."""
+def _marked_scene(tmp_path, stages, output="output: {observables_every: 100, vtk: false}"):
+    """WALL_HIT with gravity, grains from g.csv (two grains side by side at 5 mm, the first marked glued) and the
+    ``stages`` given (YAML list items after the first dash)."""
     (tmp_path / "g.csv").write_text("x,y,z,radius,glued\n0,0,0.005,0.0005,1\n0.003,0,0.005,0.0005,0\n")
     scene = WALL_HIT.replace("  inline:\n    - {position: [0.0, 0.0, 0.00055], radius: 0.0005, velocity: [0.0, 0.0, VZ]}",
                              "  file: g.csv").replace("gravity: [0.0, 0.0, 0.0]", "gravity: [0.0, 0.0, -9.81]")
-    scene = scene.replace("STAGE", "glue: {marked: true}\n  - run: {time: 0.01}").replace(
+    return scene.replace("STAGE", stages).replace("output: {observables_every: 100, vtk: false}", output).replace(
         "interactions:\n", "interactions:\n  - {between: [sand, sand], restitution: 0.6, friction: 0.5, rolling_friction: 0.1}\n")
+
+
+def test_a_grains_file_marks_the_grains_to_glue(tmp_path):
+    """A CSV's glued column chooses the grains ``glue: {marked: true}`` fixes: the marked one hangs where it was,
+    the other falls; without the column the stage says so."""
+    scene = _marked_scene(tmp_path, "glue: {marked: true}\n  - run: {time: 0.01}")
     run_scene(load_scene_text(scene, base_dir=str(tmp_path)), out=tmp_path / "run", quiet=True, device="cpu")
     with h5py.File(tmp_path / "run" / "result.h5") as f:
         z = f["particles/grains/position/value"][-1, :, 2]
@@ -266,12 +272,8 @@ def test_a_grains_file_marks_the_grains_to_glue(tmp_path):
 def test_a_resumed_run_keeps_the_grains_files_marks(tmp_path, monkeypatch):
     """Stopped before its glue stage and resumed from the checkpoint, a run still knows which grains the file marked
     (the checkpoint stores the glued column): it glues them and ends as the straight run, bit for bit."""
-    (tmp_path / "g.csv").write_text("x,y,z,radius,glued\n0,0,0.005,0.0005,1\n0.003,0,0.005,0.0005,0\n")
-    scene = WALL_HIT.replace("  inline:\n    - {position: [0.0, 0.0, 0.00055], radius: 0.0005, velocity: [0.0, 0.0, VZ]}",
-                             "  file: g.csv").replace("gravity: [0.0, 0.0, 0.0]", "gravity: [0.0, 0.0, -9.81]")
-    scene = scene.replace("STAGE", "run: {time: 0.002}\n  - glue: {marked: true}\n  - run: {time: 0.004}").replace(
-        "output: {observables_every: 100, vtk: false}", "output: {observables_every: 100, checkpoint_every: 500, vtk: false}").replace(
-        "interactions:\n", "interactions:\n  - {between: [sand, sand], restitution: 0.6, friction: 0.5, rolling_friction: 0.1}\n")
+    scene = _marked_scene(tmp_path, "run: {time: 0.002}\n  - glue: {marked: true}\n  - run: {time: 0.004}",
+                          output="output: {observables_every: 100, checkpoint_every: 500, vtk: false}")
     scene = load_scene_text(scene, base_dir=str(tmp_path))
     run_scene(scene, out=tmp_path / "straight", quiet=True, device="cpu")
     _run_until(scene, tmp_path / "cut", monkeypatch, lambda r: r.solver.step_count >= 1000)

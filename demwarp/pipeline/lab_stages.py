@@ -43,26 +43,37 @@ def stage_move_wall(runner, stage, index):
                          wall_name=stage.wall, displacement=np.asarray(moved), removed=bool(stage.remove))
 
 
+def _marked(sim, index):
+    """The grains the grains file marks ((N,) bool, stable-id order); ConfigError if it marks none or has no
+    glued column."""
+    where = sim.scene.line_of(f"stages[{index}].glue.marked")
+    if sim.grains.marked is None:
+        raise ConfigError([(where, "the grains have no glued column (a grains file with a column 'glued' marks them)")])
+    selected = np.asarray(sim.grains.marked, dtype=bool)
+    if not selected.any():
+        raise ConfigError([(where, "the grains file marks no grain")])
+    return selected
+
+
+def _by_height(sim, stage, index):
+    """The grains whose centre is below ``stage.below`` (or above ``stage.above``) ((N,) bool, stable-id order);
+    ConfigError if there are none."""
+    z = sim.state.to_host(("x",))["x"][:, 2]
+    selected = z < stage.below if stage.below is not None else z > stage.above
+    if not selected.any():
+        key, where = ("below", f"below {stage.below:g} m (the lowest is at {z.min():.4g} m)") if stage.below is not None \
+            else ("above", f"above {stage.above:g} m (the highest is at {z.max():.4g} m)")
+        raise ConfigError([(sim.scene.line_of(f"stages[{index}].glue.{key}"), f"no grain has its centre {where}")])
+    return selected
+
+
 def stage_glue(runner, stage, index):
     """``glue``: the grains whose centre is below ``stage.below`` (or above ``stage.above``, or those the grains file
     marks) are fixed where they are (a rough base, a hopper's held grains); a grain frame of the bed so glued is
     written."""
     t_wall = time.perf_counter()
     sim = runner.sim
-    z = sim.state.to_host(("x",))["x"][:, 2]
-    if stage.marked:
-        if sim.grains.marked is None:
-            raise ConfigError([(sim.scene.line_of(f"stages[{index}].glue.marked"),
-                                "the grains have no glued column (a grains file with a column 'glued' marks them)")])
-        selected = np.asarray(sim.grains.marked, dtype=bool)
-    else:
-        selected = z < stage.below if stage.below is not None else z > stage.above
-    if stage.marked and not selected.any():
-        raise ConfigError([(sim.scene.line_of(f"stages[{index}].glue.marked"), "the grains file marks no grain")])
-    if not selected.any():
-        key, where = ("below", f"below {stage.below:g} m (the lowest is at {z.min():.4g} m)") if stage.below is not None \
-            else ("above", f"above {stage.above:g} m (the highest is at {z.max():.4g} m)")
-        raise ConfigError([(sim.scene.line_of(f"stages[{index}].glue.{key}"), f"no grain has its centre {where}")])
+    selected = _marked(sim, index) if stage.marked else _by_height(sim, stage, index)
     count = runner.solver.glue(selected)
     runner.frame()  # (the bed with its base, as a twin run elsewhere starts from it)
     log.info("glue: %d grains fixed (%d left free)", count, len(selected) - count)
