@@ -276,6 +276,17 @@ def measures(job) -> dict:
         return {k: v for k, v in run_row(r).items() if k not in ("run", "name")}
 
 
+def with_measures(outcome: dict, job) -> dict:
+    """A finished run's outcome with its ``measures``. A result this code cannot read (written by newer code, or
+    damaged) leaves the run done and its file untouched, with the cause in the table's error column."""
+    from .errors import DemwarpError
+
+    try:
+        return {**outcome, "measures": measures(job)}
+    except (DemwarpError, OSError, KeyError, ValueError) as exc:
+        return {**outcome, "error": f"its result.h5 could not be read here ({type(exc).__name__}: {exc})"}
+
+
 def write_table(sweep: Sweep, impacts, outcomes):
     """``table.csv`` and ``table.h5``: one row per run (overrides, status, error, wall time, and the
     ``measures`` its outcome carries once it finished)."""
@@ -398,7 +409,7 @@ def run_sweep(sweep: Sweep, *, scheduler="local", workers=None, gpus=None, quiet
             except Exception as exc:  # noqa: BLE001  (a worker lost: report the run, go on)
                 o = {"id": futures[fut], "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
             if o["status"] == "ok":
-                o = {**o, "measures": measures(jobs[futures[fut]])}
+                o = with_measures(o, jobs[futures[fut]])
             outcomes[futures[fut]] = o
             done += o["status"] == "ok"
             failed += o["status"] != "ok"
@@ -435,7 +446,7 @@ def _run_serial(sweep, beds, impacts, todo, outcomes, device, max_time, say) -> 
             bed_outcomes[job["id"]] = o
         else:
             if o["status"] == "ok":
-                o = {**o, "measures": measures(job)}
+                o = with_measures(o, job)
             outcomes[job["id"]] = o
             write_table(sweep, impacts, outcomes)
         counts[o["status"] if o["status"] in counts else "failed"] += not is_bed

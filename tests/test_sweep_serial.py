@@ -93,3 +93,25 @@ def test_dask_missing_is_one_line(tmp_path, capsys, monkeypatch):
     assert main([str(_sweep(tmp_path, [0.05])), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--scheduler serial" in err[0]
+
+
+def test_a_result_this_code_cannot_read_keeps_the_run_done(tmp_path):
+    """A finished run whose result.h5 this code cannot read (written by newer code, or damaged) stays done in the
+    table, with the cause in its error column; the file is left as it was."""
+    import h5py
+
+    from demwarp.sweep import load_sweep, plan, with_measures, write_table
+
+    sweep = load_sweep(_sweep(tmp_path, [0.05]), out=tmp_path / "out")
+    _, impacts = plan(sweep)
+    job = impacts[0]
+    Path(job["dir"]).mkdir(parents=True)
+    with h5py.File(Path(job["dir"]) / "result.h5", "w") as f:
+        f.attrs["written_by"] = "a later demwarp"
+    outcome = with_measures({"id": job["id"], "status": "ok", "error": "", "wall_s": 1.0}, job)
+    assert outcome["status"] == "ok" and "result.h5 could not be read" in outcome["error"]
+    write_table(sweep, impacts, {job["id"]: outcome})
+    (row,) = _table(sweep.out)
+    assert row["status"] == "ok" and "KeyError" in row["error"]
+    with h5py.File(Path(job["dir"]) / "result.h5") as f:
+        assert f.attrs["written_by"] == "a later demwarp"
