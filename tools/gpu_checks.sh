@@ -33,12 +33,14 @@
 #                                                  # against .device/base_fixed, the CUDA tests
 #   bash tools/gpu_checks.sh quick OUT [SECONDS] # a short slot (default 300 s): the CUDA tests, 10^6 against
 #                                                  # .device/base_walls (one round), compact against column rows
+#   bash tools/gpu_checks.sh brief OUT [SECONDS] # issue 36 in a short slot (default 360 s): CUDA smoke tests, 10^6
+#                                                  # float32 against mixed, compact against column rows at 10^6
 #   bash tools/gpu_checks.sh scale OUT        # issue 21: compact rows in float32 at 10^5, 10^6, 10^7, 4·10^7 and
 #                                                  # 10^8 grains (~10 min)
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e ., or this folder on PYTHONPATH: kernels/ is then linked to demwarp/kernels).
 set -u
-part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, quick or scale}
+part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, quick, brief or scale}
 out=${2:?output directory}
 mkdir -p "$out" && out=$(cd "$out" && pwd)  # (absolute: the ab part runs from another folder too)
 # demwarp.kernels is the top-level kernels/ (pyproject's package-dir); with demwarp on PYTHONPATH and not
@@ -165,6 +167,18 @@ quick)  # issue 21 in a short slot (SECONDS, default 300): the CUDA tests, then 
   [ "$(left)" -gt 80 ] && [ -d .device/base_walls ] && AB_ROUNDS=1 AB_SIZES=1e6 ab .device/base_walls float32 | tail -2
   [ "$(left)" -gt 60 ] && tp _compact 55 --sizes 1e6 --precision float32 --slot-layout column compact | grep "^N="
   ;;
+brief)  # issue 36 in a short slot (SECONDS, default 360), for when too little device time is left for a study bed:
+        # a CUDA smoke test, 10^6 grains in float32 and mixed interleaved (item 2's step times), compact rows
+        # against column slots at 10^6 (item 4: the census against the CUDA pool)
+  budget=${3:-360}; start=$SECONDS
+  left() { echo $(( budget - (SECONDS - start) )); }
+  gpu_info
+  (cd tests && timeout 60 python3 -m pytest -q -p no:cacheprovider -k "cuda and (scene_runs or graph_replay or \
+    conservation)" . 2>&1 | tail -3) | tee "$out/tests_smoke.log"
+  [ "$(left)" -gt 120 ] && tp _precision 110 --sizes 1e6 --precision float32 mixed float32 mixed | grep "^N="
+  [ "$(left)" -gt 60 ] && tp _compact "$(( $(left) - 5 ))" --sizes 1e6 --precision mixed --slot-layout column \
+    compact | grep "^N="
+  ;;
 scale)  # issue 21 item 2: compact rows, float32, 10^5 to 10^7, then 4·10^7 and 10^8 (the cost per grain, the CUDA pool)
   gpu_info
   tp _scale 150 --sizes 1e5 1e6 1e7 --precision float32 --slot-layout compact --steps 1000 | grep "^N="
@@ -176,7 +190,7 @@ ab)
   ab "${3:?BASE: an older copy of demwarp/, kernels/ and benchmarks/}" "${@:4}"
   ;;
 *)
-  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, quick or scale)" >&2
+  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, quick, brief or scale)" >&2
   exit 2
   ;;
 esac
