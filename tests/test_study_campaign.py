@@ -84,6 +84,19 @@ def test_claims_hold_on_a_table_that_follows_the_study(tmp_path):
     assert "| 2a | D_c ∝ H^{1/4} |" in (tmp_path / "claims.md").read_text()
 
 
+def test_one_beds_runs_stay_one_bed_across_a_rounding_edge(tmp_path):
+    """Each run's bed relaxes to its own φ: runs of the loose bed at 0.553 and 0.555 (either side of a rounding edge) are
+    one bed, so each bed still has its four heights and every claim is judged."""
+    rows = _study_table()
+    for i, r in enumerate(rows):
+        r["packing_fraction"] += (0.004 if r["packing_fraction"] == 0.55 else 0.0) + (0.001 if i % 2 else -0.001)
+    _write_study(tmp_path, rows)
+    table = study_campaign.figures(tmp_path)
+    assert set(_verdicts(table).values()) == {"yes"}, _verdicts(table)
+    (t_c,) = [value for _, claim, _, value, _ in table if claim == "t_c ≈ t_o, independent of V_p"]
+    assert "5 heights" in t_c, t_c
+
+
 def test_claims_fail_on_a_table_that_does_not(tmp_path):
     """D_c growing as H^0.5, δ the same on every bed, a frictionless δ no larger, no rebound anywhere."""
     rows = _study_table()

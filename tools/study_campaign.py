@@ -231,12 +231,30 @@ def plain_rows(rows):
     return [r for r in rows if _friction_case(r) == "all" and not (r.get("spin_ratio", 0.0) > 0)]
 
 
-def _bed_groups(rows, digits=2):
-    """Rows grouped by packing fraction rounded to ``digits`` (one group per bed control)."""
-    groups = {}
-    for r in rows:
-        groups.setdefault(round(r["packing_fraction"], digits), []).append(r)
-    return dict(sorted(groups.items()))
+#: packing fractions closer than this belong to one bed control: one bed's runs relax to φ a few 10⁻³ apart, and
+#: the controls (benchmarks/NOTES.md §19) lie 0.03 and more apart
+BED_GAP = 0.015
+
+
+def _bed_groups(rows, gap=BED_GAP):
+    """Rows grouped by bed control: sorted by packing fraction, a new group wherever the next φ lies more than
+    ``gap`` above the one before; each group keyed by its lowest φ. (Rounding φ would split one bed's runs where
+    they straddle a rounding edge, 0.554 and 0.556.)"""
+    groups, last = {}, None
+    for r in sorted(rows, key=lambda r: r["packing_fraction"]):
+        if last is None or r["packing_fraction"] - last > gap:
+            key = r["packing_fraction"]
+            groups[key] = []
+        groups[key].append(r)
+        last = r["packing_fraction"]
+    return groups
+
+
+def _on_bed(row, group, gap=BED_GAP) -> bool:
+    """Whether ``row`` (a spin run, say, not in the morphology series) stands on the bed of ``group``: its φ within
+    ``gap`` of the group's."""
+    phis = [r["packing_fraction"] for r in group]
+    return bool(phis) and min(phis) - gap <= row["packing_fraction"] <= max(phis) + gap
 
 
 def _mean_by_height(rows, key):
@@ -298,12 +316,9 @@ def claims(rows, traj) -> list:
     heights = sorted({r["drop_height"] for r in plain})
     trend, compared = [], 0
     for h in heights:
-        pts = sorted((r["packing_fraction"], r["penetration_depth"]) for r in plain if r["drop_height"] == h)
-        by_phi = {}
-        for phi, delta in pts:
-            by_phi.setdefault(round(phi, 2), []).append(delta)
+        by_phi = _bed_groups([r for r in plain if r["drop_height"] == h])
         if len(by_phi) >= 2:
-            means = [np.mean(v) for _, v in sorted(by_phi.items())]
+            means = [np.mean([r["penetration_depth"] for r in v]) for _, v in sorted(by_phi.items())]
             compared += 1
             trend.append(all(a > b for a, b in itertools.pairwise(means)))
     out.append(("2b", "δ grows as φ falls (at each h)", "δ larger on looser beds",
@@ -349,8 +364,7 @@ def claims(rows, traj) -> list:
             cases.setdefault(_friction_case(r), []).append(r)
     if "all" in cases and "mu=0" in cases:
         base = cases["all"]
-        loose_phi = min(round(r["packing_fraction"], 2) for r in base)
-        base = [r for r in base if round(r["packing_fraction"], 2) == loose_phi]
+        base = _bed_groups(base)[min(_bed_groups(base))]
         d0 = np.mean([r["penetration_depth"] for r in cases["mu=0"]]) / np.mean([r["penetration_depth"] for r in base])
         c0 = np.mean([r["crater_diameter"] for r in cases["mu=0"]]) / np.mean([r["crater_diameter"] for r in base])
         out.append(("7", "δ about 4× larger without friction (μ = 0)", "≈ 4 (75 % smaller with friction)",
@@ -371,7 +385,7 @@ def claims(rows, traj) -> list:
     # Fig. 8 at h = 0.1 about y
     spin = [r for r in rows if abs(r["drop_height"] - 0.1) < 1e-9 and _friction_case(r) == "all"
             and r.get("spin_axis_label", "none") in ("none", "horizontal")]
-    spin = [r for r in spin if round(r["packing_fraction"], 2) == min(beds)] if beds else []
+    spin = [r for r in spin if _on_bed(r, beds[min(beds)])] if beds else []
     k0 = [r for r in spin if not (r.get("spin_ratio", 0.0) > 0)]
     k2 = [r for r in spin if abs(r.get("spin_ratio", 0.0) - 2.0) < 0.05]
     if k0 and k2:
@@ -448,14 +462,14 @@ def figures(study=STUDY):
         fig = plot.velocity(trs, labels)
         save(fig, "fig5_velocity.png", f"φ = {min(beds):.3f}, {len(loose)} heights (asked: ≥ 3)")
     fric = [r for r in rows if abs(r["drop_height"] - 0.075) < 1e-9 and not (r.get("spin_ratio", 0.0) > 0)
-            and _on_axis(r) and r["run"] in traj and (beds and round(r["packing_fraction"], 2) == min(beds)
+            and _on_axis(r) and r["run"] in traj and (beds and _on_bed(r, beds[min(beds)])
                                                      or _friction_case(r) != "all")]
     if fric:
         fig = plot.friction_cases([traj[r["run"]] for r in fric], [_friction_case(r) for r in fric])
         save(fig, "fig7_friction.png", f"h = 0.075 m, {len(fric)} case(s) (asked: all μ, μ = 0, μ_gg = 0)")
     spin = [r for r in rows if abs(r["drop_height"] - 0.1) < 1e-9 and _friction_case(r) == "all"
             and r.get("spin_axis_label", "none") in ("none", "horizontal")
-            and beds and round(r["packing_fraction"], 2) == min(beds)]
+            and beds and _on_bed(r, beds[min(beds)])]
     if spin:
         series = []
         for r in spin:  # one series: the spin-free run is the K_ω/K_v = 0 point of the spins about y
