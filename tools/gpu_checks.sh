@@ -33,6 +33,11 @@
 #                                                  # against .device/base_fixed, the CUDA tests
 #   bash tools/gpu_checks.sh quick OUT [SECONDS] # a short slot (default 300 s): the CUDA tests, 10^6 against
 #                                                  # .device/base_walls (one round), compact against column rows
+#   bash tools/gpu_checks.sh issue36 OUT [SECONDS] # issue 36 items 2-5 (default 560 s): the precision decision's
+#                                                  # runs, 10^6 against .device/base_refactor (79e4b81), the CUDA
+#                                                  # pool, 10^4 and 10^5 against .device/base_fixed (e2e6322); copy
+#                                                  # each base with `git archive C demwarp kernels benchmarks/throughput.py
+#                                                  # benchmarks/data/tile.npz | tar x -C .device/base_...` and carry it
 #   bash tools/gpu_checks.sh brief OUT [SECONDS] # issue 36 in a short slot (default 360 s): CUDA smoke tests, 10^6
 #                                                  # float32 against mixed, compact against column rows at 10^6
 #   bash tools/gpu_checks.sh scale OUT        # issue 21: compact rows in float32 at 10^5, 10^6, 10^7, 4·10^7 and
@@ -40,7 +45,7 @@
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e ., or this folder on PYTHONPATH: kernels/ is then linked to demwarp/kernels).
 set -u
-part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, quick, brief or scale}
+part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick, brief or scale}
 out=${2:?output directory}
 mkdir -p "$out" && out=$(cd "$out" && pwd)  # (absolute: the ab part runs from another folder too)
 # demwarp.kernels is the top-level kernels/ (pyproject's package-dir); with demwarp on PYTHONPATH and not
@@ -167,6 +172,25 @@ quick)  # issue 21 in a short slot (SECONDS, default 300): the CUDA tests, then 
   [ "$(left)" -gt 80 ] && [ -d .device/base_walls ] && AB_ROUNDS=1 AB_SIZES=1e6 ab .device/base_walls float32 | tail -2
   [ "$(left)" -gt 60 ] && tp _compact 55 --sizes 1e6 --precision float32 --slot-layout column compact | grep "^N="
   ;;
+issue36)  # issue 36 items 2-5 within SECONDS (default 560), most needed first: late-time impacts in float64 and both
+          # mixed variants (8 realisations), 10^6 in float32 against mixed, 10^6 against .device/base_refactor
+          # (79e4b81, before the kernel refactor), compact rows against column slots (the CUDA pool), 10^4 and 10^5
+          # against .device/base_fixed (e2e6322, before the graph-node cut); the sizes 10^7-10^8 are the part scale
+  budget=${3:-560}; start=$SECONDS
+  left() { echo $(( budget - (SECONDS - start) )); }
+  share() { local l; l=$(left); [ "$l" -gt "$1" ] && echo "$1" || echo $(( l > 1 ? l : 1 )); }
+  gpu_info
+  timeout "$(share 170)" python3 benchmarks/late_time.py --device cuda:0 --out "$out" --parts impact \
+    --realisations 8 --precision float64 mixed mixed-rounded 2>&1 | quiet > "$out/late.log"
+  tail -3 "$out/late.log"
+  [ "$(left)" -gt 60 ] && tp _precision "$(share 90)" --sizes 1e6 --precision float32 mixed float32 mixed | grep "^N="
+  [ "$(left)" -gt 150 ] && [ -d .device/base_refactor ] && AB_SIZES=1e6 ab .device/base_refactor mixed | tail -4 \
+    && mv "$out/ab.log" "$out/ab_refactor.log"
+  [ "$(left)" -gt 60 ] && tp _compact "$(share 60)" --sizes 1e6 --precision mixed --slot-layout column compact \
+    | grep "^N="
+  [ "$(left)" -gt 100 ] && [ -d .device/base_fixed ] && AB_SIZES="1e4 1e5" ab .device/base_fixed mixed | tail -4 \
+    && mv "$out/ab.log" "$out/ab_fixed.log"
+  ;;
 brief)  # issue 36 in a short slot (SECONDS, default 360), for when too little device time is left for a study bed:
         # a CUDA smoke test, 10^6 grains in float32 and mixed interleaved (item 2's step times), compact rows
         # against column slots at 10^6 (item 4: the census against the CUDA pool)
@@ -190,7 +214,7 @@ ab)
   ab "${3:?BASE: an older copy of demwarp/, kernels/ and benchmarks/}" "${@:4}"
   ;;
 *)
-  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, quick, brief or scale)" >&2
+  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick, brief or scale)" >&2
   exit 2
   ;;
 esac
