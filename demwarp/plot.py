@@ -49,14 +49,16 @@ def total_drop_height(cols) -> np.ndarray:
     return cols["drop_height"] + cols["penetration_depth"]
 
 
-def morphology(table, *, grain_density, projectile_density, projectile_diameter, mu_rep=MU_REP):
-    """Fig. 2: crater diameter D_c (a) and penetration depth δ (b) against H = h + δ, one series per packing
-    fraction, with the correlations of Uehara et al. (Eqs. 7-8) and, for δ, of Seguin et al. (Eq. 11)."""
+def morphology(table, *, grain_density, projectile_density, projectile_diameter, mu_rep=MU_REP,
+               group_by="packing_fraction"):
+    """Fig. 2: crater diameter D_c (a) and penetration depth δ (b) against H = h + δ, one series per value of
+    ``group_by`` (the packing fraction, or a column naming each run's bed), with the correlations of Uehara et al.
+    (Eqs. 7-8) and, for δ, of Seguin et al. (Eq. 11)."""
     cols = as_columns(table)
     fig, (a, b) = _figure(2)
     big_h = total_drop_height(cols)
     h_line = np.linspace(np.nanmin(big_h) * 0.9, np.nanmax(big_h) * 1.1, 50) if np.isfinite(big_h).any() else None
-    for phi, m in _groups(cols, "packing_fraction"):
+    for phi, m in _groups(cols, group_by):
         label = None if phi is None else f"φ = {phi:.3f}"
         a.plot(big_h[m] * 1e3, cols["crater_diameter"][m] * 1e3, "o", label=label)
         b.plot(big_h[m] * 1e3, cols["penetration_depth"][m] * 1e3, "o", label=label)
@@ -75,12 +77,13 @@ def morphology(table, *, grain_density, projectile_density, projectile_diameter,
     return fig
 
 
-def depth_collapse(table, *, exponent=4.5):
-    """Fig. 3: δ φ^{9/2} against H = h + δ: the packing fractions collapse on one curve."""
+def depth_collapse(table, *, exponent=4.5, group_by="packing_fraction"):
+    """Fig. 3: δ φ^{9/2} against H = h + δ (each run's own φ): the packing fractions collapse on one curve; one
+    series per value of ``group_by``."""
     cols = as_columns(table)
     fig, (ax,) = _figure()
     big_h = total_drop_height(cols)
-    for phi, m in _groups(cols, "packing_fraction"):
+    for phi, m in _groups(cols, group_by):
         ax.plot(big_h[m] * 1e3, cols["penetration_depth"][m] * cols["packing_fraction"][m] ** exponent * 1e3, "o",
                 label=None if phi is None else f"φ = {phi:.3f}")
     ax.set(xlabel="H = h + δ (mm)", ylabel=r"δ φ$^{9/2}$ (mm)", title="penetration depth collapse")

@@ -238,16 +238,15 @@ BED_GAP = 0.015
 
 def _bed_groups(rows, gap=BED_GAP):
     """Rows grouped by bed control: sorted by packing fraction, a new group wherever the next φ lies more than
-    ``gap`` above the one before; each group keyed by its lowest φ. (Rounding φ would split one bed's runs where
-    they straddle a rounding edge, 0.554 and 0.556.)"""
-    groups, last = {}, None
+    ``gap`` above the one before; each group keyed by its runs' mean φ. (Rounding φ would split one bed's runs
+    where they straddle a rounding edge, 0.554 and 0.556.)"""
+    groups, last = [], None
     for r in sorted(rows, key=lambda r: r["packing_fraction"]):
         if last is None or r["packing_fraction"] - last > gap:
-            key = r["packing_fraction"]
-            groups[key] = []
-        groups[key].append(r)
+            groups.append([])
+        groups[-1].append(r)
         last = r["packing_fraction"]
-    return groups
+    return {float(np.mean([r["packing_fraction"] for r in g])): g for g in groups}
 
 
 def _on_bed(row, group, gap=BED_GAP) -> bool:
@@ -445,11 +444,15 @@ def figures(study=STUDY):
         plt.close(fig)  # (pyplot keeps every figure open until closed)
         written.append(name)
 
+    # one series per bed in Figs. 2-3, labelled by its runs' mean φ
+    bed_phi = {id(r): phi for phi, rs in beds.items() for r in rs}
+    plain = [{**r, "packing_fraction_bed": bed_phi[id(r)]} for r in plain]
     if plain:
-        fig = plot.morphology(plain, grain_density=2600.0, projectile_density=7865.0, projectile_diameter=0.015)
+        fig = plot.morphology(plain, grain_density=2600.0, projectile_density=7865.0, projectile_diameter=0.015,
+                              group_by="packing_fraction_bed")
         save(fig, "fig2_morphology.png", f"{len(plain)} full-scale runs, {len(beds)} packing fraction(s) "
                                          "(asked: ≥ 3 φ × ≥ 4 h)")
-        fig = plot.depth_collapse(plain)
+        fig = plot.depth_collapse(plain, group_by="packing_fraction_bed")
         save(fig, "fig3_depth_collapse.png", f"{len(plain)} runs, {len(beds)} φ")
     loose = sorted((r for r in beds.get(min(beds), []) if _on_axis(r) and r["run"] in traj),
                    key=lambda r: r["drop_height"]) if beds else []
