@@ -265,26 +265,20 @@ def run_job(job: dict, device: str, after=None, timeout=None) -> dict:
     return outcome
 
 
-def measures(job) -> dict:
-    """A finished run's parameters and ``/results`` (:func:`demwarp.results.run_row`), read once from its file."""
+def with_measures(outcome: dict, job) -> dict:
+    """A finished run's outcome with its ``measures`` (:func:`demwarp.results.run_row`, read once from its file); a
+    result this code cannot read (newer code's, or damaged) leaves the run done, the cause in its error column."""
+    from .errors import DemwarpError
     from .results import open_result, run_row
 
-    result = pathlib.Path(job["dir"]) / "result.h5"
-    if not result.exists():
-        return {}
-    with open_result(result) as r:
-        return {k: v for k, v in run_row(r).items() if k not in ("run", "name")}
-
-
-def with_measures(outcome: dict, job) -> dict:
-    """A finished run's outcome with its ``measures``. A result this code cannot read (written by newer code, or
-    damaged) leaves the run done and its file untouched, with the cause in the table's error column."""
-    from .errors import DemwarpError
-
     try:
-        return {**outcome, "measures": measures(job)}
+        with open_result(pathlib.Path(job["dir"]) / "result.h5") as r:
+            row = run_row(r)
+    except FileNotFoundError:
+        return {**outcome, "measures": {}}
     except (DemwarpError, OSError, KeyError, ValueError) as exc:
         return {**outcome, "error": f"its result.h5 could not be read here ({type(exc).__name__}: {exc})"}
+    return {**outcome, "measures": {k: v for k, v in row.items() if k not in ("run", "name")}}
 
 
 def write_table(sweep: Sweep, impacts, outcomes):
