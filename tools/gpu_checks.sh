@@ -37,15 +37,14 @@
 #                                                  # runs, 10^6 against .device/base_refactor (79e4b81), the CUDA
 #                                                  # pool, 10^4 and 10^5 against .device/base_fixed (e2e6322); copy
 #                                                  # each base with `git archive C demwarp kernels benchmarks/throughput.py
-#                                                  # benchmarks/data/tile.npz | tar x -C .device/base_...` and carry it
-#   bash tools/gpu_checks.sh brief OUT [SECONDS] # issue 36 in a short slot (default 360 s): CUDA smoke tests, 10^6
-#                                                  # float32 against mixed, compact against column rows at 10^6
+#                                                  # benchmarks/data/tile.npz | tar x -C .device/base_...` and carry it;
+#                                                  # with a short SECONDS it runs what fits, in that order
 #   bash tools/gpu_checks.sh scale OUT        # issue 21: compact rows in float32 at 10^5, 10^6, 10^7, 4·10^7 and
 #                                                  # 10^8 grains (~10 min)
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e ., or this folder on PYTHONPATH: kernels/ is then linked to demwarp/kernels).
 set -u
-part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick, brief or scale}
+part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick or scale}
 out=${2:?output directory}
 mkdir -p "$out" && out=$(cd "$out" && pwd)  # (absolute: the ab part runs from another folder too)
 # demwarp.kernels is the top-level kernels/ (pyproject's package-dir); with demwarp on PYTHONPATH and not
@@ -191,18 +190,6 @@ issue36)  # issue 36 items 2-5 within SECONDS (default 560), most needed first: 
   [ "$(left)" -gt 100 ] && [ -d .device/base_fixed ] && AB_SIZES="1e4 1e5" ab .device/base_fixed mixed | tail -4 \
     && mv "$out/ab.log" "$out/ab_fixed.log"
   ;;
-brief)  # issue 36 in a short slot (SECONDS, default 360), for when too little device time is left for a study bed:
-        # a CUDA smoke test, 10^6 grains in float32 and mixed interleaved (item 2's step times), compact rows
-        # against column slots at 10^6 (item 4: the census against the CUDA pool)
-  budget=${3:-360}; start=$SECONDS
-  left() { echo $(( budget - (SECONDS - start) )); }
-  gpu_info
-  (cd tests && timeout 60 python3 -m pytest -q -p no:cacheprovider -k "cuda and (scene_runs or graph_replay or \
-    conservation)" . 2>&1 | tail -3) | tee "$out/tests_smoke.log"
-  [ "$(left)" -gt 120 ] && tp _precision 110 --sizes 1e6 --precision float32 mixed float32 mixed | grep "^N="
-  [ "$(left)" -gt 60 ] && tp _compact "$(( $(left) - 5 ))" --sizes 1e6 --precision mixed --slot-layout column \
-    compact | grep "^N="
-  ;;
 scale)  # issue 21 item 2: compact rows, float32, 10^5 to 10^7, then 4·10^7 and 10^8 (the cost per grain, the CUDA pool)
   gpu_info
   tp _scale 150 --sizes 1e5 1e6 1e7 --precision float32 --slot-layout compact --steps 1000 | grep "^N="
@@ -214,7 +201,7 @@ ab)
   ab "${3:?BASE: an older copy of demwarp/, kernels/ and benchmarks/}" "${@:4}"
   ;;
 *)
-  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick, brief or scale)" >&2
+  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick or scale)" >&2
   exit 2
   ;;
 esac

@@ -363,7 +363,8 @@ def claims(rows, traj) -> list:
             cases.setdefault(_friction_case(r), []).append(r)
     if "all" in cases and "mu=0" in cases:
         base = cases["all"]
-        base = _bed_groups(base)[min(_bed_groups(base))]
+        groups = _bed_groups(base)
+        base = groups[min(groups)]
         d0 = np.mean([r["penetration_depth"] for r in cases["mu=0"]]) / np.mean([r["penetration_depth"] for r in base])
         c0 = np.mean([r["crater_diameter"] for r in cases["mu=0"]]) / np.mean([r["crater_diameter"] for r in base])
         out.append(("7", "δ about 4× larger without friction (μ = 0)", "≈ 4 (75 % smaller with friction)",
@@ -384,7 +385,7 @@ def claims(rows, traj) -> list:
     # Fig. 8 at h = 0.1 about y
     spin = [r for r in rows if abs(r["drop_height"] - 0.1) < 1e-9 and _friction_case(r) == "all"
             and r.get("spin_axis_label", "none") in ("none", "horizontal")]
-    spin = [r for r in spin if _on_bed(r, beds[min(beds)])] if beds else []
+    spin = [r for r in spin if _on_bed(r, loose)]
     k0 = [r for r in spin if not (r.get("spin_ratio", 0.0) > 0)]
     k2 = [r for r in spin if abs(r.get("spin_ratio", 0.0) - 2.0) < 0.05]
     if k0 and k2:
@@ -444,9 +445,8 @@ def figures(study=STUDY):
         plt.close(fig)  # (pyplot keeps every figure open until closed)
         written.append(name)
 
-    # one series per bed in Figs. 2-3, labelled by its runs' mean φ
-    bed_phi = {id(r): phi for phi, rs in beds.items() for r in rs}
-    plain = [{**r, "packing_fraction_bed": bed_phi[id(r)]} for r in plain]
+    loose_bed = beds[min(beds)] if beds else []
+    plain = [{**r, "packing_fraction_bed": phi} for phi, rs in beds.items() for r in rs]  # (Figs. 2-3: a series a bed)
     if plain:
         fig = plot.morphology(plain, grain_density=2600.0, projectile_density=7865.0, projectile_diameter=0.015,
                               group_by="packing_fraction_bed")
@@ -454,8 +454,7 @@ def figures(study=STUDY):
                                          "(asked: ≥ 3 φ × ≥ 4 h)")
         fig = plot.depth_collapse(plain, group_by="packing_fraction_bed")
         save(fig, "fig3_depth_collapse.png", f"{len(plain)} runs, {len(beds)} φ")
-    loose = sorted((r for r in beds.get(min(beds), []) if _on_axis(r) and r["run"] in traj),
-                   key=lambda r: r["drop_height"]) if beds else []
+    loose = sorted((r for r in loose_bed if _on_axis(r) and r["run"] in traj), key=lambda r: r["drop_height"])
     if loose:
         trs = [traj[r["run"]] for r in loose]
         labels = [f"h = {r['drop_height']:g} m" for r in loose]
@@ -465,14 +464,13 @@ def figures(study=STUDY):
         fig = plot.velocity(trs, labels)
         save(fig, "fig5_velocity.png", f"φ = {min(beds):.3f}, {len(loose)} heights (asked: ≥ 3)")
     fric = [r for r in rows if abs(r["drop_height"] - 0.075) < 1e-9 and not (r.get("spin_ratio", 0.0) > 0)
-            and _on_axis(r) and r["run"] in traj and (beds and _on_bed(r, beds[min(beds)])
-                                                     or _friction_case(r) != "all")]
+            and _on_axis(r) and r["run"] in traj and (_on_bed(r, loose_bed) or _friction_case(r) != "all")]
     if fric:
         fig = plot.friction_cases([traj[r["run"]] for r in fric], [_friction_case(r) for r in fric])
         save(fig, "fig7_friction.png", f"h = 0.075 m, {len(fric)} case(s) (asked: all μ, μ = 0, μ_gg = 0)")
     spin = [r for r in rows if abs(r["drop_height"] - 0.1) < 1e-9 and _friction_case(r) == "all"
             and r.get("spin_axis_label", "none") in ("none", "horizontal")
-            and beds and _on_bed(r, beds[min(beds)])]
+            and _on_bed(r, loose_bed)]
     if spin:
         series = []
         for r in spin:  # one series: the spin-free run is the K_ω/K_v = 0 point of the spins about y
