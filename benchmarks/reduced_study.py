@@ -400,12 +400,16 @@ def cmd_table(args):
     """Both engines' finished runs measured alike: DEMWARP_TABLE and LIGGGHTS_TABLE, decimated series."""
     bed = read_bed(args.bed)
     rows = {"demwarp": [], "liggghts": []}
+    # (a run measured before whose result.h5 is not on this machine, a fresh clone's case, keeps its row)
+    kept = {row["run"]: row for row in read_table(DEMWARP_TABLE)}
     for case in cases():
         base = {**describe(case), "status": "ok", "grains": bed["grains"],
                 "packing_fraction": bed["packing_fraction"], "packing_fraction_core": bed["packing_fraction_core"]}
         d = demwarp_measures(case, bed)
         if d is not None:
             rows["demwarp"].append({**base, **d})
+        elif case["run"] in kept:
+            rows["demwarp"].append(kept[case["run"]])
         if (LIG / "runs" / case["run"] / "run.json").is_file():
             rows["liggghts"].append({**base, "pair_history": "LIGGGHTS", **liggghts_measures(case, bed)})
     _write_table(DEMWARP_TABLE, rows["demwarp"])
