@@ -296,11 +296,16 @@ def _exit_interrupted(signum, frame):
 
 
 def cli():
-    """The ``demwarp`` command and ``python -m demwarp.scenario``: :func:`main`, with a signal arriving as the
-    process ends (main has restored the handlers) still exiting 130, not -15."""
+    """The ``demwarp`` command and ``python -m demwarp.scenario``: :func:`main`, with a signal arriving as main
+    returns (it has restored the handlers) exiting 130, and one arriving once it has returned ignored: the run's
+    outcome is decided, and the interpreter's shutdown puts the default handlers back, which would end the process
+    as -15 instead of its exit status."""
     for sig in (signal.SIGTERM, signal.SIGINT):
         signal.signal(sig, _exit_interrupted)
-    sys.exit(main())
+    code = main()
+    for sig in (signal.SIGTERM, signal.SIGINT):  # (an ignored signal stays ignored through the shutdown)
+        signal.signal(sig, signal.SIG_IGN)
+    sys.exit(code)
 
 
 if __name__ == "__main__":

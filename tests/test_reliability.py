@@ -415,6 +415,16 @@ def test_a_second_sigterm_exits_130(tmp_path):
         assert "particles" in f
 
 
+def test_a_signal_once_main_has_returned_leaves_its_exit_status():
+    """A SIGTERM arriving as the interpreter shuts down (sent here by an exit hook) is ignored: a finished run exits
+    0. The interpreter's shutdown puts the default handlers back, so such a signal ended a run as -15 (a CI run of
+    the test above, its second SIGTERM late); before that, the handler turned a finished run's 0 into 130."""
+    code = ("import atexit, os, signal\nfrom demwarp import scenario\nscenario.main = lambda: 0\n"
+            "atexit.register(lambda: os.kill(os.getpid(), signal.SIGTERM))\nscenario.cli()\n")
+    p = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, (p.returncode, p.stderr)
+
+
 def test_output_directory_is_relative_to_the_scene_file(tmp_path, monkeypatch):
     """output.directory resolves against the scene file's folder, as grains.file does, whatever the current
     folder (it resolved against the current one before)."""
