@@ -8,7 +8,7 @@ One bed, both engines, the same cases, the same analysis:
         --skip-done docs/study/reduced/demwarp.csv                       # demwarp's impacts, in slots
     python benchmarks/reduced_study.py liggghts --max-time 3000           # LIGGGHTS' impacts, the same list, in slots
     python benchmarks/reduced_study.py table                              # both engines' runs measured alike
-    python benchmarks/reduced_study.py claims                             # docs/study/reduced/claims.md, figures
+    python benchmarks/reduced_study.py claims                             # docs/study/reduced/claims.md (.json), figures
 
 **The LIGGGHTS twin.** Each run of the sweep (its run id, its overrides) becomes one LIGGGHTS run of the deck
 ``benchmarks/liggghts/reduced/impact.in``: the bed's grains as they are in ``benchmarks/data/reduced_bed.h5`` (no
@@ -491,53 +491,91 @@ def _ratio(rows, num, den, key) -> tuple:
     return r, r * rel, (na, nb)
 
 
-def claim_rows(tables) -> list:
-    """The claims table: (claim, the study's value, demwarp's, LIGGGHTS') in the rows of docs/study/claims.md."""
+#: the friction-off cases at h = 0.05 m (the claims' names: every friction zero, grain-grain only)
+FRICTION_OFF = {"mu0": {"friction_sand_sand": 0.0, "friction_sand_steel": 0.0},
+                "mugg0": {"friction_sand_sand": 0.0, "friction_sand_steel": 0.5}}
+#: the spin cases at h = 0.1 m (K_ω/K_v about y)
+SPINS = {"spin0.5": 0.5, "spin2": 2.0}
+
+
+def claim_numbers(tables) -> dict:
+    """The claims' numbers, per engine: the exponents of D_c and δ against H ((b, standard error, heights)), the
+    reference runs' (h [m], t_c [s]) and rebounds [m], and the friction-off and spin ratios of δ and D_c ((ratio, sd,
+    (runs, base runs))); ``t_o`` [s], the 5 mm sphere's impact time. What :func:`claim_rows` formats, and what
+    ``claims.json`` holds for ``tools/study_campaign.py figures`` (which judges the full-scale claims)."""
     from demwarp import analysis
 
-    t_o = analysis.goldman_time(7865.0, 2600.0, 0.005)
+    out = {"t_o": analysis.goldman_time(7865.0, 2600.0, 0.005)}
+    for e in ENGINES:
+        rows = tables[e]
+        ref = _group(rows, **REFERENCE)
+        n = {"crater_exponent": _exponent(rows, "crater_diameter"),
+             "depth_exponent": _exponent(rows, "penetration_depth"),
+             "final_stop_time": [(_num(r, "drop_height"), _num(r, "final_stop_time")) for r in ref
+                                 if math.isfinite(_num(r, "final_stop_time"))],
+             "rebound": [v for v in (_num(r, "rebound") for r in ref) if math.isfinite(v)]}
+        cases = {name: ({**REFERENCE, "drop_height": 0.05, **case}, {**REFERENCE, "drop_height": 0.05})
+                 for name, case in FRICTION_OFF.items()}
+        cases.update({name: ({**REFERENCE, "drop_height": 0.1, "spin_ratio": k}, {**REFERENCE, "drop_height": 0.1})
+                      for name, k in SPINS.items()})
+        for name, (case, base) in cases.items():
+            n[f"{name}_depth_ratio"] = _ratio(rows, case, base, "penetration_depth")
+            n[f"{name}_diameter_ratio"] = _ratio(rows, case, base, "crater_diameter")
+        out[e] = n
+    return out
+
+
+def claim_rows(numbers) -> list:
+    """The claims table: (claim, the study's value, demwarp's, LIGGGHTS') in the rows of docs/study/claims.md,
+    from :func:`claim_numbers`."""
+    t_o = numbers["t_o"]
     out = []
-    for key, claim, study in (("crater_diameter", "D_c ∝ H^{1/4}", "exponent 1/4"),
-                              ("penetration_depth", "δ grows with h", "δ ∝ H^{1/3} (Uehara); grows with h")):
+    for key, claim, study in (("crater_exponent", "D_c ∝ H^{1/4}", "exponent 1/4"),
+                              ("depth_exponent", "δ grows with h", "δ ∝ H^{1/3} (Uehara); grows with h")):
         cells = []
         for e in ENGINES:
-            b, se, nh = _exponent(tables[e], key)
+            b, se, nh = numbers[e][key]
             cells.append(f"exponent {b:.3f} ± {se:.3f} ({nh} heights)" if nh >= 2 else "too few heights yet")
         out.append((claim, study, *cells))
     cells = []
     for e in ENGINES:
-        m, sd, n = _stat(_group(tables[e], **REFERENCE), "final_stop_time", 1e3)
+        m, sd, n = _stat([{"t": t} for _h, t in numbers[e]["final_stop_time"]], "t", 1e3)
         cells.append(f"t_c {m:.1f} ± {sd:.1f} ms over every h (n = {n}); t_c/t_o {m / (1e3 * t_o):.2f}" if n
                      else "not run yet")
     out.append(("t_c ≈ t_o, independent of V_p", f"t_o = {1e3 * t_o:.1f} ms for a 5 mm steel sphere", *cells))
     cells = []
     for e in ENGINES:
-        ref = _group(tables[e], **REFERENCE)
-        reb = np.array([_num(r, "rebound") for r in ref]) * 1e6
-        cells.append(f"rebound > 0 in {int(np.sum(reb > 0))} of {reb.size} runs, {np.nanmin(reb):.2g}-"
-                     f"{np.nanmax(reb):.3g} µm" if reb.size else "not run yet")
+        reb = np.array(numbers[e]["rebound"]) * 1e6
+        cells.append(f"rebound > 0 in {int(np.sum(reb > 0))} of {reb.size} runs, {np.min(reb):.2g}-"
+                     f"{np.max(reb):.3g} µm" if reb.size else "not run yet")
     out.append(("the projectile rebounds before it stops", "a rebound at every h", *cells))
-    base = {**REFERENCE, "drop_height": 0.05}
-    for label, case in (("μ = 0", {"friction_sand_sand": 0.0, "friction_sand_steel": 0.0}),
-                        ("μ_gg = 0", {"friction_sand_sand": 0.0, "friction_sand_steel": 0.5})):
+    for name, label in (("mu0", "μ = 0"), ("mugg0", "μ_gg = 0")):
         cells = []
         for e in ENGINES:
-            rd = _ratio(tables[e], {**base, **case}, base, "penetration_depth")
-            rc = _ratio(tables[e], {**base, **case}, base, "crater_diameter")
+            rd, rc = numbers[e][f"{name}_depth_ratio"], numbers[e][f"{name}_diameter_ratio"]
             cells.append(f"δ ×{rd[0]:.2f} ± {rd[1]:.2f}, D_c ×{rc[0]:.2f} ± {rc[1]:.2f} (n = {rd[2][0]})"
                          if np.isfinite(rd[0]) else "not run yet")
         out.append((f"friction off ({label}): δ ×4, D_c ×1.5 (h = 0.05 m)", "≈ 4, ≈ 1.5", *cells))
-    for ratio in (0.5, 2.0):
+    for name, ratio in SPINS.items():
         cells = []
         for e in ENGINES:
-            spin = {**REFERENCE, "drop_height": 0.1, "spin_ratio": ratio}
-            rd = _ratio(tables[e], spin, {**REFERENCE, "drop_height": 0.1}, "penetration_depth")
-            rc = _ratio(tables[e], spin, {**REFERENCE, "drop_height": 0.1}, "crater_diameter")
+            rd, rc = numbers[e][f"{name}_depth_ratio"], numbers[e][f"{name}_diameter_ratio"]
             cells.append(f"δ {100 * (rd[0] - 1):+.0f} ± {100 * rd[1]:.0f} %, D_c {100 * (rc[0] - 1):+.0f} ± "
                          f"{100 * rc[1]:.0f} % (n = {rd[2][0]})" if np.isfinite(rd[0]) else "not run yet")
         out.append((f"spin K_ω/K_v = {ratio:g} (h = 0.1 m): δ +40 %, D_c +20 % at 2", "+40 %, +20 % at K = 2",
                     *cells))
     return out
+
+
+def _json_ready(obj):
+    """``obj`` with NaN as None and tuples as lists (standard JSON)."""
+    if isinstance(obj, dict):
+        return {k: _json_ready(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_json_ready(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
 
 
 def late_rows(tables) -> list:
@@ -574,7 +612,9 @@ def cmd_claims(args):
              "sphere, a 60 ms window after a 5 ms relax, Δt = 8·10⁻⁷ s, at points within 3 mm of the axis "
              "(`scenarios/reduced/study_reduced.yaml`). Values are mean ± sd over the points."), "",
              "| the study's claim | the study's value | demwarp | LIGGGHTS 3.8 |", "| --- | --- | --- | --- |"]
-    lines += [f"| {' | '.join(row)} |" for row in claim_rows(tables)]
+    numbers = claim_numbers(tables)
+    (DOCS / "claims.json").write_text(json.dumps(_json_ready(numbers), indent=1) + "\n")
+    lines += [f"| {' | '.join(row)} |" for row in claim_rows(numbers)]
     lines += ["", "## The late-time question", "",
               ("t_c (the study's `final_stop_time`: V_z's last zero once the speed stays below 1 % of V_p), the "
               "instant the speed stays below 1 % of V_p (`slow_time`), the rebound, and the projectile's horizontal "

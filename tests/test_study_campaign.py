@@ -111,7 +111,42 @@ def test_claims_fail_on_a_table_that_does_not(tmp_path):
     verdicts = _verdicts(study_campaign.figures(tmp_path))
     for claim in ("D_c ∝ H^{1/4}", "D_c independent of φ", "δ grows as φ falls (at each h)",
                   "the projectile rebounds before it stops", "δ about 4× larger without friction (μ = 0)"):
-        assert verdicts[claim] == "no", (claim, verdicts)
+        assert verdicts[claim].startswith("no"), (claim, verdicts)
+    assert verdicts["D_c ∝ H^{1/4}"] == "no: above" and verdicts["the projectile rebounds before it stops"] == \
+        "no: below", verdicts
+
+
+def test_the_scales_agree_where_the_same_rule_gives_the_same_verdict(tmp_path):
+    """claims.md sets the full-scale claims against the reduced scale's claims.json, judged by the same rules: an
+    exponent missed on the other side is no agreement, a ratio within the bounds at both scales is, a case not run
+    is "not yet"; without the file the section is not written."""
+    import json
+
+    rows = _study_table()
+    for r in rows:
+        r["crater_diameter"] = 0.06 * (r["drop_height"] + 0.02) ** 0.5  # the exponent above 1/4
+    for r in rows:
+        if r["run"] in ("mu0", "mugg0"):
+            r["crater_diameter"] = 1.5 * rows[0]["crater_diameter"]
+    _write_study(tmp_path, rows)
+    study_campaign.figures(tmp_path)
+    assert "full scale against the reduced scale" not in (tmp_path / "claims.md").read_text()
+    engine = {"crater_exponent": [0.10, 0.01, 4], "final_stop_time": [[0.05, 0.021], [0.2, 0.022]],
+              "rebound": [2e-6, 3e-6], "mu0_depth_ratio": [4.2, 0.3, [3, 8]], "mu0_diameter_ratio": [1.5, 0.1, [3, 8]],
+              "mugg0_depth_ratio": [None, None, [0, 8]]}
+    (tmp_path / "reduced").mkdir()
+    (tmp_path / "reduced" / "claims.json").write_text(json.dumps({"t_o": 0.0211, "demwarp": engine,
+                                                                  "LIGGGHTS": engine}))
+    study_campaign.figures(tmp_path)
+    text = (tmp_path / "claims.md").read_text()
+    agree = {line.split(" | ")[0].lstrip("| "): line.rstrip(" |").rsplit(" | ", 1)[-1]
+             for line in text.split("## The full scale against the reduced scale")[1].splitlines()
+             if line.startswith("| ") and "---" not in line and "agree?" not in line}
+    assert agree["D_c ∝ H^{1/4}"] == "no", agree  # above at full scale, below at reduced
+    assert agree["t_c ≈ t_o, independent of V_p"] == "yes", agree
+    assert agree["δ about 4× larger without friction (μ = 0)"] == "yes", agree
+    assert agree["D_c about 1.5× larger without friction"] == "yes", agree
+    assert agree["grain-grain friction decides: μ_gg = 0 ≈ μ = 0"] == "not yet", agree
 
 
 def test_too_few_runs_withhold_the_verdict(tmp_path):

@@ -281,6 +281,59 @@ def _power_fit(x, y):
 
 
 # ------------------------------------------------------------------------------------------------ claims
+# ------------------------------------------------------------------------------------------------ the rules
+# (one place for the full-scale claims and for the reduced-scale ones they are set against)
+#: the study's projectile diameter [m]
+PROJECTILE_DIAMETER = 0.015
+#: a claimed ratio holds within these bounds (δ and D_c with friction off over with it; with spin over without)
+RATIO_BOUNDS = {"friction_depth": (2.5, 6.0), "friction_diameter": (1.25, 1.8), "spin_depth": (1.2, 1.6),
+                "spin_diameter": (1.08, 1.35)}
+
+
+def side_exponent(b, se) -> str:
+    """D_c ∝ H^{1/4}: "" where the fitted exponent ``b`` is within two standard errors ``se`` (and 0.03) of 1/4,
+    else the side it misses on ("below", "above")."""
+    if abs(b - 0.25) <= 2 * se + 0.03:
+        return ""
+    return "below" if b < 0.25 else "above"
+
+
+def side_stop_time(heights, t_c, t_o) -> str:
+    """t_c ≈ t_o, independent of V_p: "" where the mean of the heights' mean stop times [s] is within 25 % of
+    ``t_o`` [s] and their range below t_o/2 (by height, so that the count of points does not widen it), else
+    "below", "above" or "spread"."""
+    means = _height_means(heights, t_c)
+    m = float(np.mean(means))
+    if abs(m - t_o) >= 0.25 * t_o:
+        return "below" if m < t_o else "above"
+    return "" if max(means) - min(means) < 0.5 * t_o else "spread"
+
+
+def _height_means(heights, values) -> list:
+    """The mean of ``values`` at each drop height, in the order of the heights."""
+    by = {}
+    for h, v in zip(heights, values):
+        by.setdefault(round(float(h), 6), []).append(v)
+    return [float(np.mean(by[h])) for h in sorted(by)]
+
+
+def side_rebound(rebounds, diameter) -> str:
+    """A rebound before the stop in every run: "" where each rebound [m] is above diameter/15000 (1 µm for the
+    study's 15 mm), else "below"."""
+    return "" if len(rebounds) and min(rebounds) > diameter / 15000.0 else "below"
+
+
+def side_ratio(ratio, kind) -> str:
+    """A claimed ratio (a key of :data:`RATIO_BOUNDS`): "" within its bounds, else "below" or "above"."""
+    lo, hi = RATIO_BOUNDS[kind]
+    return "" if lo <= ratio <= hi else ("below" if ratio < lo else "above")
+
+
+def _sided(measured: bool, side: str) -> str:
+    """A sided rule's verdict: "yes", "no: below" (above, spread) or "not measured"."""
+    return "not measured" if not measured else ("yes" if not side else f"no: {side}")
+
+
 def claims(rows, traj) -> list:
     """(figure, claim, the study's value, demwarp's value, holds: "yes" / "no" / "not measured") for every claim
     of the issue's figures, from the runs there are."""
@@ -295,7 +348,7 @@ def claims(rows, traj) -> list:
     ok = np.isfinite(big_h) & np.isfinite(d_c)
     b, se = _power_fit(big_h[ok], d_c[ok]) if ok.sum() >= 3 else (np.nan, np.nan)
     out.append(("2a", "D_c ∝ H^{1/4}", "exponent 1/4", f"{b:.3f} ± {2 * se:.3f} (2σ, {ok.sum()} runs)"
-                if np.isfinite(b) else f"{ok.sum()} runs", _verdict(np.isfinite(b), abs(b - 0.25) <= 2 * se + 0.03)))
+                if np.isfinite(b) else f"{ok.sum()} runs", _sided(np.isfinite(b), side_exponent(b, se) if np.isfinite(b) else "")))
     if len(beds) >= 2:
         pref = {}
         for phi, rs in beds.items():
@@ -343,18 +396,19 @@ def claims(rows, traj) -> list:
     out = [_judged(e, enough) for e in out]
     # Figs. 4a / 5 at the loosest bed
     loose = beds[min(beds)] if beds else []
-    t_c = [r["final_stop_time"] for r in loose if np.isfinite(r.get("final_stop_time", np.nan))]
+    timed = [r for r in loose if np.isfinite(r.get("final_stop_time", np.nan))]
+    t_c, t_h = [r["final_stop_time"] for r in timed], [r["drop_height"] for r in timed]
     hs = sorted({r["drop_height"] for r in loose})
+    means = _height_means(t_h, t_c) if t_c else []
     out.append(("5", "t_c ≈ t_o, independent of V_p", f"t_o = {T_O * 1e3:.1f} ms",
-                f"{np.mean(t_c) * 1e3:.1f} ms (range {min(t_c) * 1e3:.1f}-{max(t_c) * 1e3:.1f}, {len(t_c)} runs, "
-                f"{len(hs)} heights, φ {min(beds):.3f})" if t_c else "no run",
-                _verdict(bool(t_c), abs(np.mean(t_c) - T_O) < 0.25 * T_O and (max(t_c) - min(t_c)) < 0.5 * T_O)
-                if t_c else "not measured"))
+                f"{np.mean(means) * 1e3:.1f} ms over the heights' means (range {min(means) * 1e3:.1f}-"
+                f"{max(means) * 1e3:.1f}; {len(t_c)} runs, {len(hs)} heights, φ {min(beds):.3f})" if t_c
+                else "no run", _sided(True, side_stop_time(t_h, t_c, T_O)) if t_c else "not measured"))
     out[-1] = _judged(out[-1], len(hs) >= 3)
     rebounds = [r["rebound"] for r in loose if np.isfinite(r.get("rebound", np.nan))]
     out.append(("5", "the projectile rebounds before it stops", "a rebound at every h (Δy > 0)",
                 f"rebound {min(rebounds) * 1e6:.0f}-{max(rebounds) * 1e6:.0f} µm ({len(rebounds)} runs)"
-                if rebounds else "no run", _verdict(bool(rebounds), bool(rebounds) and min(rebounds) > 1e-6)))
+                if rebounds else "no run", _sided(bool(rebounds), side_rebound(rebounds, PROJECTILE_DIAMETER))))
     out[-1] = _judged(out[-1], len(hs) >= 3)
     # Fig. 7 at h = 0.075
     cases = {}
@@ -368,14 +422,14 @@ def claims(rows, traj) -> list:
         d0 = np.mean([r["penetration_depth"] for r in cases["mu=0"]]) / np.mean([r["penetration_depth"] for r in base])
         c0 = np.mean([r["crater_diameter"] for r in cases["mu=0"]]) / np.mean([r["crater_diameter"] for r in base])
         out.append(("7", "δ about 4× larger without friction (μ = 0)", "≈ 4 (75 % smaller with friction)",
-                    f"{d0:.2f}", _verdict(True, 2.5 <= d0 <= 6)))
+                    f"{d0:.2f}", _sided(True, side_ratio(d0, "friction_depth"))))
         out.append(("7", "D_c about 1.5× larger without friction", "≈ 1.5", f"{c0:.2f}",
-                    _verdict(True, 1.25 <= c0 <= 1.8)))
+                    _sided(True, side_ratio(c0, "friction_diameter"))))
         if "mu_gg=0" in cases:
             dg = np.mean([r["penetration_depth"] for r in cases["mu_gg=0"]]) / \
                 np.mean([r["penetration_depth"] for r in base])
             out.append(("7", "grain-grain friction decides: μ_gg = 0 ≈ μ = 0", "δ ratio ≈ 4 too", f"{dg:.2f}",
-                        _verdict(True, 2.5 <= dg <= 6)))
+                        _sided(True, side_ratio(dg, "friction_depth"))))
         reb = [r["rebound"] for r in cases["mu=0"]]
         out.append(("7", "no rebound without friction", "none", f"{np.mean(reb) * 1e6:.1f} µm",
                     _verdict(True, np.mean(reb) < 0.1 * np.mean([r["rebound"] for r in base]))))
@@ -392,8 +446,9 @@ def claims(rows, traj) -> list:
         dd = np.mean([r["penetration_depth"] for r in k2]) / np.mean([r["penetration_depth"] for r in k0]) - 1
         dc = np.mean([r["crater_diameter"] for r in k2]) / np.mean([r["crater_diameter"] for r in k0]) - 1
         out.append(("8", "δ +40 % at K_ω/K_v = 2 (spin about y)", "+40 %", f"{100 * dd:+.0f} %",
-                    _verdict(True, 0.2 <= dd <= 0.6)))
-        out.append(("8", "D_c +20 % at K_ω/K_v = 2", "+20 %", f"{100 * dc:+.0f} %", _verdict(True, 0.08 <= dc <= 0.35)))
+                    _sided(True, side_ratio(1 + dd, "spin_depth"))))
+        out.append(("8", "D_c +20 % at K_ω/K_v = 2", "+20 %", f"{100 * dc:+.0f} %",
+                    _sided(True, side_ratio(1 + dc, "spin_diameter"))))
         rb0 = np.mean([r["rebound"] for r in k0])
         rb2 = np.mean([r["rebound"] for r in k2])
         out.append(("10", "spin suppresses the rebound", "Δy_rebound → 0 at high K_ω/K_v",
@@ -419,6 +474,86 @@ def _judged(entry, enough):
     if enough or verdict == "not measured":
         return entry
     return fig, claim, study, value + f" (so far: {verdict})", "not yet: too few runs"
+
+
+# ------------------------------------------------------------------------------------------------ the two scales
+#: the reduced campaign's claims (benchmarks/reduced_study.py claims), set against the full-scale ones
+REDUCED_CLAIMS = STUDY / "reduced" / "claims.json"
+#: the reduced campaign's projectile diameter [m]
+REDUCED_DIAMETER = 0.005
+#: the claims both scales judge: the full-scale claim, the reduced-scale numbers' key, the rule
+SCALE_CLAIMS = (("D_c ∝ H^{1/4}", "crater_exponent", "exponent"),
+                ("t_c ≈ t_o, independent of V_p", "final_stop_time", "stop_time"),
+                ("the projectile rebounds before it stops", "rebound", "rebound"),
+                ("δ about 4× larger without friction (μ = 0)", "mu0_depth_ratio", "friction_depth"),
+                ("D_c about 1.5× larger without friction", "mu0_diameter_ratio", "friction_diameter"),
+                ("grain-grain friction decides: μ_gg = 0 ≈ μ = 0", "mugg0_depth_ratio", "friction_depth"),
+                ("δ +40 % at K_ω/K_v = 2 (spin about y)", "spin2_depth_ratio", "spin_depth"),
+                ("D_c +20 % at K_ω/K_v = 2", "spin2_diameter_ratio", "spin_diameter"))
+
+
+def _reduced_verdict(numbers, key, rule, t_o) -> tuple:
+    """(the reduced-scale value, its verdict by the full-scale rule: "yes", "no: below" and the rest, or "not
+    measured") from one engine's claims.json numbers."""
+    v = numbers.get(key)
+    if rule == "exponent":
+        if not v or v[0] is None or v[2] < 2:
+            return "too few heights", "not measured"
+        return f"exponent {v[0]:.3f} ± {v[1]:.3f}", _sided(True, side_exponent(v[0], v[1]))
+    if rule == "stop_time":
+        if not v:
+            return "no run", "not measured"
+        heights, t_c = zip(*v)
+        means = _height_means(heights, t_c)
+        return (f"heights' means {1e3 * min(means):.1f}-{1e3 * max(means):.1f} ms, t_c/t_o "
+                f"{np.mean(means) / t_o:.2f}"), _sided(True, side_stop_time(heights, t_c, t_o))
+    if rule == "rebound":
+        if not v:
+            return "no run", "not measured"
+        return f"least {1e6 * min(v):.2g} µm of {len(v)} runs", _sided(True, side_rebound(v, REDUCED_DIAMETER))
+    if not v or v[0] is None:
+        return "not run yet", "not measured"
+    shown = f"×{v[0]:.2f}" if rule.startswith("friction") else f"{100 * (v[0] - 1):+.0f} %"
+    return f"{shown} (n = {v[2][0]})", _sided(True, side_ratio(v[0], rule))
+
+
+def _full_verdict(table, claim) -> str:
+    """A full-scale claim's verdict ("yes", "no", "so far yes/no", "not measured")."""
+    for _fig, c, _study, value, verdict in table:
+        if c == claim:
+            if verdict.startswith("not yet"):
+                return "so far " + value.rsplit("(so far: ", 1)[-1].rstrip(")")
+            return verdict
+    return "not measured"
+
+
+def scale_agreement(table, reduced=REDUCED_CLAIMS) -> list:
+    """Markdown lines: each claim both scales judge, by the same rule (:func:`side_exponent` and the rest; the
+    rebound's floor scaled by the projectile's diameter), at full scale (``table``, :func:`claims`) and at reduced
+    scale in demwarp and LIGGGHTS (``reduced``, claims.json), and whether the full scale and demwarp's reduced
+    scale agree. No lines without the file."""
+    import json
+
+    reduced = pathlib.Path(reduced)
+    if not reduced.is_file():
+        return []
+    numbers = json.loads(reduced.read_text())
+    t_o = numbers["t_o"]
+    lines = ["", "## The full scale against the reduced scale", "",
+             ("Each claim judged at both scales by the same rule (the reduced scale: a 5 mm sphere, t_o = "
+              f"{1e3 * t_o:.1f} ms, the rebound's floor d/15000; [reduced/claims.md](reduced/claims.md)). "
+              "\"Agree\" compares the full scale with demwarp's reduced scale; \"so far\" marks a full-scale "
+              "verdict from fewer runs than the issue asks."), "",
+             "| the study's claim | full scale (demwarp) | reduced, demwarp | reduced, LIGGGHTS 3.8 | agree? |",
+             "| --- | --- | --- | --- | --- |"]
+    for claim, key, rule in SCALE_CLAIMS:
+        full = _full_verdict(table, claim)
+        cells = [_reduced_verdict(numbers[e], key, rule, t_o) for e in ("demwarp", "LIGGGHTS")]
+        mine = cells[0][1]
+        agree = "not yet" if "not measured" in (full, mine) else \
+            ("yes" if full.removeprefix("so far ") == mine else "no")
+        lines.append(f"| {claim} | {full} | " + " | ".join(f"{v} ({h})" for v, h in cells) + f" | {agree} |")
+    return lines
 
 
 # ------------------------------------------------------------------------------------------------ figures
@@ -487,6 +622,7 @@ def figures(study=STUDY):
              "| fig. | the study's claim | the study's value | demwarp's value | holds? |",
              "| --- | --- | --- | --- | --- |"]
     lines += [f"| {f} | {c} | {s} | {d} | {h} |" for f, c, s, d, h in table]
+    lines += scale_agreement(table, study / "reduced" / "claims.json")
     lines += ["", ("Runs (grains after the trim, φ bulk, h, δ, D_c, t_c = final_stop_time, a_peak, rebound, GPU, wall time, "
                    "date):"), "",
               ("| run | grains | φ | h [m] | friction | K_ω/K_v | impact point [mm] | δ [mm] | D_c [mm] | t_c [ms] | "
