@@ -628,7 +628,8 @@ def cmd_claims(args):
 
 
 def _series(engine, run):
-    """A run's projectile series (time from contact [s], v (S, 3)) for the figures, or None."""
+    """A run's projectile series (time from contact [s], position (S, 3) [m], v (S, 3) [m/s]) for the figures, or
+    None."""
     if engine == "demwarp":
         path = DOCS / "traj" / f"{run}.npz"
         if not path.is_file():
@@ -645,12 +646,13 @@ def _series(engine, run):
     if touching.size == 0:
         return None
     k0 = int(touching[0])
-    return s["time"][k0:] - s["time"][k0], s["velocity"][k0:]
+    return s["time"][k0:] - s["time"][k0], s["position"][k0:], s["velocity"][k0:]
 
 
 def draw_figures(tables) -> list:
-    """fig_depth_diameter.png (δ and D_c against H, both engines) and fig_late_time.png (V_z and the lateral speed
-    at h = 0.05 and 0.2 m, every point, both engines); returns their names."""
+    """fig_depth_diameter.png (δ and D_c against H, both engines), fig_late_time.png (V_z and the lateral speed
+    at h = 0.05 and 0.2 m, every point, both engines) and fig_friction_spin.png (:func:`_draw_cases`); returns
+    their names."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -680,7 +682,7 @@ def draw_figures(tables) -> list:
                 got = _series(e, r["run"])
                 if got is None:
                     continue
-                t, v = got
+                t, _x, v = got
                 kw = {"color": colours[e], "lw": 0.8, "alpha": 0.7, "label": e if k == 0 else None}
                 axes[0, col].plot(1e3 * t, v[:, 2], **kw)
                 axes[1, col].plot(1e3 * t, 1e3 * np.hypot(v[:, 0], v[:, 1]), **kw)
@@ -695,7 +697,39 @@ def draw_figures(tables) -> list:
     fig.tight_layout()
     fig.savefig(DOCS / "fig_late_time.png", dpi=120)
     plt.close(fig)
-    return ["fig_depth_diameter.png", "fig_late_time.png"]
+    _draw_cases(tables, plt)
+    return ["fig_depth_diameter.png", "fig_late_time.png", "fig_friction_spin.png"]
+
+
+def _draw_cases(tables, plt):
+    """fig_friction_spin.png: the projectile's depth below its height at contact against time, with friction and
+    without (h = 0.05 m), and without spin and with (h = 0.1 m), every point, both engines (solid: demwarp, dashed:
+    LIGGGHTS)."""
+    panels = ((0.05, "friction (h = 0.05 m)",
+               {"all frictions": {"spin_ratio": 0.0, **{k: REFERENCE[k] for k in FRICTION_OFF["mu0"]}},
+                "μ = 0": {"spin_ratio": 0.0, **FRICTION_OFF["mu0"]},
+                "μ_gg = 0": {"spin_ratio": 0.0, **FRICTION_OFF["mugg0"]}}),
+              (0.1, "spin about y (h = 0.1 m)",
+               {"K_ω/K_v = 0": dict(REFERENCE), **{f"K_ω/K_v = {k:g}": {**REFERENCE, "spin_ratio": k}
+                                                    for k in SPINS.values()}}))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, (h, title, cases) in zip(axes, panels):
+        for colour, (label, case) in zip(("tab:blue", "tab:orange", "tab:green"), cases.items()):
+            for style, e in (("-", "demwarp"), ("--", "LIGGGHTS")):
+                for k, r in enumerate(_group(tables[e], drop_height=h, **case)):
+                    got = _series(e, r["run"])
+                    if got is None:
+                        continue
+                    t, x, _v = got
+                    ax.plot(1e3 * t, 1e3 * (x[0, 2] - x[:, 2]), style, color=colour, lw=0.9, alpha=0.8,
+                            label=f"{label}, {e}" if k == 0 else None)
+        ax.set_title(title), ax.set_xlabel("t after contact [ms]"), ax.set_ylabel("depth below contact [mm]")
+        ax.invert_yaxis()
+        if ax.lines:
+            ax.legend(fontsize="small")
+    fig.tight_layout()
+    fig.savefig(DOCS / "fig_friction_spin.png", dpi=120)
+    plt.close(fig)
 
 
 def main(argv=None):
