@@ -35,10 +35,9 @@
 #                                                  # .device/base_walls (one round), compact against column rows
 #   bash tools/gpu_checks.sh issue36 OUT [SECONDS] # issue 36 items 2-5 (default 560 s): the precision decision's
 #                                                  # runs, 10^6 against .device/base_refactor (79e4b81), the CUDA
-#                                                  # pool, 10^4 and 10^5 against .device/base_fixed (e2e6322); copy
-#                                                  # each base with `git archive C demwarp kernels benchmarks/throughput.py
-#                                                  # benchmarks/data/tile.npz | tar x -C .device/base_...` and carry it;
-#                                                  # with a short SECONDS it runs what fits, in that order
+#                                                  # pool, 10^4 and 10^5 against .device/base_fixed (e2e6322); both
+#                                                  # bases made by tools/device_parts.sh (git archive copies), and
+#                                                  # carried; with a short SECONDS it runs what fits, in that order
 #   bash tools/gpu_checks.sh scale OUT        # issue 21: compact rows in float32 at 10^5, 10^6, 10^7, 4·10^7 and
 #                                                  # 10^8 grains (~10 min)
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
