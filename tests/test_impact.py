@@ -136,6 +136,16 @@ def test_crater_diameter_of_a_synthetic_surface(rim):
     assert analysis.crater_diameter(prof_r, prof_h) == pytest.approx(2 * rim, abs=0.0004)
 
 
+def test_a_bump_of_the_crater_floor_is_not_the_rim():
+    """The profile of a frictionless reduced-scale impact (run-7fc38d19f9, 1.4 mm rings [mm]): the ring next to
+    the axis, of a few columns, stands above the floor just outside it; the rim is the crest at 13 mm, D_c about
+    26.6 mm, not 4.4 mm."""
+    r = 0.7e-3 + 1.4e-3 * np.arange(15)
+    h = 1e-3 * np.array([21.05, 22.62, 21.42, 21.74, 21.96, 22.34, 22.51, 22.69, 22.76, 22.83, 22.67, 22.66, 22.67,
+                         22.54, 22.53])
+    assert analysis.crater_diameter(r, h) == pytest.approx(0.0266, abs=0.0014)
+
+
 def test_the_rim_is_the_ejectas_crest_not_a_pile_at_the_wall():
     """A profile with its rim at 30 mm, a dip, then a higher pile of ejecta against the wall at 58 mm (the study's
     h = 1 m impact): D_c is the rim's, 60 mm, not the wall's."""
