@@ -146,6 +146,16 @@ def test_a_bump_of_the_crater_floor_is_not_the_rim():
     assert analysis.crater_diameter(r, h) == pytest.approx(0.0266, abs=0.0014)
 
 
+def test_a_level_blanket_keeps_its_first_crest_as_the_rim():
+    """The profile of a spun reduced-scale impact (run-a7b33362a0, 1.4 mm rings [mm]): the crest at 9.1 mm is
+    topped by 0.04 mm three rings out, within the blanket's noise; the rim stays there (D_c about 19 mm, as the
+    same case's other points), not at a crest by the wall (33 mm)."""
+    r = 0.7e-3 + 1.4e-3 * np.arange(15)
+    h = 1e-3 * np.array([21.29, 21.52, 24.64, 23.91, 25.1, 25.89, 26.92, 26.75, 26.3, 26.96, 26.04, 27.02, 26.68,
+                         26.67, 25.74])
+    assert analysis.crater_diameter(r, h) == pytest.approx(0.0192, abs=0.0014)
+
+
 def test_the_rim_is_the_ejectas_crest_not_a_pile_at_the_wall():
     """A profile with its rim at 30 mm, a dip, then a higher pile of ejecta against the wall at 58 mm (the study's
     h = 1 m impact): D_c is the rim's, 60 mm, not the wall's."""

@@ -62,12 +62,16 @@ def bed_crater_diameter(position, radius, container, *, centre, d_max) -> float:
 
 #: rings outward that a rim must stand above (a bump of the crater's slope is passed within them)
 RIM_RINGS = 3
+#: a ring of those no higher than the rim by this many ring widths does not count as higher: a flat ejecta
+#: blanket (a crater half as wide as its container) is level within its rings' noise, and a crest of it that a
+#: farther ring tops by a few 10 µm is still the rim
+RIM_TOLERANCE = 0.1
 
 
 def crater_diameter(profile_r, profile_h) -> float:
     """Rim-to-rim crater diameter D_c [m]: twice the radius of the rim of the azimuthally averaged profile, the first
-    ring outside the crater's lowest point that stands above the next :data:`RIM_RINGS` rings outward while they
-    stay above the crater's mid-height (halfway between the lowest point and the rim: the crest of the ejecta, not
+    ring outside the crater's lowest point that stands above the next ring and, within :data:`RIM_TOLERANCE`,
+    the next :data:`RIM_RINGS` rings outward while they stay above the crater's mid-height (halfway between the lowest point and the rim: the crest of the ejecta, not
     a pile the ejecta made farther out, at a wall, nor a bump of the crater's floor), or the highest ring outside the
     lowest point where there is no such crest (NaN when the profile has no depression).
 
@@ -80,10 +84,12 @@ def crater_diameter(profile_r, profile_h) -> float:
         return float("nan")
     r, h = r[ok], h[ok]
     k_min = int(np.argmin(h[: max(1, len(h) // 2)]))
+    tol = RIM_TOLERANCE * (r[1] - r[0])
     # (outside a rim lies the ejecta blanket, above the crater's mid-height: a bump of a noisy bottom, a ring of a
     # few columns near the axis, has the crater's floor again just outside it)
-    crests = [k for k in range(k_min + 1, len(h) - RIM_RINGS) if h[k] > h[k - 1]
-              and h[k] >= h[k + 1: k + 1 + RIM_RINGS].max() and h[k + 1: k + 1 + RIM_RINGS].min() > 0.5 * (h[k] + h[k_min])]
+    crests = [k for k in range(k_min + 1, len(h) - RIM_RINGS) if h[k] > h[k - 1] and h[k] >= h[k + 1]
+              and h[k] >= h[k + 1: k + 1 + RIM_RINGS].max() - tol
+              and h[k + 1: k + 1 + RIM_RINGS].min() > 0.5 * (h[k] + h[k_min])]
     k_rim = crests[0] if crests else k_min + int(np.argmax(h[k_min:]))
     if k_rim == k_min or h[k_rim] <= h[k_min]:
         return float("nan")
