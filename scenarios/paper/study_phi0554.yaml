@@ -1,6 +1,7 @@
 # The study campaign on the loosest bed (Table I, first row): phi = 0.554 +- 0.005, reached with a settle at
 # mu = 1.0, mu_r = 0.8 (benchmarks/bed_packing.py on an H100, 2026-12-17: phi 0.550, surface 75.2 mm at full
-# scale; the grains' own friction gives 0.574). One bed, then the impacts in the order the figures need them:
+# scale; the grains' own friction gives 0.574). One bed, then the impacts in the order the figures need them
+# (the spin K_w/K_v = 2 run moved ahead of Fig. 7's pair on 2026-12-22: its claim alone was "not measured"):
 #   Figs. 4a/5 (and the phi = 0.554 series of Figs. 2-3): h = 0.075, 0.1, 0.25, 0.5, 1 m on the axis;
 #   Fig. 7: mu = 0 (every friction and rolling friction zero) and mu_gg = 0 (grain-grain only) at h = 0.075 m,
 #     to rest or 0.2 s (on 2026-12-20 both still sank at 14-39 mm/s at 0.1 s on an H200);
@@ -25,11 +26,11 @@ runs:
   - {stages.impact.projectile.drop_height: 0.075}
   - {stages.impact.projectile.drop_height: 0.25}
   - {stages.impact.projectile.drop_height: 1.0}
+  - {stages.impact.projectile.drop_height: 0.1, stages.impact.projectile.spin: "{ratio: 2.0, axis: [0, 1, 0]}"}
   - {stages.impact.duration: 0.2, stages.impact.projectile.drop_height: 0.075, interactions: "[{between: [sand, sand], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}, {between: [sand, steel], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}, {between: [sand, wall], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}, {between: [steel, wall], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}]"}
   - {stages.impact.duration: 0.2, stages.impact.projectile.drop_height: 0.075, interactions: "[{between: [sand, sand], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}, {between: [sand, steel], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}, {between: [sand, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}, {between: [steel, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}]"}
   - {stages.impact.projectile.drop_height: 0.1}
   - {stages.impact.projectile.drop_height: 0.1, stages.impact.projectile.spin: "{ratio: 0.5, axis: [0, 1, 0]}"}
-  - {stages.impact.projectile.drop_height: 0.1, stages.impact.projectile.spin: "{ratio: 2.0, axis: [0, 1, 0]}"}
   - {stages.impact.projectile.drop_height: 0.5}
   - {stages.impact.projectile.drop_height: 0.1, stages.impact.projectile.spin: "{ratio: 1.0, axis: [0, 1, 0]}"}
   - {stages.impact.projectile.drop_height: 0.1, stages.impact.projectile.spin: "{ratio: 0.1, axis: [0, 1, 0]}"}
