@@ -116,6 +116,23 @@ def test_claims_fail_on_a_table_that_does_not(tmp_path):
         "no: below", verdicts
 
 
+def test_a_longer_window_of_the_same_case_replaces_the_shorter_run(tmp_path):
+    """The frictionless case first ran to 0.1 s while still sinking (D_c and δ unfinished), then again to 0.2 s: the
+    claims stand on the longer run, and the shorter one stays in the runs table, marked."""
+    rows = _study_table()
+    base = rows[0]
+    for r in rows:
+        r["set:stages.impact.duration"] = 0.1
+    (mu0,) = [r for r in rows if r["run"] == "mu0"]
+    rows.append({**mu0, "run": "mu0-long", "set:stages.impact.duration": 0.2})
+    mu0.update(penetration_depth=base["penetration_depth"], crater_diameter=3 * base["crater_diameter"])
+    _write_study(tmp_path, rows)
+    verdicts = _verdicts(study_campaign.figures(tmp_path))
+    assert set(verdicts.values()) == {"yes"}, verdicts
+    text = (tmp_path / "claims.md").read_text()
+    assert "1 replaced by a longer window" in text and "| mu0 (replaced) |" in text and "| mu0-long |" in text
+
+
 def test_the_scales_agree_where_the_same_rule_gives_the_same_verdict(tmp_path):
     """claims.md sets the full-scale claims against the reduced scale's claims.json, judged by the same rules: an
     exponent missed on the other side is no agreement, a ratio within the bounds at both scales is, a case not run

@@ -211,6 +211,24 @@ def load_runs(study=STUDY):
     return rows, traj
 
 
+def current_runs(rows) -> list:
+    """The rows the claims and figures stand on: a run repeated with a longer impact window (the same bed, height,
+    point, spin and friction; ``set:stages.impact.duration``) replaces the shorter one, whose row stays in runs.csv
+    (the friction-off cases of Fig. 7 were still sinking at 0.1 s and run again to 0.2 s)."""
+    def case(r):
+        return (r.get("bed", ""), r["drop_height"], r.get("impact_x", 0.0) or 0.0, r.get("impact_y", 0.0) or 0.0,
+                r.get("spin_ratio", 0.0) or 0.0, _friction_case(r))
+
+    def window(r):
+        w = r.get("set:stages.impact.duration", np.nan)
+        return w if isinstance(w, float) and np.isfinite(w) else 0.0
+
+    longest = {}
+    for r in rows:
+        longest[case(r)] = max(longest.get(case(r), 0.0), window(r))
+    return [r for r in rows if window(r) >= longest[case(r)]]
+
+
 def _friction_case(row) -> str:
     """all (Table III), mu=0 (every friction zero) or mu_gg=0 (grain-grain only) from a row's friction columns."""
     gg = row.get("friction_sand_sand", np.nan)
@@ -570,6 +588,8 @@ def figures(study=STUDY):
     rows, traj = load_runs(study)
     if not rows:
         raise SystemExit(f"error: no runs in {study / 'runs.csv'} yet")
+    every, rows = rows, current_runs(rows)
+    standing = {r["run"] for r in rows}
     plain = plain_rows(rows)
     beds = _bed_groups(plain)
     written = []
@@ -616,7 +636,9 @@ def figures(study=STUDY):
         save(fig, "fig8_spin.png", f"h = 0.1 m, spin about y, {len(spin)} run(s) (asked: K_ω/K_v 0, 0.1, 0.5, 1, 2)")
     table = claims(rows, traj)
     lines = ["# The study's claims against demwarp's full-scale runs", "",
-             f"Drawn by `python tools/study_campaign.py figures` from `runs.csv` ({len(rows)} runs). A claim",
+             f"Drawn by `python tools/study_campaign.py figures` from `runs.csv` ({len(every)} runs"
+             + (f"; {len(every) - len(rows)} replaced by a longer window of the same case" if len(every) > len(rows)
+                else "") + "). A claim",
              "with too few runs says so; why a claim does not hold, and what the runs stand on:",
              "[full_scale.md](full_scale.md). Figures: " + ", ".join(f"[{n}]({n})" for n in written) + ".", "",
              "| fig. | the study's claim | the study's value | demwarp's value | holds? |",
@@ -628,9 +650,9 @@ def figures(study=STUDY):
               ("| run | grains | φ | h [m] | friction | K_ω/K_v | impact point [mm] | δ [mm] | D_c [mm] | t_c [ms] | "
               "a_peak [m/s²] | rebound [µm] | GPU | wall [s] | date |"),
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for r in sorted(rows, key=lambda r: (r["packing_fraction"], r["drop_height"], r.get("spin_ratio", 0.0))):
+    for r in sorted(every, key=lambda r: (r["packing_fraction"], r["drop_height"], r.get("spin_ratio", 0.0))):
         lines.append(
-            f"| {r['run']} | {_count(r.get('grain_count'))} | {r['packing_fraction']:.3f} | {r['drop_height']:g} | {_friction_case(r)} | "
+            f"| {r['run']}{'' if r['run'] in standing else ' (replaced)'} | {_count(r.get('grain_count'))} | {r['packing_fraction']:.3f} | {r['drop_height']:g} | {_friction_case(r)} | "
             f"{r.get('spin_ratio', 0.0) if r.get('spin_ratio', 0.0) == r.get('spin_ratio', 0.0) else 0:.2g} | "
             f"({1e3 * (r.get('impact_x', 0.0) or 0):.0f}, {1e3 * (r.get('impact_y', 0.0) or 0):.0f}) | "
             f"{r['penetration_depth'] * 1e3:.2f} | {r['crater_diameter'] * 1e3:.1f} | "
