@@ -125,7 +125,7 @@ def test_reduced_campaign_scenes_validate():
     bed = load_scene(ROOT / "scenarios" / "reduced" / "bed.yaml")
     assert bed.container.diameter == 0.04 and bed.time_step.seconds == 8e-7 and bed.grains.count == 32000
     beds, impacts = plan(load_sweep(ROOT / "scenarios" / "reduced" / "study_reduced.yaml"))
-    assert not beds and len(impacts) == 50 and not [j for j in impacts if j.get("status") == "invalid"]
+    assert not beds and len(impacts) == 53 and not [j for j in impacts if j.get("status") == "invalid"]
     assert sum("contact.pair_history" in j["overrides"] for j in impacts) == 16
 
 

@@ -3,7 +3,7 @@
 # bed is computed here; it was made with
 #   python -m demwarp.scenario scenarios/reduced/bed.yaml && python benchmarks/reduced_study.py bed-file
 # The cases: h = 0.05 and 0.2 m at eight impact points (the late-time statistics, each point also with
-# contact.pair_history: keep_until_rebuild, LIGGGHTS' bookkeeping), h = 0.02 and 0.1 m at three,
+# contact.pair_history: keep_until_rebuild, LIGGGHTS' bookkeeping), h = 0.1 m at three, h = 0.02 m at six,
 # friction off (mu = 0, mu_gg = 0) at h = 0.05 m and spin about y (K_w/K_v = 0.5, 2) at h = 0.1 m at three. The
 # points lie within 3 mm of the axis (the sphere is 5 mm, the cylinder 40 mm). LIGGGHTS runs the same list from this
 # file (benchmarks/reduced_study.py liggghts), with the same run ids. In slots, on the CPU:
@@ -69,3 +69,8 @@ runs:
   - {stages.impact.projectile.drop_height: 0.05, stages.impact.projectile.position: "[0, 0.003]", interactions: "[{between: [sand, sand], restitution: 0.6, friction: 0.0, rolling_friction: 0.0}, {between: [sand, steel], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}, {between: [sand, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}, {between: [steel, wall], restitution: 0.6, friction: 0.5, rolling_friction: 0.05}]"}
   - {stages.impact.projectile.drop_height: 0.1, stages.impact.projectile.position: "[0, 0.003]", stages.impact.projectile.spin: "{ratio: 0.5, axis: [0, 1, 0]}"}
   - {stages.impact.projectile.drop_height: 0.1, stages.impact.projectile.position: "[0, 0.003]", stages.impact.projectile.spin: "{ratio: 2.0, axis: [0, 1, 0]}"}
+  # h = 0.02 m at three more points (2026-12-22): LIGGGHTS' sphere stopped 8-9 ms later than demwarp's at the first
+  # three (Welch's t 3.2), the one height where the engines' stop times part
+  - {stages.impact.projectile.drop_height: 0.02, stages.impact.projectile.position: "[-0.003, 0]"}
+  - {stages.impact.projectile.drop_height: 0.02, stages.impact.projectile.position: "[0, -0.003]"}
+  - {stages.impact.projectile.drop_height: 0.02, stages.impact.projectile.position: "[0.002, 0.002]"}
