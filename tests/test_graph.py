@@ -94,10 +94,25 @@ def test_rows_that_outgrow_their_slots_rerun_the_block(impact, device, pair_list
         sim.solver.advance(1000)
     assert narrow.contacts.capacity > start or narrow.contacts.compact  # grew on the way
     assert narrow.solver.reruns >= 1
+    assert narrow.contacts.row_slack == (min(narrow.solver.reruns * 2, 10) if narrow.contacts.compact else 0)
     assert wide.contacts.capacity == 64
     a, b = wide.state.to_host(("x", "v", "w")), narrow.state.to_host(("x", "v", "w"))
     for k in a:
         _assert_same(a[k], b[k], pair_list == "full" or _moving(device), k)
+
+
+def test_compact_rows_first_build_lists_every_partner(impact, device, monkeypatch):
+    """The setup's build lays compact rows out from the counts before it (none yet): a row the first fill cut gets
+    its true length, and one it did not cut but whose lay-out left it too narrow is filled again, not cut silently
+    (it was, before 2026-12-22: the projectile ploughed through a bed with half its partners missing)."""
+    monkeypatch.setattr("demwarp.core.history_rows.MIN_CAPACITY", 1)  # the first fill cuts the rows of 2
+    monkeypatch.setattr("demwarp.core.history_rows.ROW_SLACK", 0)  # and lays those of 1 out 0 wide
+    runs = {layout: impact(device, True, pair_list="half", slot_layout=layout) for layout in ("column", "compact")}
+    for sim in runs.values():
+        sim.solver.setup()
+    column, compact = (runs[layout].contacts.history_rows(runs[layout].state) for layout in ("column", "compact"))
+    assert column["count"].sum() > 0 and np.array_equal(column["count"], compact["count"])
+    assert not runs["compact"].contacts._build_error.numpy().any()
 
 
 @pytest.mark.parametrize("pair_list", ["full", "half"])

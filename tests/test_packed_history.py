@@ -72,11 +72,11 @@ def test_rows_laid_out_anew_keep_the_history(bed_simulation, random_bed, tmp_pat
         c.need.assign(need)
         c.lay_out(copy)
         width = np.diff(c.nbr_start.numpy())
-        assert (width[::3] == capacity + 42).all() and c.slots > slots
+        assert (width[::3] == capacity + 40 + c.row_slack).all() and c.slots > slots
         assert np.array_equal(c.need.numpy(), need)  # (kept for a rerun's lay-out until a block runs through)
         c.end_block()
         assert not c.need.numpy().any()
-        assert (width >= c.nbr_count.numpy() + 2).all()
+        assert (width >= c.nbr_count.numpy() + c.row_slack).all()
     else:
         c.lay_out(copy, capacity=capacity + 7)
         assert c.capacity == capacity + 7 and c.slots == st.grain_count * (capacity + 7)

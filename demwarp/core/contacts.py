@@ -81,6 +81,7 @@ class Contacts:
         self.half = half_list(model.pair_list)
         self.layout = resolved_layout(model.slot_layout, device)
         self.compact = self.layout == "compact"
+        self.row_slack = rows_host.ROW_SLACK  # (compact rows: grows as blocks rerun, :meth:`widen_slack`)
         self.slot_stride = n if self.layout == "column" else 1
         self.capacity = 0
         self._scratch = {}
@@ -196,19 +197,24 @@ class Contacts:
         return self.scalar((0.5 * self.skin) ** 2)
 
     def rebuild(self, state, *, overlapping_only=False, packed=None):
-        """Rebuild the list from the current positions, widening the rows first if one would not fit (one host
-        read; the rows are filled twice only when they are widened, through ``packed``, a :class:`PackedHistory`
-        whose buffers are free now, or one for the call)."""
+        """Rebuild the list from the current positions, widening the rows first if one would not fit (a host read
+        per fill; the rows are filled again only when they are widened, through ``packed``, a :class:`PackedHistory`
+        whose buffers are free now, or one for the call). Compact rows may take a third: a row the first fill did
+        not cut is laid out from its old count, and the second may cut it (:attr:`need` then holds its length)."""
         if self.grain_count == 0:
             return
         self.begin_block()
         self._link_cells(state)
         self._fill(state)
-        counts = self._count_max.numpy()
-        if counts[1]:
+        for _ in range(4):
+            counts = self._count_max.numpy()
+            if not counts[1]:
+                break
             self.grow_to_fit(int(counts[0]), packed=packed)
             self._count_max.zero_()
             self._fill(state)
+        else:
+            raise RuntimeError("a neighbour row was still cut after the rows were widened four times")
         self._commit(state, self._build_error, overlapping_only)
 
     def begin_block(self):
@@ -243,7 +249,7 @@ class Contacts:
     def lay_out(self, copy, capacity=None):
         """Lay the rows out anew and unpack ``copy`` (a :class:`PackedHistory` copy whose counts and wall masks are
         this list's now) into them: rows of one width take ``capacity`` slots (None: as they are); compact rows
-        take each count (or :attr:`need`) plus :data:`~demwarp.core.history_rows.ROW_SLACK`. The arrays keep their memory
+        take each count (or :attr:`need`) plus :attr:`row_slack`. The arrays keep their memory
         (captured blocks stay valid) unless the slots change: a wider K, compact rows that outgrew their
         allocation or need less than 1/:data:`COMPACT_SHRINK` of it."""
         if self.compact:
@@ -251,6 +257,12 @@ class Contacts:
         elif capacity is not None and int(capacity) != self.capacity:
             self._allocate_rows(int(capacity))
         PackedHistory.unpack(copy, self)
+
+    def widen_slack(self) -> int:
+        """After a block a compact row outgrew: every row gets ``SLACK_STEP`` more slots of slack (at most
+        ``MAX_ROW_SLACK``, :mod:`~demwarp.core.history_rows`) at its next lay-out. Returns the slack."""
+        self.row_slack = min(self.row_slack + rows_host.SLACK_STEP, max(rows_host.MAX_ROW_SLACK, self.row_slack))
+        return self.row_slack
 
     def _lay_out_compact(self):
         """New starts for compact rows from the counts and :attr:`need`, on the device (a scan and one host read of
@@ -260,7 +272,7 @@ class Contacts:
             return
         self._lengths.zero_()
         _, width = self.refresh_buffers()  # (the rebuild's counts: free between blocks)
-        wp.launch(compact_widths, dim=n, inputs=[self.nbr_count, self.need, rows_host.ROW_SLACK],
+        wp.launch(compact_widths, dim=n, inputs=[self.nbr_count, self.need, self.row_slack],
                   outputs=[width, self._lengths], device=dev)
         wp.utils.array_scan(width, self.nbr_start[:n], inclusive=False)
         wp.launch(compact_total, dim=1, inputs=[width, n], outputs=[self.nbr_start, self._lengths], device=dev)
@@ -442,9 +454,9 @@ class Contacts:
         index, count, springs = rows_host.rows_with_others(pairs, listed, held_t, held_r)
         k = index.shape[1]
         if self.compact:
-            width = count.astype(np.int64) + rows_host.ROW_SLACK
+            width = count.astype(np.int64) + self.row_slack
             starts = np.concatenate(([0], np.cumsum(width)))
-            self._allocate_rows(int(width.max()) if width.size else rows_host.ROW_SLACK, starts=starts,
+            self._allocate_rows(int(width.max()) if width.size else self.row_slack, starts=starts,
                                 slots=max(int(starts[-1] * COMPACT_GROWTH), 1))
         else:
             self._allocate_rows(k)

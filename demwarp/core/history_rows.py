@@ -17,6 +17,11 @@ GROWTH = 1.25
 #: slots a compact row has beyond its count when it is laid out (before every block): room for the partners the
 #: block's rebuilds add (a row that outgrows it sends the block back to its start, laid out for its true length)
 ROW_SLACK = 2
+#: a block a compact row outgrew gives every row this many more slots of slack, up to :data:`MAX_ROW_SLACK`: a run
+#: whose rows gain partners fast (a projectile ploughing) finds its slack in a few reruns instead of rerunning
+#: block after block (2 slots reran 4 of 8 blocks of 500 steps at 2·10⁴ grains; benchmarks/NOTES.md §31)
+SLACK_STEP = 2
+MAX_ROW_SLACK = 10
 
 
 def capacity_for(longest: int) -> int:

@@ -363,7 +363,11 @@ class Solver:
         self.error.zero_()
         if not c.compact:
             c.grow_to_fit(largest, copy=restore["history"])
-        log.info("neighbour rows grew to %d slots (a row of %d partners); the block runs again", c.capacity, largest)
+            log.info("neighbour rows grew to %d slots (a row of %d partners); the block runs again", c.capacity,
+                     largest)
+        else:
+            log.info("a row outgrew its slots; compact rows now keep %d slots of slack; the block runs again",
+                     c.widen_slack())
 
     def _grow_if_nearly_full(self):
         """Widen rows of one width before a block when the last block's longest row filled more than
