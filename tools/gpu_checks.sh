@@ -38,12 +38,12 @@
 #                                                  # pool, 10^4 and 10^5 against .device/base_fixed (e2e6322); both
 #                                                  # bases made by tools/device_parts.sh (git archive copies), and
 #                                                  # carried; with a short SECONDS it runs what fits, in that order
-#   bash tools/gpu_checks.sh scale OUT        # issue 36 item 4: compact rows, mixed, at 10^7, 4·10^7 and 10^8
-#                                                  # grains (~9 min)
+#   bash tools/gpu_checks.sh scale OUT        # issue 36 item 4: compact rows, mixed, at 10^7 and 4·10^7 (~5 min)
+#   bash tools/gpu_checks.sh scale1e8 OUT     # the same at 10^8 grains, its own call (~9 min)
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e ., or this folder on PYTHONPATH: kernels/ is then linked to demwarp/kernels).
 set -u
-part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick or scale}
+part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick, scale or scale1e8}
 out=${2:?output directory}
 mkdir -p "$out" && out=$(cd "$out" && pwd)  # (absolute: the ab part runs from another folder too)
 # demwarp.kernels is the top-level kernels/ (pyproject's package-dir); with demwarp on PYTHONPATH and not
@@ -189,20 +189,23 @@ issue36)  # issue 36 items 2-5 within SECONDS (default 560), most needed first: 
   [ "$(left)" -gt 100 ] && [ -d .device/base_fixed ] && AB_SIZES="1e4 1e5" ab .device/base_fixed mixed | tail -4 \
     && mv "$out/ab.log" "$out/ab_fixed.log"
   ;;
-scale)  # issue 36 item 4 in one call (~9 min): the default precision, compact rows (they fit 10^8 on an H100) at 10^7
-        # and 4·10^7 (the build and warm-up take about 2.7 s per 10^6 grains on an H200, 2026-12-22: 27 s at 10^7,
-        # and 4·10^7 had no timed step within 135 s), then 10^8 with what is left
+scale)  # issue 36 item 4 (~5 min): the default precision, compact rows (they fit 10^8 on an H100) at 10^7 and 4·10^7;
+        # the build and warm-up take about 2.7 s per 10^6 grains on an H200 (2026-12-22: 27 s at 10^7, and 4·10^7
+        # had no timed step within 135 s)
   gpu_info
-  tp _scale 80 --sizes 1e7 --precision mixed --slot-layout compact --steps 500 | grep "^N="
-  tp _scale_4e7 200 --sizes 4e7 --precision mixed --slot-layout compact --steps 300 --block 150 | grep "^N="
-  tp _scale_1e8 290 --sizes 1e8 --precision mixed --slot-layout compact --steps 200 --block 100 | grep "^N="
+  tp _scale 90 --sizes 1e7 --precision mixed --slot-layout compact --steps 500 | grep "^N="
+  tp _scale_4e7 220 --sizes 4e7 --precision mixed --slot-layout compact --steps 300 --block 150 | grep "^N="
+  ;;
+scale1e8)  # issue 36 item 4, its own call (~9 min): 10^8 grains as above (about 270 s of build expected)
+  gpu_info
+  tp _scale_1e8 560 --sizes 1e8 --precision mixed --slot-layout compact --steps 200 --block 100 | grep "^N="
   ;;
 ab)
   gpu_info
   ab "${3:?BASE: an older copy of demwarp/, kernels/ and benchmarks/}" "${@:4}"
   ;;
 *)
-  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick or scale)" >&2
+  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick, scale or scale1e8)" >&2
   exit 2
   ;;
 esac
