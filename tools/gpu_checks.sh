@@ -43,7 +43,8 @@
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e ., or this folder on PYTHONPATH: kernels/ is then linked to demwarp/kernels).
 set -u
-part=${1:?part: throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick, scale or scale1e8}
+parts="throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick, scale or scale1e8"
+part=${1:?part: $parts}
 out=${2:?output directory}
 mkdir -p "$out" && out=$(cd "$out" && pwd)  # (absolute: the ab part runs from another folder too)
 # demwarp.kernels is the top-level kernels/ (pyproject's package-dir); with demwarp on PYTHONPATH and not
@@ -205,7 +206,7 @@ ab)
   ab "${3:?BASE: an older copy of demwarp/, kernels/ and benchmarks/}" "${@:4}"
   ;;
 *)
-  echo "unknown part: $part (throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick, scale or scale1e8)" >&2
+  echo "unknown part: $part ($parts)" >&2
   exit 2
   ;;
 esac

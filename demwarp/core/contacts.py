@@ -261,7 +261,7 @@ class Contacts:
     def widen_slack(self) -> int:
         """After a block a compact row outgrew: every row gets ``SLACK_STEP`` more slots of slack (at most
         ``MAX_ROW_SLACK``, :mod:`~demwarp.core.history_rows`) at its next lay-out. Returns the slack."""
-        self.row_slack = min(self.row_slack + rows_host.SLACK_STEP, max(rows_host.MAX_ROW_SLACK, self.row_slack))
+        self.row_slack = max(self.row_slack, min(self.row_slack + rows_host.SLACK_STEP, rows_host.MAX_ROW_SLACK))
         return self.row_slack
 
     def _lay_out_compact(self):
