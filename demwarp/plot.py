@@ -44,24 +44,51 @@ def _groups(cols, key, digits=3):
     return [(v, values == v) for v in np.unique(values[np.isfinite(values)])]
 
 
+def realisation_means(x, y, cases):
+    """The points of one series with their realisations pooled: the rows that share a case (``cases``: one
+    hashable per row, e.g. its drop height; the off-axis repeats of an impact share it) become one point at the
+    mean of ``x`` and ``y``, with the lowest and highest ``y`` as its bar. Returns (x, y, y − lowest, highest − y,
+    count) as arrays in the cases' sorted order; rows with a non-finite ``x`` or ``y`` are left out."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    keep = np.isfinite(x) & np.isfinite(y)
+    keys = [c for c, k in zip(cases, keep) if k]
+    x, y = x[keep], y[keep]
+    out = []
+    for c in sorted(set(keys)):
+        m = np.array([k == c for k in keys])
+        out.append((x[m].mean(), y[m].mean(), y[m].mean() - y[m].min(), y[m].max() - y[m].mean(), m.sum()))
+    return tuple(np.array(v) for v in zip(*out)) if out else tuple(np.zeros(0) for _ in range(5))
+
+
+def _pooled(ax, x, y, cases, *, fmt="o", label=None):
+    """Draw one series with :func:`realisation_means`: a marker per case and, where a case has several
+    realisations, a bar over their range."""
+    mx, my, lo, hi, _n = realisation_means(x, y, cases)
+    ax.errorbar(mx, my, yerr=[lo, hi], fmt=fmt, label=label)
+
+
 def total_drop_height(cols) -> np.ndarray:
     """H = h + δ [m], the total distance the projectile falls (the study's abscissa in Figs. 2-3)."""
     return cols["drop_height"] + cols["penetration_depth"]
 
 
 def morphology(table, *, grain_density, projectile_density, projectile_diameter, mu_rep=MU_REP,
-               group_by="packing_fraction"):
-    """Fig. 2: crater diameter D_c (a) and penetration depth δ (b) against H = h + δ, one series per value of
-    ``group_by`` (the packing fraction, or a column naming each run's bed), with the correlations of Uehara et al.
-    (Eqs. 7-8) and, for δ, of Seguin et al. (Eq. 11)."""
+               group_by="packing_fraction", gravity=9.81):
+    """Fig. 2: crater diameter D_c (a) and penetration depth δ (b) against H = h + δ, and δ against the impact
+    speed V_p = √(2 g h) (c), one series per value of ``group_by`` (the packing fraction, or a column naming each
+    run's bed), the runs at one drop height pooled (:func:`realisation_means`: the mean, and the realisations'
+    range as a bar), with the correlations of Uehara et al. (Eqs. 7-8) and, for δ, of Seguin et al. (Eq. 11)."""
     cols = as_columns(table)
-    fig, (a, b) = _figure(2)
+    fig, (a, b, c) = _figure(3)
     big_h = total_drop_height(cols)
+    v_p = np.sqrt(2 * gravity * cols["drop_height"])
     h_line = np.linspace(np.nanmin(big_h) * 0.9, np.nanmax(big_h) * 1.1, 50) if np.isfinite(big_h).any() else None
     for phi, m in _groups(cols, group_by):
         label = None if phi is None else f"φ = {phi:.3f}"
-        a.plot(big_h[m] * 1e3, cols["crater_diameter"][m] * 1e3, "o", label=label)
-        b.plot(big_h[m] * 1e3, cols["penetration_depth"][m] * 1e3, "o", label=label)
+        heights = list(cols["drop_height"][m])
+        _pooled(a, big_h[m] * 1e3, cols["crater_diameter"][m] * 1e3, heights, label=label)
+        _pooled(b, big_h[m] * 1e3, cols["penetration_depth"][m] * 1e3, heights, label=label)
+        _pooled(c, v_p[m], cols["penetration_depth"][m] * 1e3, heights, fmt="o-", label=label)
     if h_line is not None:
         a.plot(h_line * 1e3, analysis.uehara_crater_diameter(projectile_density, grain_density, mu_rep,
                                                              projectile_diameter, h_line) * 1e3, "k--",
@@ -72,28 +99,31 @@ def morphology(table, *, grain_density, projectile_density, projectile_diameter,
                * 1e3, "k:", label="Seguin et al. (11)")
     a.set(xlabel="H = h + δ (mm)", ylabel="$D_c$ (mm)", title="(a) crater diameter")
     b.set(xlabel="H = h + δ (mm)", ylabel="δ (mm)", title="(b) penetration depth")
-    for ax in (a, b):
+    c.set(xlabel="$V_p$ (m/s)", ylabel="δ (mm)", title="(c) depth against impact speed")
+    for ax in (a, b, c):
         ax.legend(fontsize="small")
     return fig
 
 
 def depth_collapse(table, *, exponent=4.5, group_by="packing_fraction"):
     """Fig. 3: δ φ^{9/2} against H = h + δ (each run's own φ): the packing fractions collapse on one curve; one
-    series per value of ``group_by``."""
+    series per value of ``group_by``, the runs at one drop height pooled (:func:`realisation_means`)."""
     cols = as_columns(table)
     fig, (ax,) = _figure()
     big_h = total_drop_height(cols)
     for phi, m in _groups(cols, group_by):
-        ax.plot(big_h[m] * 1e3, cols["penetration_depth"][m] * cols["packing_fraction"][m] ** exponent * 1e3, "o",
-                label=None if phi is None else f"φ = {phi:.3f}")
+        _pooled(ax, big_h[m] * 1e3, cols["penetration_depth"][m] * cols["packing_fraction"][m] ** exponent * 1e3,
+                list(cols["drop_height"][m]), label=None if phi is None else f"φ = {phi:.3f}")
     ax.set(xlabel="H = h + δ (mm)", ylabel=r"δ φ$^{9/2}$ (mm)", title="penetration depth collapse")
     ax.legend(fontsize="small")
     return fig
 
 
-def deceleration(trajectories, labels, *, gravity=9.81, drop_heights=None, peaks=None):
-    """Fig. 4: a_y/g against t for each run (a) and, when ``drop_heights`` and ``peaks`` [m/s²] are given,
-    the peak deceleration against V_p² = 2 g h (b) with a linear fit through the origin."""
+def deceleration(trajectories, labels, *, gravity=9.81, drop_heights=None, peaks=None, peak_groups=None):
+    """Fig. 4: a_y/g against t for each run (a) and, when ``drop_heights`` [m] and ``peaks`` [m/s²] are given (one
+    per run, any runs), the peak deceleration against V_p² = 2 g h (b), one series per label of ``peak_groups``
+    (e.g. each run's packing fraction; one series if None), the runs at one height pooled
+    (:func:`realisation_means`), each series with its linear fit through the origin."""
     panels = 2 if drop_heights is not None and peaks is not None else 1
     fig, axes = _figure(panels)
     for tr, label in zip(trajectories, labels):
@@ -101,15 +131,20 @@ def deceleration(trajectories, labels, *, gravity=9.81, drop_heights=None, peaks
     axes[0].set(xlabel="t (ms)", ylabel="$a_y$/g", title="(a) deceleration")
     axes[0].legend(fontsize="small")
     if panels == 2:
-        v2 = 2 * gravity * np.asarray(drop_heights, dtype=float)
-        p = np.asarray(peaks, dtype=float)
-        ok = np.isfinite(p)
-        axes[1].plot(v2, p / gravity, "o")
-        if ok.sum() >= 2:
-            slope = float(np.sum(v2[ok] * p[ok]) / np.sum(v2[ok] ** 2))
-            line = np.linspace(0, v2.max() * 1.05, 20)
-            axes[1].plot(line, slope * line / gravity, "k--", label=f"{slope:.3g} m⁻¹ × $V_p^2$")
-            axes[1].legend(fontsize="small")
+        heights = np.asarray(drop_heights, dtype=float)
+        v2_all, p_all = 2 * gravity * heights, np.asarray(peaks, dtype=float)
+        groups = list(peak_groups) if peak_groups is not None else [None] * len(heights)
+        for group in sorted(set(groups), key=str):
+            m = np.array([g == group for g in groups])
+            v2, p = v2_all[m], p_all[m]
+            _pooled(axes[1], v2, p / gravity, list(heights[m]), label=group)
+            ok = np.isfinite(p)
+            if len(set(v2[ok])) >= 2:
+                slope = float(np.sum(v2[ok] * p[ok]) / np.sum(v2[ok] ** 2))
+                line = np.linspace(0, v2.max() * 1.05, 20)
+                axes[1].plot(line, slope * line / gravity, "--", color="0.3",
+                             label=f"{slope:.3g} m⁻¹ × $V_p^2$" + (f" ({group})" if group else ""))
+        axes[1].legend(fontsize="small")
         axes[1].set(xlabel="$V_p^2$ (m²/s²)", ylabel="peak $a_y$/g", title="(b) peak deceleration")
     return fig
 
@@ -185,24 +220,28 @@ def friction_cases(trajectories, labels):
 
 
 def spin(table, *, axis_key="spin_axis_label"):
-    """Figs. 8 and 10: penetration depth δ (a) and total revolution angle α (b) against K_ω/K_v, one series per
-    spin axis (column ``axis_key``, e.g. "vertical"/"horizontal"; one series if absent)."""
+    """Figs. 8 and 10: crater diameter D_c (a, where the table has it), penetration depth δ (b) and total
+    revolution angle α (c) against K_ω/K_v, one series per spin axis (column ``axis_key``, e.g.
+    "vertical"/"horizontal"; one series if absent), the runs at one ratio pooled (:func:`realisation_means`)."""
     cols = as_columns(table)
-    fig, (a, b) = _figure(2)
+    measures = [("crater_diameter", 1e3, "$D_c$ (mm)", "crater diameter")] if "crater_diameter" in cols else []
+    measures += [("penetration_depth", 1e3, "δ (mm)", "penetration depth"), ("revolution_angle", 1.0, "α (°)",
+                                                                               "revolution angle")]
+    fig, axes = _figure(len(measures))
     labels = [None]
     if axis_key in cols:
         labels = sorted({str(v) for v in cols[axis_key]})
     for lab in labels:
         m = np.ones(len(cols["spin_ratio"]), dtype=bool) if lab is None else np.array(
             [str(v) == lab for v in cols[axis_key]])
-        order = np.argsort(cols["spin_ratio"][m])
-        a.plot(cols["spin_ratio"][m][order], cols["penetration_depth"][m][order] * 1e3, "o-", label=lab)
-        if "revolution_angle" in cols:
-            b.plot(cols["spin_ratio"][m][order], cols["revolution_angle"][m][order], "o-", label=lab)
-    a.set(xlabel=r"$K_\omega/K_v$", ylabel="δ (mm)", title="(a) penetration depth")
-    b.set(xlabel=r"$K_\omega/K_v$", ylabel="α (°)", title="(b) revolution angle")
+        ratios = cols["spin_ratio"][m].astype(float)
+        for ax, (key, scale, _, _) in zip(axes, measures):
+            if key in cols:
+                _pooled(ax, ratios, cols[key][m].astype(float) * scale, list(np.round(ratios, 6)), fmt="o-", label=lab)
+    for i, (ax, (_, _, ylabel, title)) in enumerate(zip(axes, measures)):
+        ax.set(xlabel=r"$K_\omega/K_v$", ylabel=ylabel, title=f"({'abc'[i]}) {title}")
     if labels != [None]:
-        a.legend(fontsize="small")
+        axes[0].legend(fontsize="small")
     return fig
 
 

@@ -84,9 +84,7 @@ class Sweep:
 
 def _text(value) -> str:
     """An override value in --set syntax (YAML text)."""
-    if isinstance(value, str):
-        return value
-    return json.dumps(value)
+    return value if isinstance(value, str) else json.dumps(value)
 
 
 def load_sweep(path, out=None) -> Sweep:
@@ -120,8 +118,7 @@ def load_sweep(path, out=None) -> Sweep:
     keys = list(grid)
     combos = [dict(zip(keys, (_text(v) for v in values))) for values in itertools.product(*grid.values())]
     runs = (combos if grid else []) + [{k: _text(v) for k, v in r.items()} for r in listed]
-    if not runs:
-        runs = [{}]
+    runs = runs or [{}]
     runs = [{**{k: _text(v) for k, v in common.items()}, **r} for r in runs]
     # (``out`` relative to the sweep file's folder, as every path of a scene or sweep file; --out to the current one)
     out_dir = pathlib.Path(out) if out else path.parent / str(raw.get("out", f"runs/sweep-{path.stem}"))
@@ -215,9 +212,9 @@ def _term_with_parent(cmd: list) -> list:
 
 def run_job(job: dict, device: str, after=None, timeout=None) -> dict:
     """Run one scene in a subprocess (a Dask task): writes scene.yaml, overrides.json and, on success, done.json.
-    Returns the job's outcome: status ok / failed / interrupted / skipped, the error line, the wall time. ``after``
-    is the outcome of the bed this run starts from (a failed bed fails the run). After ``timeout`` seconds the run
-    is sent SIGTERM: it checkpoints and stops, and the outcome is "interrupted" (a later call resumes it).
+    Returns the job's outcome: status ok / failed / interrupted / skipped, the error line, the wall time (of every
+    part of a resumed run). ``after`` is the outcome of the bed this run starts from (a failed bed fails the run).
+    After ``timeout`` seconds the run gets SIGTERM: it checkpoints, stops, and is "interrupted" (the next call resumes it).
 
     The run holds a lock on its folder (``.running``, passed down to the scene's process) from start to exit, and
     gets SIGTERM if this process dies: a retry of a lost worker's run waits for that run to checkpoint and stop,
@@ -236,6 +233,8 @@ def run_job(job: dict, device: str, after=None, timeout=None) -> dict:
     scene_path.write_text(yaml.safe_dump(job["scene"], sort_keys=False))
     (out / "overrides.json").write_text(json.dumps(job["overrides"], indent=1))
     t = time.perf_counter()
+    spent = out / "wall_spent.json"  # (the wall time of an interrupted run's parts before this one)
+    before = json.loads(spent.read_text())["wall_s"] if spent.exists() else 0.0
     run_device = worker_device(device)
     with open(out / ".running", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # (an earlier attempt's run, a lost worker's, may still be checkpointing)
@@ -251,10 +250,11 @@ def run_job(job: dict, device: str, after=None, timeout=None) -> dict:
         except subprocess.TimeoutExpired:
             proc.terminate()  # SIGTERM: the scene checkpoints at the end of its step block
             stdout, stderr = proc.communicate()
+            spent.write_text(json.dumps({"wall_s": before + time.perf_counter() - t}))
             return {"id": job["id"], "status": "interrupted", "error": "stopped at --max-time (resumable)",
-                    "wall_s": time.perf_counter() - t}
+                    "wall_s": before + time.perf_counter() - t}
     p = subprocess.CompletedProcess(cmd, proc.returncode, stdout, stderr)
-    wall = time.perf_counter() - t
+    wall = before + time.perf_counter() - t
     if p.returncode != 0:
         lines = [ln for ln in p.stderr.strip().splitlines() if ln.startswith("error:")] or \
             p.stderr.strip().splitlines()[-1:] or [f"exit status {p.returncode}"]

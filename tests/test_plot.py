@@ -80,3 +80,22 @@ def test_heap_figure_of_a_cone():
     m = analysis.angle_of_repose(x, r, Container(shape="floor", material="-"), cell=0.001)
     fig = plot.heap(x, r, cell=0.001, measures=m)
     assert "angle of repose" in fig.axes[0].get_title() and len(fig.axes[0].lines) == 2
+
+
+def test_realisations_pool_into_one_point_with_their_range():
+    """Off-axis repeats of an impact (one drop height) become one point at their mean with their range as the bar;
+    a case run once has no bar; a NaN measure (a superseded one) is left out, not averaged in."""
+    x, y, lo, hi, n = plot.realisation_means([1.0, 1.2, 2.0, 3.0], [10.0, 14.0, 20.0, np.nan], [0.1, 0.1, 0.5, 1.0])
+    assert list(n) == [2, 1] and np.allclose(x, [1.1, 2.0]) and np.allclose(y, [12.0, 20.0])
+    assert np.allclose(lo, [2.0, 0.0]) and np.allclose(hi, [2.0, 0.0])
+    rows = _table() + [{**r, "crater_diameter": r["crater_diameter"] * 1.1} for r in _table()[:4]]
+    fig = plot.morphology(rows, grain_density=2600, projectile_density=7865, projectile_diameter=0.015)
+    _x, y = fig.axes[0].containers[0].lines[0].get_data()
+    assert np.allclose(y, 1.05 * 0.05 * np.array([0.075, 0.25, 0.5, 1.0]) ** 0.25 * 1e3)  # the two realisations' mean
+    assert len(fig.axes) == 3  # (c): δ against V_p
+    table = {"spin_ratio": [0.0, 0.0, 0.5, 2.0], "penetration_depth": [0.016, 0.018, 0.017, 0.02],
+             "crater_diameter": [0.035, 0.037, 0.036, 0.041], "revolution_angle": [0.0, 0.0, 100.0, 400.0]}
+    fig = plot.spin(table)
+    assert [ax.get_title()[:3] for ax in fig.axes] == ["(a)", "(b)", "(c)"]
+    _x, y = fig.axes[0].lines[0].get_data()
+    assert np.allclose(y, [36.0, 36.0, 41.0])  # D_c at K = 0 pooled over its two runs

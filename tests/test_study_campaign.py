@@ -196,3 +196,33 @@ def test_ingest_keeps_one_row_per_run(tmp_path):
     study_campaign.ingest(src, study)
     got, _ = study_campaign.load_runs(study)
     assert got[0]["code_commit"] == "abc1234"
+
+
+def test_a_superseded_measure_is_left_out_and_struck_through(tmp_path):
+    """superseded.csv names a measure taken by code since fixed (the h = 1 m crater read at the wall): the claims
+    and figures leave it out, the runs table strikes it through and gives the reason; a line naming a measure runs.csv
+    lacks stops with the file's name."""
+    walls = [f"r{phi}-1.0" for phi in (0.55, 0.6, 0.63)]
+    rows = _study_table(**{run: {"crater_diameter": 0.119} for run in walls})
+    _write_study(tmp_path, rows)
+    assert _verdicts(study_campaign.figures(tmp_path))["D_c ∝ H^{1/4}"] == "no: above"
+    (tmp_path / "superseded.csv").write_text("run,measure,reason\n" + "".join(
+        f"{run},crater_diameter,the rim at the wall\n" for run in walls))
+    assert set(_verdicts(study_campaign.figures(tmp_path)).values()) == {"yes"}
+    text = (tmp_path / "claims.md").read_text()
+    assert "~~119.0~~" in text and "- r0.55-1.0, crater_diameter: the rim at the wall" in text
+    (tmp_path / "superseded.csv").write_text("run,measure,reason\nr0.55-1.0,crater_width,typo\n")
+    with pytest.raises(SystemExit, match="superseded.csv: no run 'r0.55-1.0' with a measure 'crater_width'"):
+        study_campaign.figures(tmp_path)
+
+
+def test_beds_are_compared_at_the_heights_they_share(tmp_path):
+    """D_c ∝ H^0.2 on every bed, the same curve, but the densest bed run only at the two lowest heights: its
+    D_c/H^{1/4} read over its own heights would sit apart from the others' over all heights; at the shared heights
+    the beds agree."""
+    rows = [r for r in _study_table() if not (r["packing_fraction"] == 0.63 and r["drop_height"] > 0.25)]
+    for r in rows:
+        r["crater_diameter"] = 0.06 * (r["drop_height"] + r["penetration_depth"]) ** 0.2
+    _write_study(tmp_path, rows)
+    (value,) = [v for _, claim, _, v, _ in study_campaign.figures(tmp_path) if claim == "D_c independent of φ"]
+    assert "h = 0.075, 0.25 m, the heights every φ has" in value and "spread 0 %" in value, value

@@ -3,8 +3,10 @@ an earlier sweep whose output is gone (``--skip-done``) — how the study's GPU 
 
 import csv
 import sys
+import time
 from pathlib import Path
 
+import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -71,8 +73,10 @@ def test_a_run_stopped_at_the_slot_end_resumes(tmp_path):
     bed = next(iter(beds.values()))
     first = run_job(bed, "cpu", timeout=6.0)
     assert first["status"] == "interrupted" and "resumable" in first["error"]
+    t = time.perf_counter()
     again = run_job(bed, "cpu")
     assert again["status"] == "ok"
+    assert again["wall_s"] == pytest.approx(first["wall_s"] + time.perf_counter() - t, abs=0.5)  # (both parts)
     assert run_job(impacts[0], "cpu", again)["status"] == "ok"
 
 

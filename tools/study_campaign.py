@@ -36,6 +36,8 @@ except ImportError:
 STUDY = ROOT / "docs" / "study"
 #: samples kept of the projectile's series (every this many steps)
 EVERY = 50
+#: what the figures' bars are (demwarp.plot.realisation_means)
+BARS = "points: the mean of a case's realisations (on and 15 mm off the axis), bars: their range"
 #: the study's impact time t_o = 0.0365 s (Goldman & Umbanhowar's scale for its projectile and grains)
 T_O = 0.0365
 
@@ -203,12 +205,36 @@ def load_runs(study=STUDY):
             except ValueError:
                 row[k] = v
         rows.append(row)
+    _supersede(rows, pathlib.Path(study) / SUPERSEDED)
     traj = {}
     for r in rows:
         p = pathlib.Path(study) / "traj" / f"{r['run']}.npz"
         if p.is_file():
             traj[r["run"]] = read_trajectory(p)
     return rows, traj
+
+
+#: measures of runs.csv known to be wrong, each with its reason (run, measure, reason): a measure taken by code
+#: since fixed, whose run's final state is gone, so it cannot be measured again short of repeating the run
+SUPERSEDED = "superseded.csv"
+
+
+def _supersede(rows, path):
+    """Set each measure that ``path`` (:data:`SUPERSEDED`) names to NaN in ``rows``, in place: the claims and
+    figures leave it out, the runs table shows it struck through (``superseded:<measure>`` keeps the old value,
+    ``superseded`` the reasons, one text). A line naming an unknown run or measure stops with the line's text."""
+    if not path.is_file():
+        return
+    by_run = {r["run"]: r for r in rows}
+    for line in _read(path):
+        row = by_run.get(line.get("run", ""))
+        measure = line.get("measure", "")
+        if row is None or measure not in row:
+            raise SystemExit(f"error: {path.name}: no run {line.get('run')!r} with a measure {measure!r} in runs.csv")
+        row[f"superseded:{measure}"] = row[measure]
+        row[measure] = float("nan")
+        why = f"{measure}: {line.get('reason', '')}"
+        row["superseded"] = f"{row['superseded']}; {why}" if row.get("superseded") else why
 
 
 def current_runs(rows) -> list:
@@ -368,8 +394,12 @@ def claims(rows, traj) -> list:
     out.append(("2a", "D_c ∝ H^{1/4}", "exponent 1/4", f"{b:.3f} ± {2 * se:.3f} (2σ, {ok.sum()} runs)"
                 if np.isfinite(b) else f"{ok.sum()} runs", _sided(np.isfinite(b), side_exponent(b, se) if np.isfinite(b) else "")))
     if len(beds) >= 2:
+        # (compared at the heights every bed has: were D_c ∝ H^b with b ≠ 1/4, a bed run only at low h would read a
+        # prefactor apart from one run at every h)
+        common = set.intersection(*({r["drop_height"] for r in rs} for rs in beds.values()))
         pref = {}
         for phi, rs in beds.items():
+            rs = [r for r in rs if r["drop_height"] in common] if common else rs
             x = np.array([r["drop_height"] + r["penetration_depth"] for r in rs])
             y = np.array([r["crater_diameter"] for r in rs])
             m = np.isfinite(x) & np.isfinite(y)
@@ -378,7 +408,9 @@ def claims(rows, traj) -> list:
         spread = (max(pref.values()) - min(pref.values())) / np.mean(list(pref.values())) if pref else np.nan
         out.append(("2a", "D_c independent of φ", "one curve for every φ",
                     "D_c/H^{1/4} by φ: " + ", ".join(f"{p:.3f}: {v * 1e3:.1f} mm·m^-1/4" for p, v in pref.items())
-                    + f" (spread {100 * spread:.0f} %)", _verdict(True, spread <= 0.10)))
+                    + f" (spread {100 * spread:.0f} %; " + (f"h = {', '.join(f'{h:g}' for h in sorted(common))} m, "
+                                                          "the heights every φ has)" if common else "every h)"),
+                    _verdict(True, spread <= 0.10)))
     else:
         out.append(("2a", "D_c independent of φ", "one curve for every φ", f"{len(beds)} packing fraction(s)",
                     "not measured"))
@@ -437,20 +469,20 @@ def claims(rows, traj) -> list:
         base = cases["all"]
         groups = _bed_groups(base)
         base = groups[min(groups)]
-        d0 = np.mean([r["penetration_depth"] for r in cases["mu=0"]]) / np.mean([r["penetration_depth"] for r in base])
-        c0 = np.mean([r["crater_diameter"] for r in cases["mu=0"]]) / np.mean([r["crater_diameter"] for r in base])
+        d0 = np.nanmean([r["penetration_depth"] for r in cases["mu=0"]]) / np.nanmean([r["penetration_depth"] for r in base])
+        c0 = np.nanmean([r["crater_diameter"] for r in cases["mu=0"]]) / np.nanmean([r["crater_diameter"] for r in base])
         out.append(("7", "δ about 4× larger without friction (μ = 0)", "≈ 4 (75 % smaller with friction)",
                     f"{d0:.2f}", _sided(True, side_ratio(d0, "friction_depth"))))
         out.append(("7", "D_c about 1.5× larger without friction", "≈ 1.5", f"{c0:.2f}",
                     _sided(True, side_ratio(c0, "friction_diameter"))))
         if "mu_gg=0" in cases:
-            dg = np.mean([r["penetration_depth"] for r in cases["mu_gg=0"]]) / \
-                np.mean([r["penetration_depth"] for r in base])
+            dg = np.nanmean([r["penetration_depth"] for r in cases["mu_gg=0"]]) / \
+                np.nanmean([r["penetration_depth"] for r in base])
             out.append(("7", "grain-grain friction decides: μ_gg = 0 ≈ μ = 0", "δ ratio ≈ 4 too", f"{dg:.2f}",
                         _sided(True, side_ratio(dg, "friction_depth"))))
         reb = [r["rebound"] for r in cases["mu=0"]]
-        out.append(("7", "no rebound without friction", "none", f"{np.mean(reb) * 1e6:.1f} µm",
-                    _verdict(True, np.mean(reb) < 0.1 * np.mean([r["rebound"] for r in base]))))
+        out.append(("7", "no rebound without friction", "none", f"{np.nanmean(reb) * 1e6:.1f} µm",
+                    _verdict(True, np.nanmean(reb) < 0.1 * np.nanmean([r["rebound"] for r in base]))))
     else:
         out.append(("7", "δ about 4× and D_c about 1.5× larger without friction", "≈ 4, ≈ 1.5",
                     f"cases run: {sorted(cases)}", "not measured"))
@@ -461,14 +493,14 @@ def claims(rows, traj) -> list:
     k0 = [r for r in spin if not (r.get("spin_ratio", 0.0) > 0)]
     k2 = [r for r in spin if abs(r.get("spin_ratio", 0.0) - 2.0) < 0.05]
     if k0 and k2:
-        dd = np.mean([r["penetration_depth"] for r in k2]) / np.mean([r["penetration_depth"] for r in k0]) - 1
-        dc = np.mean([r["crater_diameter"] for r in k2]) / np.mean([r["crater_diameter"] for r in k0]) - 1
+        dd = np.nanmean([r["penetration_depth"] for r in k2]) / np.nanmean([r["penetration_depth"] for r in k0]) - 1
+        dc = np.nanmean([r["crater_diameter"] for r in k2]) / np.nanmean([r["crater_diameter"] for r in k0]) - 1
         out.append(("8", "δ +40 % at K_ω/K_v = 2 (spin about y)", "+40 %", f"{100 * dd:+.0f} %",
                     _sided(True, side_ratio(1 + dd, "spin_depth"))))
         out.append(("8", "D_c +20 % at K_ω/K_v = 2", "+20 %", f"{100 * dc:+.0f} %",
                     _sided(True, side_ratio(1 + dc, "spin_diameter"))))
-        rb0 = np.mean([r["rebound"] for r in k0])
-        rb2 = np.mean([r["rebound"] for r in k2])
+        rb0 = np.nanmean([r["rebound"] for r in k0])
+        rb2 = np.nanmean([r["rebound"] for r in k2])
         out.append(("10", "spin suppresses the rebound", "Δy_rebound → 0 at high K_ω/K_v",
                     f"{rb0 * 1e6:.0f} µm at 0, {rb2 * 1e6:.0f} µm at 2", _verdict(True, rb2 < 0.5 * rb0)))
     else:
@@ -575,6 +607,12 @@ def scale_agreement(table, reduced=REDUCED_CLAIMS) -> list:
 
 
 # ------------------------------------------------------------------------------------------------ figures
+def _cell(row, key, scale, fmt) -> str:
+    """A runs-table cell: ``row[key]`` × ``scale`` in ``fmt``, struck through where it was superseded."""
+    old = row.get(f"superseded:{key}")
+    return f"~~{old * scale:{fmt}}~~" if old is not None else f"{row.get(key, np.nan) * scale:{fmt}}"
+
+
 def figures(study=STUDY):
     """Redraw the study's figures from ``runs.csv`` (each figure names its runs count) and write ``claims.md``."""
     import matplotlib
@@ -606,16 +644,18 @@ def figures(study=STUDY):
         fig = plot.morphology(plain, grain_density=2600.0, projectile_density=7865.0, projectile_diameter=0.015,
                               group_by="packing_fraction_bed")
         save(fig, "fig2_morphology.png", f"{len(plain)} full-scale runs, {len(beds)} packing fraction(s) "
-                                         "(asked: ≥ 3 φ × ≥ 4 h)")
+                                         f"(asked: ≥ 3 φ × ≥ 4 h)\n{BARS}")
         fig = plot.depth_collapse(plain, group_by="packing_fraction_bed")
-        save(fig, "fig3_depth_collapse.png", f"{len(plain)} runs, {len(beds)} φ")
+        save(fig, "fig3_depth_collapse.png", f"{len(plain)} runs, {len(beds)} φ\n{BARS}")
     loose = sorted((r for r in loose_bed if _on_axis(r) and r["run"] in traj), key=lambda r: r["drop_height"])
     if loose:
         trs = [traj[r["run"]] for r in loose]
         labels = [f"h = {r['drop_height']:g} m" for r in loose]
-        fig = plot.deceleration(trs, labels, drop_heights=[r["drop_height"] for r in loose],
-                                peaks=[r["peak_deceleration"] for r in loose])
-        save(fig, "fig4_deceleration.png", f"φ = {min(beds):.3f}, {len(loose)} heights (asked: ≥ 3)")
+        fig = plot.deceleration(trs, labels, drop_heights=[r["drop_height"] for r in plain],
+                                peaks=[r["peak_deceleration"] for r in plain],
+                                peak_groups=[f"φ = {r['packing_fraction_bed']:.3f}" for r in plain])
+        save(fig, "fig4_deceleration.png", f"(a) φ = {min(beds):.3f}, {len(loose)} heights on the axis (asked: ≥ 3); "
+                                           f"(b) {len(plain)} runs, {len(beds)} φ\n{BARS}")
         fig = plot.velocity(trs, labels)
         save(fig, "fig5_velocity.png", f"φ = {min(beds):.3f}, {len(loose)} heights (asked: ≥ 3)")
     fric = [r for r in rows if abs(r["drop_height"] - 0.075) < 1e-9 and not (r.get("spin_ratio", 0.0) > 0)
@@ -633,7 +673,8 @@ def figures(study=STUDY):
             series.append({**r, "spin_ratio": r["spin_ratio"] if spun else 0.0, "spin_axis_label": "about y",
                            "revolution_angle": r.get("revolution_angle", 0.0) if spun else 0.0})
         fig = plot.spin(series)
-        save(fig, "fig8_spin.png", f"h = 0.1 m, spin about y, {len(spin)} run(s) (asked: K_ω/K_v 0, 0.1, 0.5, 1, 2)")
+        save(fig, "fig8_spin.png", f"h = 0.1 m, spin about y, {len(spin)} run(s) (asked: K_ω/K_v 0, 0.1, 0.5, 1, 2); "
+                                   f"\n{BARS}")
     table = claims(rows, traj)
     lines = ["# The study's claims against demwarp's full-scale runs", "",
              f"Drawn by `python tools/study_campaign.py figures` from `runs.csv` ({len(every)} runs"
@@ -655,10 +696,15 @@ def figures(study=STUDY):
             f"| {r['run']}{'' if r['run'] in standing else ' (replaced)'} | {_count(r.get('grain_count'))} | {r['packing_fraction']:.3f} | {r['drop_height']:g} | {_friction_case(r)} | "
             f"{r.get('spin_ratio', 0.0) if r.get('spin_ratio', 0.0) == r.get('spin_ratio', 0.0) else 0:.2g} | "
             f"({1e3 * (r.get('impact_x', 0.0) or 0):.0f}, {1e3 * (r.get('impact_y', 0.0) or 0):.0f}) | "
-            f"{r['penetration_depth'] * 1e3:.2f} | {r['crater_diameter'] * 1e3:.1f} | "
-            f"{r.get('final_stop_time', np.nan) * 1e3:.1f} | {r['peak_deceleration']:.0f} | "
-            f"{r['rebound'] * 1e6:.0f} | {r.get('device_name', '')} | {r.get('wall_s', np.nan):.0f} | "
+            f"{_cell(r, 'penetration_depth', 1e3, '.2f')} | {_cell(r, 'crater_diameter', 1e3, '.1f')} | "
+            f"{_cell(r, 'final_stop_time', 1e3, '.1f')} | {_cell(r, 'peak_deceleration', 1.0, '.0f')} | "
+            f"{_cell(r, 'rebound', 1e6, '.0f')} | {r.get('device_name', '')} | {r.get('wall_s', np.nan):.0f}"
+            f"{' (after a resume)' if isinstance(r.get('wall_s_note'), str) else ''} | "
             f"{r.get('date', '')} |")
+    gone = [r for r in every if r.get("superseded")]
+    if gone:
+        lines += ["", f"Struck through: a measure left out of the claims and figures ({SUPERSEDED}):"]
+        lines += [f"- {r['run']}, {r['superseded']}" for r in gone]
     (study / "claims.md").write_text("\n".join(lines) + "\n")
     print(f"wrote {', '.join(written)} and claims.md in {study}")
     return table
