@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import functools
 import itertools
 import json
 import math
@@ -136,8 +137,9 @@ def build(n_target, device, precision, friction, skin, block, graph, tile_path, 
     return sim
 
 
-def step_bytes(sim, contacts_listed: float, touching: float, walls_listed: float = 0.0) -> float:
-    """The least a step must move through device memory [bytes per grain], counted kernel by kernel.
+def step_bytes(sim, contacts_listed: float, touching: float, walls_listed: float = 0.0) -> dict:
+    """The least a step must move through device memory [bytes per grain], counted kernel by kernel:
+    {"integration": …, "forces": …} (their sum is the step's).
 
     ``contacts_listed`` is the mean row length of the list in use (``walls_listed`` of its slots are walls: an
     index read, no partner gathered), ``touching`` the touching pairs (and wall contacts) per grain, each counted
@@ -163,7 +165,37 @@ def step_bytes(sim, contacts_listed: float, touching: float, walls_listed: float
     springs = 2 * 2 * vec * touching_slots + 2 * vec * (contacts_listed - touching_slots)
     scatter = (2 * vec + 2 * 2 * vec * touching) if half else 0.0  # zero f, t; partner's f, t read and written
     forces = own + (contacts_listed - walls_listed) * partner + 4 * walls_listed + springs + 2 * vec + scatter
-    return integrate + forces
+    return {"integration": integrate, "forces": forces}
+
+
+def copy_bandwidth(device, megabytes=None, repeat=None) -> float:
+    """The device's copy bandwidth [bytes/s], bytes read plus bytes written, of a Warp kernel copying one array
+    of 16-byte vectors into another (``megabytes`` each: 512 on CUDA, well past its caches; 64 on the CPU), timed
+    over ``repeat`` launches: the roofline a step's least bytes (:func:`step_bytes`) are set against."""
+    import warp as wp
+
+    dev = wp.get_device(device)
+    megabytes = megabytes or (512 if dev.is_cuda else 64)
+    repeat = repeat or (20 if dev.is_cuda else 3)
+    n = megabytes * 2**20 // 16
+    src = wp.ones(n, dtype=wp.vec4, device=dev)
+    dst = wp.zeros(n, dtype=wp.vec4, device=dev)
+    kernel = _copy_kernel()
+    seconds = timed(lambda: wp.launch(kernel, dim=n, inputs=[src], outputs=[dst], device=dev), dev, repeat)
+    return 2 * n * 16 / seconds
+
+
+@functools.cache
+def _copy_kernel():
+    """dst[i] = src[i] over 16-byte vectors (one compile per process)."""
+    import warp as wp
+
+    @wp.kernel(module="unique", enable_backward=False)
+    def copy_vec4(src: wp.array(dtype=wp.vec4), dst: wp.array(dtype=wp.vec4)):
+        i = wp.tid()
+        dst[i] = src[i]
+
+    return copy_vec4
 
 
 def timed(fn, device, repeat):
@@ -224,17 +256,28 @@ def phases(sim, repeat):
 
 
 def run_case(n, device, precision, friction, steps, skin, block, graph, tile_path, pair_list="auto",
-             slot_layout="auto"):
+             slot_layout="auto", copy_bps=float("nan")):
+    """One case's record (see the module docstring); ``copy_bps``: the run's :func:`copy_bandwidth` [bytes/s].
+    Each stage before the timed steps prints a progress line (so a run stopped by a time limit shows where)."""
     import warp as wp
 
     t0 = time.perf_counter()
+
+    def progress(what):
+        print(f"  [{n:.3g} {precision}] {what} at {time.perf_counter() - t0:.1f} s", flush=True)
+
     sim = build(n, device, precision, friction, skin, block, graph, tile_path, pair_list, slot_layout)
+    progress(f"built on the host and copied to the device ({sim.state.grain_count} grains)")
     s = sim.solver
     s.advance(2 * block)  # setup, module loads, the graph of a block captured and replayed once
+    wp.synchronize_device(s.device)
+    progress("setup and the first two blocks")
     for _ in range(8):  # warm: until a block replays its graph (rows that grew are a new layout, captured anew)
         if not s.use_graph or s.block_log[-1][1]:
             break
         s.advance(block)
+        wp.synchronize_device(s.device)
+        progress("a warm-up block")
     s.samples.clear()
     wp.synchronize_device(s.device)
     built = time.perf_counter() - t0
@@ -244,6 +287,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     wp.synchronize_device(s.device)
     wall = time.perf_counter() - t
     rebuilds = sim.contacts.rebuilds - rebuilds0
+    progress(f"{steps} timed steps")
     timed_blocks = s.block_log[-min(len(s.block_log), -(-steps // block)):]
     replayed = sum(1 for _, r in timed_blocks if r)
     obs = s.observables()
@@ -265,8 +309,10 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     s.reorder()  # (a run reorders every few thousand steps: its buffers count in the census)
     memory = sim.device_memory()
     pool = memory.pop("device_pool", None)  # (CUDA: Warp's own buffers too; the census is demwarp's arrays)
-    bytes_step = step_bytes(sim, listed, touching, walls_listed)
+    by_kernel = step_bytes(sim, listed, touching, walls_listed)
+    bytes_step = sum(by_kernel.values())
     ms = wall / steps * 1e3
+    forces_s = ph["all_forces"]  # (the force kernel as a step launches it: pairs, walls and projectile)
     record = {
         "grains": n_act, "device": str(s.device), "precision": precision, "friction": friction, "graph": s.use_graph,
         "pair_list": "half" if sim.contacts.half else "full", "slot_layout": sim.contacts.layout,
@@ -279,7 +325,13 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
         "phase_share": {k: v / total for k, v in per_step.items()},
         "rebuild_ms": ph["rebuild"] * 1e3, "frame_to_host_ms": ph["frame_to_host"] * 1e3,
         "min_bytes_per_grain_step": bytes_step,
+        "min_bytes_per_grain_step_by_kernel": by_kernel,
         "achieved_GB_per_s": bytes_step * n_act / (wall / steps) / 1e9,
+        "kernel_GB_per_s": {"integration": by_kernel["integration"] * n_act / ph["integration"] / 1e9,
+                            "forces": by_kernel["forces"] * n_act / forces_s / 1e9},
+        "copy_GB_per_s": copy_bps / 1e9,
+        "roofline_ms_per_step": bytes_step * n_act / copy_bps * 1e3,
+        "roofline_fraction": bytes_step * n_act / copy_bps * 1e3 / ms,
         "memory_bytes": memory, "memory_bytes_per_grain": memory["total"] / n_act,
         "device_pool_bytes_per_grain": pool / n_act if pool is not None else None,
         "build_and_warmup_s": built,
@@ -314,15 +366,18 @@ def main(argv=None):
     graph = {"auto": None, "on": True, "off": False}[a.graph]
     dev = wp.get_device(a.device)
     records = []
+    copy_bps = copy_bandwidth(a.device)
+    print(f"copy bandwidth {copy_bps / 1e9:.0f} GB/s (read + write, {dev.name})", flush=True)
     for prec, fr, n, pl, lay in itertools.product(a.precision, a.friction, a.sizes, a.pair_list, a.slot_layout):
-        r = run_case(int(n), a.device, prec, fr == "on", a.steps, a.skin, a.block, graph, a.tile, pl, lay)
+        r = run_case(int(n), a.device, prec, fr == "on", a.steps, a.skin, a.block, graph, a.tile, pl, lay, copy_bps)
         records.append(r)
         print(f"N={r['grains']:>8} {prec} friction={fr:3} graph={r['graph']!s:5} list={r['pair_list']} slots={r['slot_layout']} "
               f"{r['ms_per_step']:8.3f} ms/step {r['grain_steps_per_s']:.3g} grain-steps/s "
               f"replayed={r['blocks_replayed']}/{r['blocks_timed']} "
               f"rebuilds/1000={r['rebuilds_per_1000_steps']:.1f} listed={r['listed_per_grain']:.1f} "
               f"touching={r['contacts_per_grain']:.2f} mem={r['memory_bytes_per_grain']:.0f} B/grain "
-              f"{r['achieved_GB_per_s']:.0f} GB/s(min) shares="
+              f"{r['achieved_GB_per_s']:.0f} GB/s(min) roofline={r['roofline_ms_per_step']:.3f} ms "
+              f"({r['roofline_fraction']:.0%} of it) shares="
               + " ".join(f"{k}:{v:.0%}" for k, v in r["phase_share"].items()), flush=True)
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)

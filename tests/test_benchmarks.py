@@ -36,5 +36,14 @@ def test_throughput_reports_every_phase(throughput, tmp_path):
     assert record["ms_per_step"] > 0.0 and record["grain_steps_per_s"] > 0.0
     assert record["listed_per_grain"] > record["contacts_per_grain"] > 0.5  # a settled bed: grains touch
     assert record["min_bytes_per_grain_step"] > 100.0
+    kernels = record["min_bytes_per_grain_step_by_kernel"]
+    assert set(kernels) == {"integration", "forces"}
+    assert sum(kernels.values()) == pytest.approx(record["min_bytes_per_grain_step"])
+    # the roofline, measured in the same run: the copy bandwidth and the least time of a step's bytes at it
+    assert record["copy_GB_per_s"] > 0.1
+    assert record["roofline_ms_per_step"] == pytest.approx(
+        record["min_bytes_per_grain_step"] * record["grains"] / (record["copy_GB_per_s"] * 1e9) * 1e3)
+    assert record["roofline_fraction"] == pytest.approx(record["roofline_ms_per_step"] / record["ms_per_step"])
+    assert all(v > 0.0 for v in record["kernel_GB_per_s"].values())
     assert record["memory_bytes_per_grain"] > 500.0
     assert record["projectile_depth_m"] > 0.0

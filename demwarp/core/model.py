@@ -224,7 +224,7 @@ def build_model(scene, grains, *, radius_max=None, needs=StageNeeds()) -> Model:
     mats = [scene.materials[k] for k in names]
     tables = _pair_tables(scene, names, mats)
     walls = container_walls(scene, names)
-    grain_mats = sorted({int(k) for k in grains.material}) if grains.count else []
+    grain_mats = [int(k) for k in np.unique(grains.material)] if grains.count else []  # (sorted; np: 10^8 grains)
     used = _touching_pairs(scene, names, grains, grain_mats, walls, tables["defined"], needs.projectile_materials)
     # friction that a stage puts in force needs the code for it too
     friction = any(tables["mu"][a, b] > 0 for a, b in used) or any(mu > 0 for mu in needs.friction)
