@@ -56,3 +56,24 @@ def test_study_kernels_compile_for_sm90(tmp_path):
     for module in modules:
         paths = wp.compile_aot_module(module, arch=90, use_ptx=False, module_dir=tmp_path)
         assert paths and all(p.exists() and p.stat().st_size > 0 for p in paths), module.name
+
+
+def test_the_force_kernel_keeps_its_register_cap_on_sm90():
+    """benchmarks/cuda_frames.py reads each variant's registers and stack frame from its sm_90 cubin: the force
+    kernel stays within FORCE_KERNEL_REGISTERS (what the occupancy of a launch rests on), and the pairs-only variant
+    carries the smallest frame (walls and projectiles add live values that spill)."""
+    wp = init_warp()
+    from warp._src import context
+
+    if 90 not in getattr(context.runtime, "nvrtc_supported_archs", ()):
+        pytest.skip("this Warp build has no NVRTC for sm_90 (CUDA code cannot be compiled here)")
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import cuda_frames
+    from demwarp.kernels.forces import FORCE_KERNEL_REGISTERS
+
+    figures = {label: cuda_frames.kernel_figures(k) for label, k in cuda_frames.variants() if label.startswith("float32")}
+    assert all(0 < f["registers"] <= FORCE_KERNEL_REGISTERS[wp.float32] for f in figures.values()), figures
+    assert figures["float32: pairs"]["frame"] == min(f["frame"] for f in figures.values()), figures
