@@ -149,20 +149,24 @@ def deceleration(trajectories, labels, *, gravity=9.81, drop_heights=None, peaks
     return fig
 
 
-def velocity(trajectories, labels, *, zoom_after=None):
-    """Fig. 5: V_y(t) for each run, with an inset zoomed on the rebound (V_y > 0 after the first stop), from
-    ``zoom_after`` [s] (default: the earliest first stop of the runs)."""
-    fig, (ax,) = _figure()
-    stops = []
+def velocity(trajectories, labels, *, zoom_after=None, stops=None, t_o=None, gravity=9.81):
+    """Fig. 5: V_y(t) for each run (a), with an inset zoomed on the rebound (V_y > 0 after the first stop), from
+    ``zoom_after`` [s] (default: the earliest first stop of the runs); with ``stops`` (a table of any runs with
+    ``drop_height`` and ``final_stop_time``), the stopping time t_c against V_p = √(2 g h) (b), the runs at one
+    height pooled (:func:`realisation_means`), and the time scale ``t_o`` [s] as a line."""
+    fig, axes = _figure(2 if stops is not None else 1)
+    ax = axes[0]
+    first_stops = []
     for tr, label in zip(trajectories, labels):
         ax.plot(tr.time * 1e3, tr.velocity_y, label=label)
         up = np.nonzero(tr.velocity_y >= 0)[0]
         if up.size:
-            stops.append(tr.time[up[0]])
+            first_stops.append(tr.time[up[0]])
     ax.axhline(0.0, color="0.6", lw=0.8)
-    ax.set(xlabel="t (ms)", ylabel="$V_y$ (m/s)", title="projectile velocity")
+    ax.set(xlabel="t (ms)", ylabel="$V_y$ (m/s)", title="(a) projectile velocity" if stops is not None else
+           "projectile velocity")
     ax.legend(fontsize="small", loc="lower right")
-    t0 = zoom_after if zoom_after is not None else (min(stops) if stops else None)
+    t0 = zoom_after if zoom_after is not None else (min(first_stops) if first_stops else None)
     if t0 is not None:
         inset = ax.inset_axes([0.45, 0.45, 0.5, 0.4])
         top = 0.0
@@ -175,6 +179,14 @@ def velocity(trajectories, labels, *, zoom_after=None):
         inset.set_ylim(-max(top, 1e-4), max(top, 1e-4) * 1.2)
         inset.set_title("rebound", fontsize="small")
         inset.tick_params(labelsize="x-small")
+    if stops is not None:
+        cols = as_columns(stops)
+        h = cols["drop_height"].astype(float)
+        _pooled(axes[1], np.sqrt(2 * gravity * h), cols["final_stop_time"].astype(float) * 1e3, list(h))
+        if t_o is not None:
+            axes[1].axhline(t_o * 1e3, color="k", ls="--", label=f"$t_o$ = {t_o * 1e3:.1f} ms")
+            axes[1].legend(fontsize="small")
+        axes[1].set(xlabel="$V_p$ (m/s)", ylabel="$t_c$ (ms)", title="(b) stopping time", ylim=(0, None))
     return fig
 
 

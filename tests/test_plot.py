@@ -99,3 +99,13 @@ def test_realisations_pool_into_one_point_with_their_range():
     assert [ax.get_title()[:3] for ax in fig.axes] == ["(a)", "(b)", "(c)"]
     _x, y = fig.axes[0].lines[0].get_data()
     assert np.allclose(y, [36.0, 36.0, 41.0])  # D_c at K = 0 pooled over its two runs
+
+
+def test_velocity_figure_with_the_stopping_times():
+    """Fig. 5(b): t_c against V_p, the two runs at one height pooled, with t_o as a line."""
+    stops = [{"drop_height": 0.1, "final_stop_time": 0.036}, {"drop_height": 0.1, "final_stop_time": 0.040},
+             {"drop_height": 0.5, "final_stop_time": 0.038}]
+    fig = plot.velocity([_trajectory()], ["h = 0.1"], stops=stops, t_o=0.0365)
+    x, y = fig.axes[1].containers[0].lines[0].get_data()
+    assert np.allclose(x, np.sqrt(2 * 9.81 * np.array([0.1, 0.5]))) and np.allclose(y, [38.0, 38.0])
+    assert fig.axes[1].lines[-1].get_ydata()[0] == pytest.approx(36.5)

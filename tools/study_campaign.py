@@ -654,10 +654,10 @@ def figures(study=STUDY):
         fig = plot.deceleration(trs, labels, drop_heights=[r["drop_height"] for r in plain],
                                 peaks=[r["peak_deceleration"] for r in plain],
                                 peak_groups=[f"φ = {r['packing_fraction_bed']:.3f}" for r in plain])
-        save(fig, "fig4_deceleration.png", f"(a) φ = {min(beds):.3f}, {len(loose)} heights on the axis (asked: ≥ 3); "
+        save(fig, "fig4_deceleration.png", f"(a) φ = {min(beds):.3f}, {len({r['drop_height'] for r in loose})} heights on the axis (asked: ≥ 3); "
                                            f"(b) {len(plain)} runs, {len(beds)} φ\n{BARS}")
-        fig = plot.velocity(trs, labels)
-        save(fig, "fig5_velocity.png", f"φ = {min(beds):.3f}, {len(loose)} heights (asked: ≥ 3)")
+        fig = plot.velocity(trs, labels, stops=[r for r in loose_bed if np.isfinite(r["final_stop_time"])], t_o=T_O)
+        save(fig, "fig5_velocity.png", f"φ = {min(beds):.3f}, {len({r['drop_height'] for r in loose})} heights on the axis (asked: ≥ 3)\n{BARS}")
     fric = [r for r in rows if abs(r["drop_height"] - 0.075) < 1e-9 and not (r.get("spin_ratio", 0.0) > 0)
             and _on_axis(r) and r["run"] in traj and (_on_bed(r, loose_bed) or _friction_case(r) != "all")]
     if fric:
