@@ -84,6 +84,17 @@ def test_claims_hold_on_a_table_that_follows_the_study(tmp_path):
     assert "| 2a | D_c ∝ H^{1/4} |" in (tmp_path / "claims.md").read_text()
 
 
+def test_a_ratio_claim_gives_its_runs_spread(tmp_path):
+    """A ratio claim states its spread: the lowest and highest ratio of one run of each case (two frictional runs at
+    h = 0.075 m on the loose bed, 10 % apart in δ, under one frictionless run)."""
+    rows = _study_table()
+    rows.append({**rows[0], "run": "r0.55-0.075-x", "impact_x": 0.015,
+                 "penetration_depth": rows[0]["penetration_depth"] * 1.1})
+    _write_study(tmp_path, rows)
+    (value,) = [v for _, c, _, v, _ in study_campaign.figures(tmp_path) if c.startswith("δ about 4×")]
+    assert value == "3.81 (runs' range 3.64-4.00; 1 against 2 runs)", value
+
+
 def test_one_beds_runs_stay_one_bed_across_a_rounding_edge(tmp_path):
     """Each run's bed relaxes to its own φ: runs of the loose bed at 0.553 and 0.555 (either side of a rounding edge) are
     one bed, so each bed still has its four heights and every claim is judged."""

@@ -469,16 +469,15 @@ def claims(rows, traj) -> list:
         base = cases["all"]
         groups = _bed_groups(base)
         base = groups[min(groups)]
-        d0 = np.nanmean([r["penetration_depth"] for r in cases["mu=0"]]) / np.nanmean([r["penetration_depth"] for r in base])
-        c0 = np.nanmean([r["crater_diameter"] for r in cases["mu=0"]]) / np.nanmean([r["crater_diameter"] for r in base])
+        d0, d0_text = _ratio(cases["mu=0"], base, "penetration_depth")
+        c0, c0_text = _ratio(cases["mu=0"], base, "crater_diameter")
         out.append(("7", "δ about 4× larger without friction (μ = 0)", "≈ 4 (75 % smaller with friction)",
-                    f"{d0:.2f}", _sided(True, side_ratio(d0, "friction_depth"))))
-        out.append(("7", "D_c about 1.5× larger without friction", "≈ 1.5", f"{c0:.2f}",
+                    d0_text, _sided(True, side_ratio(d0, "friction_depth"))))
+        out.append(("7", "D_c about 1.5× larger without friction", "≈ 1.5", c0_text,
                     _sided(True, side_ratio(c0, "friction_diameter"))))
         if "mu_gg=0" in cases:
-            dg = np.nanmean([r["penetration_depth"] for r in cases["mu_gg=0"]]) / \
-                np.nanmean([r["penetration_depth"] for r in base])
-            out.append(("7", "grain-grain friction decides: μ_gg = 0 ≈ μ = 0", "δ ratio ≈ 4 too", f"{dg:.2f}",
+            dg, dg_text = _ratio(cases["mu_gg=0"], base, "penetration_depth")
+            out.append(("7", "grain-grain friction decides: μ_gg = 0 ≈ μ = 0", "δ ratio ≈ 4 too", dg_text,
                         _sided(True, side_ratio(dg, "friction_depth"))))
         reb = [r["rebound"] for r in cases["mu=0"]]
         out.append(("7", "no rebound without friction", "none", f"{np.nanmean(reb) * 1e6:.1f} µm",
@@ -493,12 +492,12 @@ def claims(rows, traj) -> list:
     k0 = [r for r in spin if not (r.get("spin_ratio", 0.0) > 0)]
     k2 = [r for r in spin if abs(r.get("spin_ratio", 0.0) - 2.0) < 0.05]
     if k0 and k2:
-        dd = np.nanmean([r["penetration_depth"] for r in k2]) / np.nanmean([r["penetration_depth"] for r in k0]) - 1
-        dc = np.nanmean([r["crater_diameter"] for r in k2]) / np.nanmean([r["crater_diameter"] for r in k0]) - 1
-        out.append(("8", "δ +40 % at K_ω/K_v = 2 (spin about y)", "+40 %", f"{100 * dd:+.0f} %",
-                    _sided(True, side_ratio(1 + dd, "spin_depth"))))
-        out.append(("8", "D_c +20 % at K_ω/K_v = 2", "+20 %", f"{100 * dc:+.0f} %",
-                    _sided(True, side_ratio(1 + dc, "spin_diameter"))))
+        dd, dd_text = _ratio(k2, k0, "penetration_depth", percent=True)
+        dc, dc_text = _ratio(k2, k0, "crater_diameter", percent=True)
+        out.append(("8", "δ +40 % at K_ω/K_v = 2 (spin about y)", "+40 %", dd_text,
+                    _sided(True, side_ratio(dd, "spin_depth"))))
+        out.append(("8", "D_c +20 % at K_ω/K_v = 2", "+20 %", dc_text,
+                    _sided(True, side_ratio(dc, "spin_diameter"))))
         rb0 = np.nanmean([r["rebound"] for r in k0])
         rb2 = np.nanmean([r["rebound"] for r in k2])
         out.append(("10", "spin suppresses the rebound", "Δy_rebound → 0 at high K_ω/K_v",
@@ -507,6 +506,21 @@ def claims(rows, traj) -> list:
         out.append(("8", "δ +40 % and D_c +20 % at K_ω/K_v = 2", "+40 %, +20 %",
                     f"spin runs: {sorted({r.get('spin_ratio', 0.0) for r in spin})}", "not measured"))
     return out
+
+
+def _ratio(over, under, key, percent=False):
+    """(ratio, text): the mean of ``key`` over the rows ``over`` against its mean over ``under``, and the text the
+    claims table shows: the ratio (``percent``: as a change, +22 %) with its spread, the lowest and highest ratio of
+    one run of each, and how many runs there are of each (NaN measures left out)."""
+    a = np.array([r[key] for r in over], dtype=float)
+    b = np.array([r[key] for r in under], dtype=float)
+    a, b = a[np.isfinite(a)], b[np.isfinite(b)]
+    ratio, lo, hi = a.mean() / b.mean(), a.min() / b.max(), a.max() / b.min()
+    if percent:
+        text = f"{100 * (ratio - 1):+.0f} % (runs' range {100 * (lo - 1):+.0f} to {100 * (hi - 1):+.0f} %"
+    else:
+        text = f"{ratio:.2f} (runs' range {lo:.2f}-{hi:.2f}"
+    return float(ratio), text + f"; {a.size} against {b.size} runs)"
 
 
 def _count(value) -> str:
