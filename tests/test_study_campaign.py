@@ -237,3 +237,17 @@ def test_beds_are_compared_at_the_heights_they_share(tmp_path):
     _write_study(tmp_path, rows)
     (value,) = [v for _, claim, _, v, _ in study_campaign.figures(tmp_path) if claim == "D_c independent of φ"]
     assert "h = 0.075, 0.25 m, the heights every φ has" in value and "spread 0 %" in value, value
+
+
+def test_a_slot_of_two_sweeps_packs_one_table(tmp_path):
+    """tools/gpu_checks.sh study runs several sweeps in one slot, each packed into the slot's folder: the table keeps
+    every sweep's rows (a run in both takes the later sweep's row)."""
+    for name, runs in (("a", [("r1", "interrupted"), ("r2", "pending")]), ("b", [("r3", "pending"), ("r1", "failed")])):
+        (tmp_path / name).mkdir()
+        with open(tmp_path / name / "table.csv", "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=["run", "status"])
+            w.writeheader()
+            w.writerows({"run": run, "status": status} for run, status in runs)
+        study_campaign.pack(tmp_path / name, tmp_path / "slot")
+    rows = study_campaign._read(tmp_path / "slot" / "table.csv")
+    assert {r["run"]: r["status"] for r in rows} == {"r1": "failed", "r2": "pending", "r3": "pending"}

@@ -16,8 +16,8 @@
 #   bash tools/gpu_checks.sh late_tests OUT ARGS... # the same for at most 400 s, then the CUDA tests (150 s)
 #   bash tools/gpu_checks.sh beds OUT ARGS... # issue 17: benchmarks/bed_packing.py ARGS (packing fraction
 #                                                  # against the settle friction)
-#   bash tools/gpu_checks.sh study OUT SWEEP [SECONDS] # issue 17: a slot of a study sweep (default 540 s),
-#                                                  # packed into OUT (table and trajectories)
+#   bash tools/gpu_checks.sh study OUT SWEEP[,SWEEP...] [SECONDS] # issue 17: a slot of the study sweeps, in turn
+#                                                  # (default 540 s in all), packed into OUT (table, trajectories)
 #   bash tools/gpu_checks.sh ab OUT BASE [PRECISION...] # before and after: 10^6 grains (half list, column
 #                                                  # slots) here and in BASE, an older copy of demwarp/, kernels/ and
 #                                                  # benchmarks/, alternately, two rounds (default: float32 mixed)
@@ -67,11 +67,19 @@ cuda_tests() {  # the CUDA half of the test suite, for at most $1 s, to OUT/test
   (cd tests && timeout "$1" python3 -m pytest -q -p no:cacheprovider -k cuda --durations=10 . 2>&1 | tail -40) \
     | tee "$out/tests_cuda.log"
 }
-study_slot() {  # a slot of the study sweep $1 for at most $2 s, packed into OUT (table and trajectories)
-  date -u | tee -a "$out/study.log"
-  python3 -m demwarp.sweep "$1" --scheduler serial --max-time "$2" --skip-done docs/study/runs.csv \
-    --out /tmp/demwarp_study 2>&1 | quiet | tee -a "$out/study.log"
-  python3 tools/study_campaign.py pack /tmp/demwarp_study "$out" 2>&1 | tee -a "$out/study.log"
+study_slot() {  # a slot of the study sweeps $1 (one, or several joined by commas: each in turn while time is left)
+                # for at most $2 s in all, packed into OUT (one table and the trajectories); each sweep's runs and bed
+                # under /tmp/demwarp_study_<its name>, where the next call on the same machine goes on
+  local budget=$2 start=$SECONDS sweep left where
+  for sweep in ${1//,/ }; do
+    left=$(( budget - (SECONDS - start) ))
+    [ "$left" -gt 60 ] || break
+    where=/tmp/demwarp_study_$(basename "$sweep" .yaml)
+    date -u | tee -a "$out/study.log"
+    python3 -m demwarp.sweep "$sweep" --scheduler serial --max-time "$left" --skip-done docs/study/runs.csv \
+      --out "$where" 2>&1 | quiet | tee -a "$out/study.log"
+    python3 tools/study_campaign.py pack "$where" "$out" 2>&1 | tee -a "$out/study.log"
+  done
 }
 ab() {  # before and after: BASE ($1) and this tree alternately, two rounds, for each precision (${@:2}; default
         # float32 mixed), at the sizes AB_SIZES (default 1e6), to OUT/ab.log

@@ -44,7 +44,8 @@ T_O = 0.0365
 
 # ------------------------------------------------------------------------------------------------ pack and ingest
 def pack(sweep_out, dest):
-    """Copy a sweep's ``table.csv`` and each finished run's trajectory (decimated) into ``dest``."""
+    """Copy a sweep's ``table.csv`` and each finished run's trajectory (decimated) into ``dest``; a table already
+    in ``dest`` (a slot that ran several sweeps) keeps its rows, a run of both taking this sweep's row."""
     from demwarp.results import open_result
 
     sweep_out, dest = pathlib.Path(sweep_out), pathlib.Path(dest)
@@ -52,8 +53,9 @@ def pack(sweep_out, dest):
     table = sweep_out / "table.csv"
     if not table.is_file():
         raise SystemExit(f"error: no table.csv in {sweep_out}")
-    shutil.copy(table, dest / "table.csv")
     rows = _read(table)
+    before = {r["run"]: r for r in _read(dest / "table.csv")} if (dest / "table.csv").is_file() else {}
+    _write(dest / "table.csv", list({**before, **{r["run"]: r for r in rows}}.values()))
     for row in rows:
         result = sweep_out / "runs" / row["run"] / "result.h5"
         if row.get("status") != "ok" or not result.is_file():
