@@ -16,8 +16,9 @@
 #   bash tools/gpu_checks.sh late_tests OUT ARGS... # the same for at most 400 s, then the CUDA tests (150 s)
 #   bash tools/gpu_checks.sh beds OUT ARGS... # issue 17: benchmarks/bed_packing.py ARGS (packing fraction
 #                                                  # against the settle friction)
-#   bash tools/gpu_checks.sh study OUT SWEEP[,SWEEP...] [SECONDS] # issue 17: a slot of the study sweeps, in turn
-#                                                  # (default 540 s in all), packed into OUT (table, trajectories)
+#   bash tools/gpu_checks.sh study OUT SWEEP[@S][,SWEEP[@S]...] [SECONDS] # issue 17: a slot of the study sweeps
+#                                                  # in turn (each at most S s; 540 s in all by default), packed
+#                                                  # into OUT (table, trajectories)
 #   bash tools/gpu_checks.sh ab OUT BASE [PRECISION...] # before and after: 10^6 grains (half list, column
 #                                                  # slots) here and in BASE, an older copy of demwarp/, kernels/ and
 #                                                  # benchmarks/, alternately, two rounds (default: float32 mixed)
@@ -67,12 +68,15 @@ cuda_tests() {  # the CUDA half of the test suite, for at most $1 s, to OUT/test
   (cd tests && timeout "$1" python3 -m pytest -q -p no:cacheprovider -k cuda --durations=10 . 2>&1 | tail -40) \
     | tee "$out/tests_cuda.log"
 }
-study_slot() {  # a slot of the study sweeps $1 (one, or several joined by commas: each in turn while time is left)
-                # for at most $2 s in all, packed into OUT (one table and the trajectories); each sweep's runs and bed
-                # under /tmp/demwarp_study_<its name>, where the next call on the same machine goes on
-  local budget=$2 start=$SECONDS sweep left where
-  for sweep in ${1//,/ }; do
+study_slot() {  # a slot of the study sweeps $1 (one, or several joined by commas: each in turn while time is left;
+                # SWEEP@S gives that sweep at most S s) for at most $2 s in all, packed into OUT (one table and the
+                # trajectories); each sweep's runs and bed under /tmp/demwarp_study_<its name>, where the next call
+                # on the same machine goes on
+  local budget=$2 start=$SECONDS item sweep left where
+  for item in ${1//,/ }; do
+    sweep=${item%@*}
     left=$(( budget - (SECONDS - start) ))
+    [ "$item" != "$sweep" ] && [ "${item#*@}" -lt "$left" ] && left=${item#*@}
     [ "$left" -gt 60 ] || break
     where=/tmp/demwarp_study_$(basename "$sweep" .yaml)
     date -u | tee -a "$out/study.log"
