@@ -5,7 +5,8 @@
 Warp's NVRTC compiles each variant to an sm_90 cubin here; the cubin's ``.nv.info`` section holds, per function,
 its register count (EIATTR_REGCOUNT) and its stack frame in bytes (EIATTR_FRAME_SIZE): at the register cap
 (``demwarp.kernels.forces.FORCE_KERNEL_REGISTERS``) a larger frame means values spilled to local memory, which
-every thread of the launch carries, whether it takes the branch that needs them or not (benchmarks/NOTES.md §32).
+every thread of the launch carries, whether it takes the branch that needs them or not (benchmarks/NOTES.md §32);
+the registers set how many threads an SM holds at once (:func:`occupancy`).
 """
 
 from __future__ import annotations
@@ -59,6 +60,19 @@ def cubin_functions(data: bytes) -> dict:
     return out
 
 
+#: sm_90 (H100, H200) per SM: registers, threads; registers are given to a warp in units of 256
+SM90_REGISTERS, SM90_THREADS, REGISTER_UNIT = 65536, 2048, 256
+
+
+def occupancy(registers: int, block: int = 256) -> float:
+    """The share of an sm_90 SM's 2048 threads that blocks of ``block`` threads (Warp's default) at ``registers``
+    per thread can hold at once, from the registers alone (the kernels use no shared memory)."""
+    per_warp = -(-registers * 32 // REGISTER_UNIT) * REGISTER_UNIT
+    warps = SM90_REGISTERS // per_warp
+    blocks = min(warps // (block // 32), SM90_THREADS // block)
+    return blocks * block / SM90_THREADS
+
+
 def kernel_figures(kernel, arch: int = 90) -> dict:
     """{"registers", "frame", "cubin_bytes"} of ``kernel``'s forward function compiled for ``arch``."""
     import warp as wp
@@ -96,10 +110,10 @@ def main():
     init_warp()
     if 90 not in getattr(context.runtime, "nvrtc_supported_archs", ()):
         raise SystemExit("error: this Warp build has no NVRTC for sm_90")
-    print("| force kernel variant (sm_90) | registers | stack frame [B] |\n| --- | --- | --- |")
+    print("| force kernel variant (sm_90) | registers | stack frame [B] | occupancy (registers) |\n| --- | --- | --- | --- |")
     for label, kernel in variants():
         f = kernel_figures(kernel)
-        print(f"| {label} | {f['registers']} | {f['frame']} |", flush=True)
+        print(f"| {label} | {f['registers']} | {f['frame']} | {occupancy(f['registers']):.1%} |", flush=True)
 
 
 if __name__ == "__main__":

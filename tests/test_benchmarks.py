@@ -47,3 +47,14 @@ def test_throughput_reports_every_phase(throughput, tmp_path):
     assert all(v > 0.0 for v in record["kernel_GB_per_s"].values())
     assert record["memory_bytes_per_grain"] > 500.0
     assert record["projectile_depth_m"] > 0.0
+
+
+def test_register_occupancy_on_sm90():
+    """benchmarks/cuda_frames.occupancy against the CUDA occupancy calculator's figures for sm_90 at 256 threads a
+    block: 32 registers fill an SM, 64 half of it, the force kernel's cap of 80 holds three blocks (37.5 %), 128 two."""
+    sys.path.insert(0, str(BENCHMARKS))
+    try:
+        import cuda_frames
+    finally:
+        sys.path.remove(str(BENCHMARKS))
+    assert [cuda_frames.occupancy(r) for r in (32, 64, 80, 128, 255)] == [1.0, 0.5, 0.375, 0.25, 0.125]
