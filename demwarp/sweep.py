@@ -233,8 +233,7 @@ def run_job(job: dict, device: str, after=None, timeout=None) -> dict:
     scene_path.write_text(yaml.safe_dump(job["scene"], sort_keys=False))
     (out / "overrides.json").write_text(json.dumps(job["overrides"], indent=1))
     t = time.perf_counter()
-    spent = out / "wall_spent.json"  # (the wall time of an interrupted run's parts before this one)
-    before = json.loads(spent.read_text())["wall_s"] if spent.exists() else 0.0
+    spent, before = out / "wall_spent.json", 0.0  # (the wall time of an interrupted run's parts before this one)
     run_device = worker_device(device)
     with open(out / ".running", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # (an earlier attempt's run, a lost worker's, may still be checkpointing)
@@ -243,6 +242,7 @@ def run_job(job: dict, device: str, after=None, timeout=None) -> dict:
                "--overwrite", "--device", run_device]
         if (out / "checkpoint.h5").exists() and (out / "result.h5").exists():  # an interrupted run: continue it
             cmd = [sys.executable, "-m", "demwarp.scenario", "--quiet", "--resume", str(out), "--device", run_device]
+            before = json.loads(spent.read_text())["wall_s"] if spent.exists() else 0.0  # (read under the lock)
         proc = subprocess.Popen(_term_with_parent(cmd), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                 pass_fds=(lock.fileno(),))
         try:
@@ -250,9 +250,9 @@ def run_job(job: dict, device: str, after=None, timeout=None) -> dict:
         except subprocess.TimeoutExpired:
             proc.terminate()  # SIGTERM: the scene checkpoints at the end of its step block
             stdout, stderr = proc.communicate()
-            spent.write_text(json.dumps({"wall_s": before + time.perf_counter() - t}))
-            return {"id": job["id"], "status": "interrupted", "error": "stopped at --max-time (resumable)",
-                    "wall_s": before + time.perf_counter() - t}
+            wall = before + time.perf_counter() - t
+            spent.write_text(json.dumps({"wall_s": wall}))
+            return {"id": job["id"], "status": "interrupted", "error": "stopped at --max-time (resumable)", "wall_s": wall}
     p = subprocess.CompletedProcess(cmd, proc.returncode, stdout, stderr)
     wall = before + time.perf_counter() - t
     if p.returncode != 0:
