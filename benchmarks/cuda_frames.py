@@ -26,7 +26,7 @@ EIATTR = {0x2F: "registers", 0x11: "frame"}  # (EIATTR_REGCOUNT, EIATTR_FRAME_SI
 
 
 def _sections(data: bytes) -> dict:
-    """{name: (offset, size, link)} of an ELF64 file's sections."""
+    """{name: (offset, size, link, index)} of an ELF64 file's sections."""
     shoff, = struct.unpack_from("<Q", data, 0x28)
     entsize, count, names = struct.unpack_from("<HHH", data, 0x3A)
     heads = [struct.unpack_from("<IIQQQQIIQQ", data, shoff + i * entsize) for i in range(count)]
@@ -74,14 +74,14 @@ def occupancy(registers: int, block: int = 256) -> float:
 
 
 def kernel_figures(kernel, arch: int = 90) -> dict:
-    """{"registers", "frame", "cubin_bytes"} of ``kernel``'s forward function compiled for ``arch``."""
+    """{"registers", "frame"} of ``kernel``'s forward function compiled for ``arch``."""
     import warp as wp
 
     with tempfile.TemporaryDirectory() as d:
         (path,) = wp.compile_aot_module(kernel.module, arch=arch, use_ptx=False, module_dir=d)
         data = pathlib.Path(path).read_bytes()
     (figures,) = [v for k, v in cubin_functions(data).items() if k.endswith("kernel_forward")]
-    return {**figures, "cubin_bytes": len(data)}
+    return figures
 
 
 def variants():
@@ -97,9 +97,6 @@ def variants():
                                      ("pairs, walls, projectiles", True, True)):
             yield f"{prec}: {label}", forces.make_grain_force_kernel(wp.float32, epsd2, True, walls, bodies, True,
                                                                      compensated)
-        if hasattr(forces, "make_wall_projectile_kernel"):  # (the split kernels' second)
-            yield f"{prec}: walls, projectiles (second kernel)", forces.make_wall_projectile_kernel(
-                wp.float32, epsd2, True, True, True, True, compensated)
 
 
 def main():

@@ -312,7 +312,6 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     by_kernel = step_bytes(sim, listed, touching, walls_listed)
     bytes_step = sum(by_kernel.values())
     ms = wall / steps * 1e3
-    forces_s = ph["all_forces"]  # (the force kernel as a step launches it: pairs, walls and projectile)
     record = {
         "grains": n_act, "device": str(s.device), "precision": precision, "friction": friction, "graph": s.use_graph,
         "pair_list": "half" if sim.contacts.half else "full", "slot_layout": sim.contacts.layout,
@@ -328,7 +327,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
         "min_bytes_per_grain_step_by_kernel": by_kernel,
         "achieved_GB_per_s": bytes_step * n_act / (wall / steps) / 1e9,
         "kernel_GB_per_s": {"integration": by_kernel["integration"] * n_act / ph["integration"] / 1e9,
-                            "forces": by_kernel["forces"] * n_act / forces_s / 1e9},
+                            "forces": by_kernel["forces"] * n_act / ph["all_forces"] / 1e9},  # (as a step runs it)
         "copy_GB_per_s": copy_bps / 1e9,
         "roofline_ms_per_step": bytes_step * n_act / copy_bps * 1e3,
         "roofline_fraction": bytes_step * n_act / copy_bps * 1e3 / ms,

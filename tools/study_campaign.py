@@ -302,17 +302,6 @@ def _on_bed(row, group, gap=BED_GAP) -> bool:
     return bool(phis) and min(phis) - gap <= row["packing_fraction"] <= max(phis) + gap
 
 
-def _mean_by_height(rows, key):
-    """{h: (mean, half range, n)} of ``key`` over the rows at each drop height."""
-    out = {}
-    for h in sorted({r["drop_height"] for r in rows}):
-        v = np.array([r[key] for r in rows if r["drop_height"] == h], dtype=float)
-        v = v[np.isfinite(v)]
-        if v.size:
-            out[h] = (float(v.mean()), float(0.5 * (v.max() - v.min())), int(v.size))
-    return out
-
-
 def _power_fit(x, y):
     """(exponent, its standard error) of y = a x^b by least squares in logs."""
     x, y = np.log(np.asarray(x, float)), np.log(np.asarray(y, float))
@@ -666,14 +655,14 @@ def figures(study=STUDY):
     loose = sorted((r for r in loose_bed if _on_axis(r) and r["run"] in traj), key=lambda r: r["drop_height"])
     if loose:
         trs = [traj[r["run"]] for r in loose]
+        on_axis = f"φ = {min(beds):.3f}, {len({r['drop_height'] for r in loose})} heights on the axis (asked: ≥ 3)"
         labels = [f"h = {r['drop_height']:g} m" for r in loose]
         fig = plot.deceleration(trs, labels, drop_heights=[r["drop_height"] for r in plain],
                                 peaks=[r["peak_deceleration"] for r in plain],
                                 peak_groups=[f"φ = {r['packing_fraction_bed']:.3f}" for r in plain])
-        save(fig, "fig4_deceleration.png", f"(a) φ = {min(beds):.3f}, {len({r['drop_height'] for r in loose})} heights on the axis (asked: ≥ 3); "
-                                           f"(b) {len(plain)} runs, {len(beds)} φ\n{BARS}")
+        save(fig, "fig4_deceleration.png", f"(a) {on_axis}; (b) {len(plain)} runs, {len(beds)} φ\n{BARS}")
         fig = plot.velocity(trs, labels, stops=[r for r in loose_bed if np.isfinite(r["final_stop_time"])], t_o=T_O)
-        save(fig, "fig5_velocity.png", f"φ = {min(beds):.3f}, {len({r['drop_height'] for r in loose})} heights on the axis (asked: ≥ 3)\n{BARS}")
+        save(fig, "fig5_velocity.png", f"{on_axis}\n{BARS}")
     fric = [r for r in rows if abs(r["drop_height"] - 0.075) < 1e-9 and not (r.get("spin_ratio", 0.0) > 0)
             and _on_axis(r) and r["run"] in traj and (_on_bed(r, loose_bed) or _friction_case(r) != "all")]
     if fric:
@@ -689,7 +678,7 @@ def figures(study=STUDY):
             series.append({**r, "spin_ratio": r["spin_ratio"] if spun else 0.0, "spin_axis_label": "about y",
                            "revolution_angle": r.get("revolution_angle", 0.0) if spun else 0.0})
         fig = plot.spin(series)
-        save(fig, "fig8_spin.png", f"h = 0.1 m, spin about y, {len(spin)} run(s) (asked: K_ω/K_v 0, 0.1, 0.5, 1, 2); "
+        save(fig, "fig8_spin.png", f"h = 0.1 m, spin about y, {len(spin)} run(s) (asked: K_ω/K_v 0, 0.1, 0.5, 1, 2)"
                                    f"\n{BARS}")
     table = claims(rows, traj)
     lines = ["# The study's claims against demwarp's full-scale runs", "",
