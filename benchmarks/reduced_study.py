@@ -22,7 +22,8 @@ sample (``projectile.npz``).
 **The analysis** (:func:`measure`), the same for both engines: the measures of
 :func:`demwarp.analysis.projectile_metrics` (δ, rebound, the stopping times, the peak deceleration) from the
 projectile's samples, the surface height of the bed file (:func:`demwarp.analysis.flat_surface_height`), the
-crater diameter from the final grains (:func:`demwarp.analysis.crater_profile`), the instant the speed stays below
+crater diameter from the final grains (:func:`demwarp.analysis.crater_profile`: at the ejecta's crest and, since
+2026-12-24, where the surface comes back to its height, :func:`demwarp.analysis.crater_level_diameter`), the instant the speed stays below
 1 % of V_p, and the projectile's horizontal speed from 15 to 50 ms after contact (mean and largest).
 Tables: ``docs/study/reduced/demwarp.csv`` and ``benchmarks/liggghts/reduced/results.csv``.
 """
@@ -147,8 +148,9 @@ def measure(time, position, velocity, contact_force, *, surface, radius, mass, g
     out["lateral_speed_max"] = float(lateral.max()) if lateral.size else math.nan
     out["lateral_drift"] = float(np.hypot(*(position[-1, :2] - position[k0, :2])))
     d_max = 2 * float(np.max(grains_radius))
-    out["crater_diameter"] = analysis.bed_crater_diameter(grains_x, grains_radius, container, centre=centre,
-                                                          d_max=d_max)
+    profile = analysis.bed_crater_profile(grains_x, grains_radius, container, centre=centre, d_max=d_max)
+    out["crater_diameter"] = analysis.crater_diameter(*profile)
+    out["crater_diameter_level"] = analysis.crater_level_diameter(*profile, surface)
     out["surface_height"] = surface
     out["impact_speed"] = float(speed[0])
     out["window"] = float(time[-1] - time[k0])

@@ -134,6 +134,19 @@ def test_crater_diameter_of_a_synthetic_surface(rim):
     prof_r, prof_h = analysis.crater_profile(x, r, Container("cylinder", diameter=0.1, material="w"), cell=0.001,
                                              margin=0.001, bin_width=0.001)
     assert analysis.crater_diameter(prof_r, prof_h) == pytest.approx(2 * rim, abs=0.0004)
+    # the bowl meets the undisturbed surface (0.05 m) at its edge, 2 mm inside the rim; read within a ring (1 mm)
+    # of radius: a column's top is its highest grain, so the ring across the edge stands above the bowl's mean
+    assert analysis.crater_level_diameter(prof_r, prof_h, 0.05) == pytest.approx(2 * bowl, abs=0.002)
+
+
+def test_the_level_diameter_needs_a_depression_that_closes():
+    """No ring below the surface, or a profile that never comes back up to it: the level diameter is NaN; a
+    linear rise from 0.04 to 0.06 m over 20 rings of 1 mm crosses 0.05 m at 10.5 mm (D 21 mm)."""
+    r = 0.0005 + 0.001 * np.arange(21)
+    rise = 0.04 + 0.001 * np.arange(21)
+    assert analysis.crater_level_diameter(r, rise, 0.05) == pytest.approx(0.021)
+    assert math.isnan(analysis.crater_level_diameter(r, rise, 0.03))
+    assert math.isnan(analysis.crater_level_diameter(r, rise, 0.07))
 
 
 def test_a_bump_of_the_crater_floor_is_not_the_rim():

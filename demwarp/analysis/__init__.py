@@ -26,7 +26,15 @@ from .correlations import (
     uehara_crater_diameter,
     uehara_depth,
 )
-from .crater import bed_crater_diameter, crater_depth, crater_diameter, crater_profile, surface_height_map
+from .crater import (
+    bed_crater_diameter,
+    bed_crater_profile,
+    crater_depth,
+    crater_diameter,
+    crater_level_diameter,
+    crater_profile,
+    surface_height_map,
+)
 from .energy import effective_modulus, hertz_energy
 from .heap import angle_of_repose, heap_surface
 from .projectile import (
@@ -43,8 +51,8 @@ from .projectile import (
 from .temperature import granular_temperature, temperature_field, temperature_slice
 
 __all__ = [
-    "STOP_FRACTION", "angle_of_repose", "bed_crater_diameter", "bulk_packing_fraction", "column_tops", "container_area", "core_packing_fraction",
-    "crater_depth", "crater_diameter", "crater_profile", "effective_modulus", "final_stop_time",
+    "STOP_FRACTION", "angle_of_repose", "bed_crater_diameter", "bed_crater_profile", "bulk_packing_fraction", "column_tops", "container_area", "core_packing_fraction",
+    "crater_depth", "crater_diameter", "crater_level_diameter", "crater_profile", "effective_modulus", "final_stop_time",
     "flat_surface_height", "froude_inverse", "goldman_time", "granular_temperature", "heap_surface", "hertz_energy", "impact_velocity",
     "inertial_deceleration", "inside_walls", "katsuragi_durian_constants", "katsuragi_durian_depth",
     "projectile_metrics", "revolution_angle", "seguin_depth", "spin_for_ratio", "spin_ratio", "surface_height_map",

@@ -53,11 +53,38 @@ def crater_profile(position, radius, container, *, cell, margin, bin_width, cent
     return (np.arange(nbins) + 0.5) * bin_width, heights
 
 
+def bed_crater_profile(position, radius, container, *, centre, d_max):
+    """The profile the impact stage measures a crater on: :func:`crater_profile` about ``centre`` (x, y) [m] with
+    columns, wall margin and rings all of the largest grain diameter ``d_max`` [m]. Returns (radii, heights) [m]."""
+    return crater_profile(position, radius, container, cell=d_max, margin=d_max, bin_width=d_max, centre=centre)
+
+
 def bed_crater_diameter(position, radius, container, *, centre, d_max) -> float:
-    """D_c [m] of a bed as the impact stage measures it: :func:`crater_diameter` of the profile about ``centre``
-    (x, y) [m] with columns, wall margin and rings all of the largest grain diameter ``d_max`` [m]."""
-    r, prof = crater_profile(position, radius, container, cell=d_max, margin=d_max, bin_width=d_max, centre=centre)
-    return crater_diameter(r, prof)
+    """D_c [m] of a bed as the impact stage measures it: :func:`crater_diameter` of :func:`bed_crater_profile`."""
+    return crater_diameter(*bed_crater_profile(position, radius, container, centre=centre, d_max=d_max))
+
+
+def crater_level_diameter(profile_r, profile_h, surface_height) -> float:
+    """The crater's diameter at the undisturbed surface [m]: twice the radius at which the azimuthally averaged
+    profile, going outward from the crater's lowest point, first comes back up to ``surface_height`` [m]
+    (linear between rings). Where the rim is low and wide (a loose bed that compacts more than it heaves) it does
+    not depend on where the ejecta's crest lies, as :func:`crater_diameter` does. NaN where the profile has no
+    depression below the surface or never comes back up to it."""
+    h = np.asarray(profile_h, dtype=float)
+    r = np.asarray(profile_r, dtype=float)
+    ok = np.isfinite(h)
+    r, h = r[ok], h[ok]
+    if h.size < 2:
+        return float("nan")
+    k_min = int(np.argmin(h[: max(1, len(h) // 2)]))
+    if h[k_min] >= surface_height:
+        return float("nan")
+    up = np.nonzero(h[k_min:] >= surface_height)[0]
+    if not up.size:
+        return float("nan")
+    k = k_min + int(up[0])
+    f = (surface_height - h[k - 1]) / (h[k] - h[k - 1])
+    return float(2 * (r[k - 1] + f * (r[k] - r[k - 1])))
 
 
 #: rings outward that a rim must stand above (a bump of the crater's slope is passed within them)

@@ -39,7 +39,7 @@ UNITS = {
 RESULT_UNITS = {
     "surface_height": "m", "packing_fraction": "1", "packing_fraction_core": "1", "t_contact": "s",
     "penetration_depth": "m", "final_depth": "m", "rebound": "m", "first_stop_time": "s", "final_stop_time": "s",
-    "stopping_time": "s", "peak_deceleration": "m s-2", "crater_diameter": "m", "floor_gap": "m",
+    "stopping_time": "s", "peak_deceleration": "m s-2", "crater_diameter": "m", "crater_diameter_level": "m", "floor_gap": "m",
     "reached_floor": "1", "angle_of_repose": "degree", "angle_of_repose_sd": "degree", "angle_height_ratio": "degree",
     "heap_height": "m", "heap_radius": "m", "glued_grains": "1",
 }

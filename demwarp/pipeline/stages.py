@@ -229,8 +229,9 @@ def impact_results(runner, spec, z_s, rest_speed) -> dict:
                                       rest_speed=rest_speed)
     d_max = 2 * sim.model.radius_max
     h = sim.state.to_host(("x", "radius"))
-    out["crater_diameter"] = analysis.bed_crater_diameter(h["x"], h["radius"], sim.scene.container,
-                                                          centre=spec.position, d_max=d_max)
+    profile = analysis.bed_crater_profile(h["x"], h["radius"], sim.scene.container, centre=spec.position, d_max=d_max)
+    out["crater_diameter"] = analysis.crater_diameter(*profile)
+    out["crater_diameter_level"] = analysis.crater_level_diameter(*profile, z_s)
     out["surface_height"] = z_s
     gap = float(np.min(floor_gap(sim.model.walls, series["position"], 0.5 * spec.diameter), initial=np.inf))
     out["floor_gap"] = gap if np.isfinite(gap) else float("nan")
