@@ -25,7 +25,7 @@ def _row(run, phi, h, *, case="all", spin=0.0, delta=None, d_c=None, t_c=0.036, 
     d_c = d_c if d_c is not None else 0.06 * big_h**0.25
     gg, gp = FRICTION[case]
     return {"run": run, "status": "ok", "packing_fraction": phi, "drop_height": h, "penetration_depth": delta,
-            "crater_diameter": d_c, "final_stop_time": t_c, "rebound": rebound, "peak_deceleration": 100 * h,
+            "crater_diameter": d_c, "final_stop_time": t_c, "rebound": rebound, "peak_deceleration": 100 * h * phi**4,
             "friction_sand_sand": gg, "friction_sand_steel": gp, "spin_ratio": spin,
             "spin_axis_label": "horizontal" if spin else "none", "impact_x": x, "impact_y": 0.0,
             "device_name": "test", "wall_s": 1.0, "date": "2026-12-17"}
@@ -109,11 +109,13 @@ def test_one_beds_runs_stay_one_bed_across_a_rounding_edge(tmp_path):
 
 
 def test_claims_fail_on_a_table_that_does_not(tmp_path):
-    """D_c growing as H^0.5, δ the same on every bed, a frictionless δ no larger, no rebound anywhere."""
+    """D_c growing as H^0.5, δ the same on every bed, a_peak falling with φ, a frictionless δ no larger, no rebound
+    anywhere."""
     rows = _study_table()
     for r in rows:
         r["crater_diameter"] = 0.06 * (r["drop_height"] + 0.02) ** 0.5 * (1 + (r["packing_fraction"] - 0.55) * 5)
         r["rebound"] = 0.0
+        r["peak_deceleration"] = 100 * r["drop_height"] / r["packing_fraction"]
         if r["run"] in ("mu0", "mugg0"):
             r["penetration_depth"] = rows[0]["penetration_depth"]
         elif not r["spin_ratio"]:
@@ -121,7 +123,7 @@ def test_claims_fail_on_a_table_that_does_not(tmp_path):
     _write_study(tmp_path, rows)
     verdicts = _verdicts(study_campaign.figures(tmp_path))
     for claim in ("D_c ∝ H^{1/4}", "D_c independent of φ", "δ grows as φ falls (at each h)",
-                  "the projectile rebounds before it stops", "δ about 4× larger without friction (μ = 0)"):
+                  "a_y,peak grows with φ (at each h)", "the projectile rebounds before it stops", "δ about 4× larger without friction (μ = 0)"):
         assert verdicts[claim].startswith("no"), (claim, verdicts)
     assert verdicts["D_c ∝ H^{1/4}"] == "no: above" and verdicts["the projectile rebounds before it stops"] == \
         "no: below", verdicts
@@ -251,3 +253,19 @@ def test_a_slot_of_two_sweeps_packs_one_table(tmp_path):
         study_campaign.pack(tmp_path / name, tmp_path / "slot")
     rows = study_campaign._read(tmp_path / "slot" / "table.csv")
     assert {r["run"]: r["status"] for r in rows} == {"r1": "failed", "r2": "pending", "r3": "pending"}
+
+
+def test_the_level_diameter_is_judged_only_where_the_runs_have_it(tmp_path):
+    """Runs packed since 2026-12-24 also carry D_c at the surface level: the claim is judged on it as on the rim's
+    D_c (here 30 % apart between the beds, so "no"); a table without the column has no such row."""
+    (tmp_path / "old").mkdir()
+    _write_study(tmp_path / "old", _study_table())
+    claims = {c for _, c, _, _, _ in study_campaign.figures(tmp_path / "old")}
+    assert "D_c independent of φ (D_c at the surface level)" not in claims
+    rows = _study_table()
+    for r in rows:
+        r["crater_diameter_level"] = 0.8 * r["crater_diameter"] * (1.3 if r["packing_fraction"] > 0.6 else 1.0)
+    _write_study(tmp_path, rows)
+    verdicts = _verdicts(study_campaign.figures(tmp_path))
+    assert verdicts["D_c independent of φ (D_c at the surface level)"] == "no"
+    assert verdicts["D_c independent of φ"] == "yes"

@@ -6,6 +6,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -52,6 +53,14 @@ def test_serial_sweep_in_slots_and_from_an_earlier_table(tmp_path, capsys):
     runs, traj = study_campaign.load_runs(tmp_path / "study")
     assert sorted(r["drop_height"] for r in runs) == [0.02, 0.05] and set(traj) == {r["run"] for r in runs}
     assert all(t.time[0] == 0 and t.velocity_y[0] < 0 for t in traj.values())
+    # each run's final crater profile comes with its trajectory, and reads the row's D_c again
+    from demwarp import analysis
+
+    for r in runs:
+        d = np.load(tmp_path / "study" / "traj" / f"{r['run']}.npz")
+        assert analysis.crater_diameter(d["crater_r"], d["crater_h"]) == pytest.approx(r["crater_diameter"],
+                                                                                       rel=1e-6, nan_ok=True)
+        assert np.isfinite(r["crater_diameter_level"]) or np.isnan(r["crater_diameter"])
     # the output directory gone, a third height added: only the new run (and its bed) are computed
     table = tmp_path / "campaign.csv"
     (out / "table.csv").rename(table)

@@ -62,16 +62,34 @@ def pack(sweep_out, dest):
             continue
         with open_result(result) as r:
             tr = r.trajectory()
-        write_trajectory(dest / "traj" / f"{row['run']}.npz", tr)
+            crater = _final_crater_profile(r, row)
+        write_trajectory(dest / "traj" / f"{row['run']}.npz", tr, crater=crater)
     print(f"packed {len(rows)} row(s) of {table} into {dest}")
 
 
-def write_trajectory(path, tr, every=EVERY):
-    """A :class:`demwarp.results.Trajectory`, every ``every``-th sample, as a small npz (SI)."""
+def _final_crater_profile(result, row):
+    """The crater's profile about the run's impact point in its result's last frame, as the impact stage reads
+    D_c on it (:func:`demwarp.analysis.bed_crater_profile`): (ring radii, heights) [m], so that D_c can be read
+    again by another definition once the grains are gone; None where the file has no frame."""
+    from demwarp import analysis
+
+    try:
+        f = result.frame(-1)
+    except (KeyError, ValueError):
+        return None
+    centre = (float(row.get("impact_x") or 0.0), float(row.get("impact_y") or 0.0))
+    return analysis.bed_crater_profile(f["x"], f["radius"], result.container, centre=centre,
+                                       d_max=2 * float(np.max(f["radius"])))
+
+
+def write_trajectory(path, tr, every=EVERY, crater=None):
+    """A :class:`demwarp.results.Trajectory`, every ``every``-th sample, as a small npz (SI); with ``crater``
+    ((ring radii, heights) [m]) also the final crater profile, as ``crater_r`` and ``crater_h``."""
+    extra = {} if crater is None else {"crater_r": crater[0], "crater_h": crater[1]}
     np.savez_compressed(path, time=tr.time[::every], depth=tr.depth[::every], velocity_y=tr.velocity_y[::every],
                         deceleration=tr.deceleration[::every].astype(np.float32),
                         velocity=tr.velocity[::every].astype(np.float32),
-                        angular_velocity=tr.angular_velocity[::every].astype(np.float32))
+                        angular_velocity=tr.angular_velocity[::every].astype(np.float32), **extra)
 
 
 def read_trajectory(path):
@@ -385,38 +403,18 @@ def claims(rows, traj) -> list:
     out.append(("2a", "D_c ∝ H^{1/4}", "exponent 1/4", f"{b:.3f} ± {2 * se:.3f} (2σ, {ok.sum()} runs)"
                 if np.isfinite(b) else f"{ok.sum()} runs", _sided(np.isfinite(b), side_exponent(b, se) if np.isfinite(b) else "")))
     if len(beds) >= 2:
-        # (compared at the heights every bed has: were D_c ∝ H^b with b ≠ 1/4, a bed run only at low h would read a
-        # prefactor apart from one run at every h)
-        common = set.intersection(*({r["drop_height"] for r in rs} for rs in beds.values()))
-        pref = {}
-        for phi, rs in beds.items():
-            rs = [r for r in rs if r["drop_height"] in common] if common else rs
-            x = np.array([r["drop_height"] + r["penetration_depth"] for r in rs])
-            y = np.array([r["crater_diameter"] for r in rs])
-            m = np.isfinite(x) & np.isfinite(y)
-            if m.any():
-                pref[phi] = float(np.mean(y[m] / x[m] ** 0.25))
-        spread = (max(pref.values()) - min(pref.values())) / np.mean(list(pref.values())) if pref else np.nan
-        out.append(("2a", "D_c independent of φ", "one curve for every φ",
-                    "D_c/H^{1/4} by φ: " + ", ".join(f"{p:.3f}: {v * 1e3:.1f} mm·m^-1/4" for p, v in pref.items())
-                    + f" (spread {100 * spread:.0f} %; " + (f"h = {', '.join(f'{h:g}' for h in sorted(common))} m, "
-                                                          "the heights every φ has)" if common else "every h)"),
-                    _verdict(True, spread <= 0.10)))
+        out.append(_phi_independence(beds, "crater_diameter", "D_c independent of φ"))
+        level = _phi_independence(beds, "crater_diameter_level", "D_c independent of φ (D_c at the surface level)")
+        if level[-1] != "not measured":  # (runs packed before 2026-12-24 have no level diameter)
+            out.append(level)
     else:
         out.append(("2a", "D_c independent of φ", "one curve for every φ", f"{len(beds)} packing fraction(s)",
                     "not measured"))
     # δ decreasing with φ at each height
-    heights = sorted({r["drop_height"] for r in plain})
-    trend, compared = [], 0
-    for h in heights:
-        by_phi = _bed_groups([r for r in plain if r["drop_height"] == h])
-        if len(by_phi) >= 2:
-            means = [np.mean([r["penetration_depth"] for r in v]) for _, v in sorted(by_phi.items())]
-            compared += 1
-            trend.append(all(a > b for a, b in itertools.pairwise(means)))
+    trend = _phi_trend(plain, "penetration_depth", falling=True)
     out.append(("2b", "δ grows as φ falls (at each h)", "δ larger on looser beds",
-                f"decreasing with φ at {sum(trend)} of {compared} heights" if compared else "fewer than 2 φ per h",
-                _verdict(compared > 0, compared > 0 and all(trend))))
+                f"decreasing with φ at {sum(trend)} of {len(trend)} heights" if trend else "fewer than 2 φ per h",
+                _verdict(bool(trend), bool(trend) and all(trend))))
     # collapse: scatter of δ φ^{9/2} about one power law of H, against that of δ
     if len(beds) >= 2 and len(plain) >= 4:
         x = big_h
@@ -434,6 +432,11 @@ def claims(rows, traj) -> list:
                     _verdict(True, col < raw)))
     else:
         out.append(("3", "δ φ^{9/2} collapses δ(H) of every φ", "one curve", f"{len(beds)} φ", "not measured"))
+    # Fig. 4(b): the deceleration's peak increasing with φ at each height
+    trend = _phi_trend(plain, "peak_deceleration", falling=False)
+    out.append(("4b", "a_y,peak grows with φ (at each h)", "higher peaks on denser beds",
+                f"increasing with φ at {sum(trend)} of {len(trend)} heights" if trend else "fewer than 2 φ per h",
+                _verdict(bool(trend), bool(trend) and all(trend))))
     out = [_judged(e, enough) for e in out]
     # Figs. 4a / 5 at the loosest bed
     loose = beds[min(beds)] if beds else []
@@ -497,6 +500,41 @@ def claims(rows, traj) -> list:
         out.append(("8", "δ +40 % and D_c +20 % at K_ω/K_v = 2", "+40 %, +20 %",
                     f"spin runs: {sorted({r.get('spin_ratio', 0.0) for r in spin})}", "not measured"))
     return out
+
+
+def _phi_independence(beds, key, claim):
+    """The claim that D_c (the measure ``key``) is one curve of H for every φ: the beds' D_c/H^{1/4}, compared at
+    the heights every bed has (were D_c ∝ H^b with b ≠ 1/4, a bed run only at low h would read a prefactor apart
+    from one run at every h), holds where their spread is within 10 %. "not measured" with fewer than two beds
+    having the measure."""
+    common = set.intersection(*({r["drop_height"] for r in rs} for rs in beds.values()))
+    pref = {}
+    for phi, rs in beds.items():
+        rs = [r for r in rs if r["drop_height"] in common] if common else rs
+        x = np.array([r["drop_height"] + r["penetration_depth"] for r in rs])
+        y = np.array([r.get(key, np.nan) for r in rs], dtype=float)
+        m = np.isfinite(x) & np.isfinite(y)
+        if m.any():
+            pref[phi] = float(np.mean(y[m] / x[m] ** 0.25))
+    if len(pref) < 2:
+        return "2a", claim, "one curve for every φ", f"{len(pref)} packing fraction(s) with {key}", "not measured"
+    spread = (max(pref.values()) - min(pref.values())) / np.mean(list(pref.values()))
+    value = ("D_c/H^{1/4} by φ: " + ", ".join(f"{p:.3f}: {v * 1e3:.1f} mm·m^-1/4" for p, v in pref.items())
+             + f" (spread {100 * spread:.0f} %; " + (f"h = {', '.join(f'{h:g}' for h in sorted(common))} m, "
+                                                   "the heights every φ has)" if common else "every h)"))
+    return "2a", claim, "one curve for every φ", value, _verdict(True, spread <= 0.10)
+
+
+def _phi_trend(plain, key, falling) -> list:
+    """At each drop height with runs on two beds or more: whether the beds' means of ``key`` fall (``falling``) or
+    rise strictly with φ; one bool per such height, in the order of the heights."""
+    trend = []
+    for h in sorted({r["drop_height"] for r in plain}):
+        by_phi = _bed_groups([r for r in plain if r["drop_height"] == h])
+        if len(by_phi) >= 2:
+            means = [np.nanmean([r[key] for r in v]) for _, v in sorted(by_phi.items())]
+            trend.append(all((a > b) if falling else (a < b) for a, b in itertools.pairwise(means)))
+    return trend
 
 
 def _ratio(over, under, key, percent=False):
