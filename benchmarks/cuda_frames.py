@@ -85,7 +85,8 @@ def kernel_figures(kernel, arch: int = 90) -> dict:
 
 
 def variants():
-    """(label, kernel) of the force kernel variants a study run may take (half list, EPSD2, friction)."""
+    """(label, kernel) of the force kernel variants a study run may take (half list, EPSD2, friction), with
+    ``solver.body_contacts`` inline (one kernel) and apart (two)."""
     import warp as wp
     from demwarp.kernels import forces
 
@@ -97,6 +98,10 @@ def variants():
                                      ("pairs, walls, projectiles", True, True)):
             yield f"{prec}: {label}", forces.make_grain_force_kernel(wp.float32, epsd2, True, walls, bodies, True,
                                                                      compensated)
+        # solver.body_contacts: apart — the pairs' kernel, then the walls' and projectiles'
+        pairs, bodies = forces.make_force_kernels(wp.float32, epsd2, True, True, True, True, compensated, True)
+        yield f"{prec}: apart, the pairs", pairs
+        yield f"{prec}: apart, walls and projectiles", bodies
 
 
 def main():

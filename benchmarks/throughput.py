@@ -61,7 +61,7 @@ contact: {{rolling_model: epsd2}}
 container: {{shape: box, size: [{width}, {width}], material: wall}}
 grains: {{count: 1, diameters: [0.001], material: sand}}
 solver: {{skin: {skin}, block_steps: {block}, pair_list: {pair_list}, slot_layout: {slot_layout},
-          contact_positions: {contact_positions}}}
+          contact_positions: {contact_positions}, body_contacts: {body_contacts}}}
 stages:
   - run: {{steps: 1}}
 """
@@ -107,7 +107,7 @@ def stacked_bed(n_target: int, tile_path: pathlib.Path):
 
 
 def build(n_target, device, precision, friction, skin, block, graph, tile_path, pair_list="auto",
-          slot_layout="auto"):
+          slot_layout="auto", body_contacts="auto"):
     """A Simulation of the stacked bed with the projectile placed on its surface, moving down."""
     from demwarp.config import load_scene_text
     from demwarp.core.projectile import Projectiles
@@ -118,7 +118,7 @@ def build(n_target, device, precision, friction, skin, block, graph, tile_path, 
     # "mixed-rounded": the mixed precision with contact distances from the rounded float32 positions
     base, _, rounded = precision.partition("-")
     text = SCENE.format(precision=base, mu=mu, mur=mur, mu_ss=mu_ss, mur_ss=mur_ss, width=width + 1e-5,
-                        skin=skin, block=block, pair_list=pair_list, slot_layout=slot_layout,
+                        skin=skin, block=block, pair_list=pair_list, slot_layout=slot_layout, body_contacts=body_contacts,
                         contact_positions="rounded" if rounded else "compensated")
     scene = load_scene_text(text, source="<throughput>")
     sim = Simulation.from_scene(scene, device=device, grains=grains)
@@ -214,7 +214,9 @@ def timed(fn, device, repeat):
 def phases(sim, repeat):
     """Seconds per launch of each phase of a step, launched one by one (outside any graph)."""
     import warp as wp
-    from demwarp.kernels.forces import make_grain_force_kernel
+    from demwarp.kernels.forces import make_force_kernels
+
+    from demwarp.core.list_settings import bodies_apart
 
     s, st, c, m = sim.solver, sim.state, sim.contacts, sim.model
     dev = s.device
@@ -228,25 +230,25 @@ def phases(sim, repeat):
 
     no_projectile = type(pj).empty(s.scalar, dev)
 
-    def with_kernel(kernel, projectiles_on):
+    def with_kernel(kernels, projectiles_on):
         def run():
-            saved = s.force_kernel, s.projectiles
-            s.force_kernel = kernel
+            saved = s.force_kernels, s.projectiles
+            s.force_kernels = kernels
             s.projectiles = pj if projectiles_on else no_projectile
             s.evaluate_forces()
-            s.force_kernel, s.projectiles = saved
+            s.force_kernels, s.projectiles = saved
         return run
 
-    rm, fr = int(m.rolling_model), m.friction
-    bare = make_grain_force_kernel(s.scalar, rm, fr, False, False, c.half, m.residual_contacts)
-    walls = make_grain_force_kernel(s.scalar, rm, fr, True, False, c.half, m.residual_contacts)
-    for k in (bare, walls):
+    rm, fr, apart = int(m.rolling_model), m.friction, bodies_apart(m.body_contacts)
+    bare = make_force_kernels(s.scalar, rm, fr, False, False, c.half, m.residual_contacts, apart)
+    walls = make_force_kernels(s.scalar, rm, fr, True, False, c.half, m.residual_contacts, apart)
+    for k in (*bare, *walls):
         k.module.load(dev)
     out = {
         "integration": timed(integrate, dev, repeat),
         "grain_grain": timed(with_kernel(bare, False), dev, repeat),
         "grain_grain+walls": timed(with_kernel(walls, False), dev, repeat),
-        "all_forces": timed(with_kernel(s.force_kernel, True), dev, repeat),
+        "all_forces": timed(with_kernel(s.force_kernels, True), dev, repeat),
         "rebuild": timed(lambda: c.refresh(st, s.error, overlapping_only=m.keep_separated), dev, max(2, repeat // 4)),
         "frame_to_host": timed(lambda: st.to_host(("x", "v", "w")), dev, 2),
         "sample": timed(lambda: s.sampler.record(0), dev, repeat),  # the projectile's sample, every step here
@@ -256,7 +258,7 @@ def phases(sim, repeat):
 
 
 def run_case(n, device, precision, friction, steps, skin, block, graph, tile_path, pair_list="auto",
-             slot_layout="auto", copy_bps=float("nan")):
+             slot_layout="auto", copy_bps=float("nan"), body_contacts="auto"):
     """One case's record (see the module docstring); ``copy_bps``: the run's :func:`copy_bandwidth` [bytes/s].
     Each stage before the timed steps prints a progress line (so a run stopped by a time limit shows where)."""
     import warp as wp
@@ -266,7 +268,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     def progress(what):
         print(f"  [{n:.3g} {precision}] {what} at {time.perf_counter() - t0:.1f} s", flush=True)
 
-    sim = build(n, device, precision, friction, skin, block, graph, tile_path, pair_list, slot_layout)
+    sim = build(n, device, precision, friction, skin, block, graph, tile_path, pair_list, slot_layout, body_contacts)
     progress(f"built on the host and copied to the device ({sim.state.grain_count} grains)")
     s = sim.solver
     s.advance(2 * block)  # setup, module loads, the graph of a block captured and replayed once
@@ -315,6 +317,7 @@ def run_case(n, device, precision, friction, steps, skin, block, graph, tile_pat
     record = {
         "grains": n_act, "device": str(s.device), "precision": precision, "friction": friction, "graph": s.use_graph,
         "pair_list": "half" if sim.contacts.half else "full", "slot_layout": sim.contacts.layout,
+        "body_contacts": sim.resolved["solver"]["body_contacts"],
         "steps": steps, "blocks_timed": len(timed_blocks), "blocks_replayed": replayed,
         "wall_s": wall, "ms_per_step": ms, "grain_steps_per_s": n_act * steps / wall,
         "rebuilds_per_1000_steps": 1000 * rebuilds / steps, "listed_per_grain": listed,
@@ -352,6 +355,9 @@ def main(argv=None):
                    help="solver.pair_list (auto: half)")
     p.add_argument("--slot-layout", nargs="+", default=["auto"], choices=["auto", "row", "column", "compact"],
                    help="solver.slot_layout (auto: row on the CPU, column on CUDA)")
+    p.add_argument("--body-contacts", nargs="+", default=["auto"], choices=["auto", "inline", "apart"],
+                   help="solver.body_contacts (auto: inline); repeat for alternating rounds of an A/B, e.g. "
+                        "inline apart inline apart")
     p.add_argument("--steps", type=int, default=2000)
     p.add_argument("--block", type=int, default=500, help="solver.block_steps")
     p.add_argument("--skin", type=float, default=0.0003, help="solver.skin [m]")
@@ -367,10 +373,13 @@ def main(argv=None):
     records = []
     copy_bps = copy_bandwidth(a.device)
     print(f"copy bandwidth {copy_bps / 1e9:.0f} GB/s (read + write, {dev.name})", flush=True)
-    for prec, fr, n, pl, lay in itertools.product(a.precision, a.friction, a.sizes, a.pair_list, a.slot_layout):
-        r = run_case(int(n), a.device, prec, fr == "on", a.steps, a.skin, a.block, graph, a.tile, pl, lay, copy_bps)
+    for prec, fr, n, pl, lay, bc in itertools.product(a.precision, a.friction, a.sizes, a.pair_list, a.slot_layout,
+                                                      a.body_contacts):
+        r = run_case(int(n), a.device, prec, fr == "on", a.steps, a.skin, a.block, graph, a.tile, pl, lay, copy_bps,
+                     bc)
         records.append(r)
         print(f"N={r['grains']:>8} {prec} friction={fr:3} graph={r['graph']!s:5} list={r['pair_list']} slots={r['slot_layout']} "
+              f"bodies={r['body_contacts']} "
               f"{r['ms_per_step']:8.3f} ms/step {r['grain_steps_per_s']:.3g} grain-steps/s "
               f"replayed={r['blocks_replayed']}/{r['blocks_timed']} "
               f"rebuilds/1000={r['rebuilds_per_1000_steps']:.1f} listed={r['listed_per_grain']:.1f} "
@@ -409,12 +418,14 @@ def plot_scaling(records, meta, path):
     fig, ax = plt.subplots(figsize=(6.0, 4.2), constrained_layout=True)
     groups = {}
     for r in records:
-        groups.setdefault((r["precision"], r["friction"], r["pair_list"], r.get("slot_layout", "row")), []).append(r)
-    for (prec, fr, pl, lay), rs in sorted(groups.items()):
+        groups.setdefault((r["precision"], r["friction"], r["pair_list"], r.get("slot_layout", "row"),
+                           r.get("body_contacts", "inline")), []).append(r)
+    for (prec, fr, pl, lay, bc), rs in sorted(groups.items()):
         rs = sorted(rs, key=lambda r: r["grains"])
         n = np.array([r["grains"] for r in rs], dtype=float)
         ms = np.array([r["ms_per_step"] for r in rs])
-        line, = ax.loglog(n, ms, "o-", label=f"{prec}, friction {'on' if fr else 'off'}, {pl} list, {lay} slots")
+        line, = ax.loglog(n, ms, "o-", label=f"{prec}, friction {'on' if fr else 'off'}, {pl} list, {lay} slots, "
+                                                 f"bodies {bc}")
         ax.loglog(n, ms[0] * n / n[0], ":", color=line.get_color(), lw=1)
     ax.set_xlabel("grains N")
     ax.set_ylabel("ms per step")

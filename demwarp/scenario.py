@@ -131,7 +131,8 @@ def _resume(folder, device, quiet, given=None):
 
 #: keys of the resolved scene that the run derived (a scene file's ``auto`` becomes a number) or that name where it
 #: wrote: a scene given with --resume is not compared on them
-_RESOLVED_KEYS = {"time_step", "device", "solver.skin", "solver.pair_list", "solver.slot_layout", "output.directory"}
+_RESOLVED_KEYS = {"time_step", "device", "solver.skin", "solver.pair_list", "solver.slot_layout",
+                  "solver.body_contacts", "output.directory"}
 
 
 def _check_same_scene(given, stored, folder):

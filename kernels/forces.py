@@ -260,7 +260,7 @@ def make_sphere_contacts(scalar, rolling_model: int, friction: bool, half: bool 
 
 
 def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: bool, projectiles: bool = False,
-                            half: bool = False, compensated: bool = False):
+                            half: bool = False, compensated: bool = False, bodies_apart: bool = False):
     """Return the grain force kernel specialised for one scene (docs/design.md §4).
 
     Args:
@@ -275,8 +275,13 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         compensated: positions are x + x_lo (the mixed precision): every contact distance takes the residuals in,
             (x_i − x_j) + (x_lo_i − x_lo_j), so overlaps are not rounded to the coordinates' float32 ulp (a
             difference of neighbours' coordinates is exact in float32); else ``grains.x_lo`` is not read.
+        bodies_apart: the pairs alone (``solver.body_contacts: apart``): the loop stops at a row's first wall or
+            projectile slot, and :func:`make_body_force_kernel`, launched next, adds the walls, the projectiles
+            and gravity. The code of those contacts then leaves this kernel, and with it the values it keeps
+            across the pair loop (on CUDA, the stack frame every thread carries: benchmarks/NOTES.md §32).
     """
-    key = (scalar, int(rolling_model), bool(friction), bool(walls), bool(projectiles), bool(half), bool(compensated))
+    key = (scalar, int(rolling_model), bool(friction), bool(walls), bool(projectiles), bool(half), bool(compensated),
+           bool(bodies_apart))
     if key in _kernels:
         return _kernels[key]
     vec3 = wp.types.vector(3, scalar)
@@ -286,7 +291,9 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
     grain_pair, body_contact = contacts.grain_pair, contacts.body_contact
     grain_sphere = make_spheres(scalar, compensated).grain
     report = _report(scalar)
-    has_walls, has_residual, has_projectiles, scatter = bool(walls), bool(compensated), bool(projectiles), bool(half)
+    apart = bool(bodies_apart)
+    has_walls, has_projectiles = bool(walls) and not apart, bool(projectiles) and not apart
+    has_residual, scatter = bool(compensated), bool(half)
 
     @wp.kernel(module="unique", enable_backward=False, cuda_max_registers=FORCE_KERNEL_REGISTERS[scalar])
     def grain_forces(grains: types.Grains, rows: types.Rows, walls: types.Walls, bodies: types.Bodies,
@@ -319,6 +326,9 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         for k in range(rows.count[i]):
             s = row + k * rows.slot_stride
             j = rows.index[s]
+            if wp.static(apart):
+                if j < 0:  # (the walls' and projectiles' slots end the row)
+                    break
             if j >= 0:
                 hit, fc, tc, ratio = grain_pair(j, s, me, slack_i, grains, tables, dt, sw, springs,
                                                          keep_separated, loads)
@@ -350,7 +360,8 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         if wp.static(has_projectiles):
             fi = fi + fp
             ti = ti + tp
-        fi = fi + me.m * gravity
+        if wp.static(not apart):
+            fi = fi + me.m * gravity
         if wp.static(scatter):
             wp.atomic_add(loads.f, i, fi)
             wp.atomic_add(loads.t, i, ti)
@@ -361,3 +372,95 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
 
     _kernels[key] = grain_forces
     return grain_forces
+
+
+def make_body_force_kernel(scalar, rolling_model: int, friction: bool, walls: bool, projectiles: bool = False,
+                           half: bool = False, compensated: bool = False):
+    """Return the kernel that follows :func:`make_grain_force_kernel` with ``bodies_apart``: each grain's contacts
+    with the walls and the projectiles (the slots that end its row), added to the pairs' force and torque in
+    ``loads`` after the pairs', in wall order, then the projectiles', then gravity: the order of the one-kernel sum
+    (docs/physics.md §6.2), so that with a full list the loads are the same bit for bit. The arguments and the
+    inputs are those of the grain force kernel (``half``: the pairs' reactions are all in ``loads`` by this launch,
+    so the sum here needs no atomics). A grain without such slots reads one index and adds its weight."""
+    key = ("bodies", scalar, int(rolling_model), bool(friction), bool(walls), bool(projectiles), bool(half),
+           bool(compensated))
+    if key in _kernels:
+        return _kernels[key]
+    vec3 = wp.types.vector(3, scalar)
+    types = make_types(scalar)
+    wall_contact, _wall_sum = make_wall_sum(scalar, rolling_model, friction, compensated)
+    body_contact = make_sphere_contacts(scalar, rolling_model, friction, half, compensated).body_contact
+    grain_sphere = make_spheres(scalar, compensated).grain
+    report = _report(scalar)
+    has_walls, has_projectiles = bool(walls), bool(projectiles)
+
+    @wp.kernel(module="unique", enable_backward=False, cuda_max_registers=FORCE_KERNEL_REGISTERS[scalar])
+    def body_forces(grains: types.Grains, rows: types.Rows, walls: types.Walls, bodies: types.Bodies,
+                    tables: types.PairTables, gravity: vec3, dt: scalar, sw: ContactSwitches, keep_separated: int,
+                    springs: types.Springs, body_loads: types.Loads, loads: types.Loads, checks: types.Checks):
+        """Grain i's walls, projectiles and weight added to its force [N] and torque [N m] in ``loads`` (the
+        pairs' sum), its wall and projectile springs, the projectiles' reactions into ``body_loads``."""
+        i = wp.tid()
+        zero = scalar(0.0)
+        row = rows.start[i]
+        end = rows.count[i]
+        first = end  # the row's first wall or projectile slot (they follow the grains)
+        while first > 0:
+            if rows.index[row + (first - 1) * rows.slot_stride] >= 0:
+                break
+            first -= 1
+        fw = vec3(zero)
+        tw = vec3(zero)
+        fp = vec3(zero)
+        tp = vec3(zero)
+        if first < end:
+            me = grain_sphere(grains, i)
+            worst = zero
+            touching = int(0)
+            for k in range(first, end):
+                s = row + k * rows.slot_stride
+                j = rows.index[s]
+                if -1 - j < walls.count:
+                    if wp.static(has_walls):
+                        hit, fc, tc, ratio = wall_contact(-1 - j, s, me, walls, tables, dt, sw, springs)
+                        if hit != 0:
+                            fw = fw + fc
+                            tw = tw + tc
+                            worst = wp.max(worst, ratio)
+                            touching += 1
+                elif wp.static(has_projectiles):
+                    hit, fc, tc, ratio = body_contact(-1 - j - walls.count, s, me, bodies, tables, dt, sw, springs,
+                                                      body_loads, keep_separated)
+                    if hit != 0:
+                        fp = fp + fc
+                        tp = tp + tc
+                        worst = wp.max(worst, ratio)
+                        touching += 1
+            report(checks, worst, touching)
+        fi = loads.f[i]
+        if wp.static(has_walls):
+            fi = fi + fw
+        if wp.static(has_projectiles):
+            fi = fi + fp
+        loads.f[i] = fi + grains.mass[i] * gravity
+        if first < end:
+            ti = loads.t[i]
+            if wp.static(has_walls):
+                ti = ti + tw
+            if wp.static(has_projectiles):
+                ti = ti + tp
+            loads.t[i] = ti
+
+    _kernels[key] = body_forces
+    return body_forces
+
+
+def make_force_kernels(scalar, rolling_model: int, friction: bool, walls: bool, projectiles: bool = False,
+                       half: bool = False, compensated: bool = False, bodies_apart: bool = False) -> tuple:
+    """The force kernels a step launches in turn, with the same inputs: the grain force kernel, and after it, where
+    ``bodies_apart`` (``solver.body_contacts: apart``), the walls' and projectiles' kernel
+    (:func:`make_grain_force_kernel`, :func:`make_body_force_kernel`; the arguments are theirs)."""
+    args = (scalar, rolling_model, friction, walls, projectiles, half, compensated)
+    if not bodies_apart:
+        return (make_grain_force_kernel(*args),)
+    return make_grain_force_kernel(*args, bodies_apart=True), make_body_force_kernel(*args)

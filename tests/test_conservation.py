@@ -76,4 +76,4 @@ def test_kernel_variant_follows_the_scene(bed_simulation, random_bed, device, tm
     assert not sim.model.friction and sim.model.rolling_model == RollingModel.NONE
     sim = bed_simulation(tmp_path, g, device, mu=0.5, mu_r=0.1, extra=["contact.rolling_model=cdt"])
     assert sim.model.friction and sim.model.rolling_model == RollingModel.CDT
-    assert sim.solver.force_kernel is not bed_simulation(tmp_path, g, device, mu=0.0, mu_r=0.0).solver.force_kernel
+    assert sim.solver.force_kernels != bed_simulation(tmp_path, g, device, mu=0.0, mu_r=0.0).solver.force_kernels

@@ -21,7 +21,7 @@ def _kernels(namespace):
 
 def _study_modules(scalar):
     import warp as wp
-    from demwarp.kernels.forces import make_grain_force_kernel
+    from demwarp.kernels.forces import make_force_kernels, make_grain_force_kernel
     from demwarp.kernels.grid import make_gather, make_grid_kernels
     from demwarp.kernels.integrate import make_integrators
     from demwarp.kernels.projectile import make_projectile_kernels
@@ -40,6 +40,7 @@ def _study_modules(scalar):
         kernels += _kernels(make_projectile_kernels(scalar, epsd2, True, True, True)) + _kernels(
             make_integrators(scalar, True))
         kernels += [make_grain_force_kernel(scalar, epsd2, True, True, True, True, True)]
+        kernels += list(make_force_kernels(scalar, epsd2, True, True, True, True, True, True))  # (body_contacts: apart)
     for dtype in (wp.int32, scalar, wp.types.vector(3, scalar)):
         kernels += _kernels(make_gather(dtype))
     return list({id(k.module): k.module for k in kernels}.values())
@@ -76,4 +77,9 @@ def test_the_force_kernel_keeps_its_register_cap_on_sm90():
 
     figures = {label: cuda_frames.kernel_figures(k) for label, k in cuda_frames.variants() if label.startswith("float32")}
     assert all(0 < f["registers"] <= FORCE_KERNEL_REGISTERS[wp.float32] for f in figures.values()), figures
-    assert figures["float32: pairs"]["frame"] == min(f["frame"] for f in figures.values()), figures
+    assert figures["float32: pairs"]["frame"] == min(f["frame"] for label, f in figures.items()
+                                                      if "apart" not in label), figures
+    # apart, the pair loop carries no more than the pairs alone, and neither kernel as much as the one kernel
+    inline = figures["float32: pairs, walls, projectiles"]["frame"]
+    assert figures["float32: apart, the pairs"]["frame"] <= figures["float32: pairs"]["frame"] + 8, figures
+    assert figures["float32: apart, walls and projectiles"]["frame"] < inline, figures

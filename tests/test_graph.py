@@ -37,12 +37,12 @@ def impact(tmp_path, random_bed, bed_simulation):
 
 
 def _impact(tmp_path, random_bed, bed_simulation, device, graph, squeeze=0.0, pair_list="auto", slot_layout="auto",
-            block_steps=50, reorder_every=3):
+            block_steps=50, reorder_every=3, body_contacts="auto"):
     g = random_bed(343, d_min=1.0e-3, d_max=1.4e-3, spacing=1.3, speed=0.4)
     g.velocity[:] -= squeeze * (g.position - g.position.mean(axis=0))
     sim = bed_simulation(tmp_path, g, device, reorder_every=reorder_every,
                          extra=[f"solver.block_steps={block_steps}", f"solver.pair_list={pair_list}",
-                                f"solver.slot_layout={slot_layout}"])
+                                f"solver.slot_layout={slot_layout}", f"solver.body_contacts={body_contacts}"])
     sim.solver.use_graph = graph
     top = float((g.position[:, 2] + g.radius).max())
     moving = _moving(device)
@@ -99,6 +99,29 @@ def test_rows_that_outgrow_their_slots_rerun_the_block(impact, device, pair_list
     a, b = wide.state.to_host(("x", "v", "w")), narrow.state.to_host(("x", "v", "w"))
     for k in a:
         _assert_same(a[k], b[k], pair_list == "full" or _moving(device), k)
+
+
+@pytest.mark.parametrize("pair_list", ["full", "half"])
+def test_walls_and_projectiles_apart_give_the_same_run(impact, device, pair_list):
+    """``solver.body_contacts: apart`` (the walls' and projectiles' contacts in a kernel after the pairs') sums in
+    the one kernel's order: with a full list the run is the same bit for bit, with grains on the floor and the
+    projectile in the bed; with a half list the partners' atomic reactions come before the walls' instead of
+    after, which moves the last bits (and on CUDA the atomics' order moves them anyway)."""
+    runs = {mode: impact(device, True, squeeze=150.0, pair_list=pair_list, body_contacts=mode)
+            for mode in ("inline", "apart")}
+    assert [len(runs[m].solver.force_kernels) for m in ("inline", "apart")] == [1, 2]
+    assert runs["apart"].resolved["solver"]["body_contacts"] == "apart"
+    for sim in runs.values():
+        sim.solver.advance(600)
+        sim.solver.drain_samples()
+    a, b = (runs[m].state.to_host(("x", "v", "w")) for m in ("inline", "apart"))
+    for k in a:
+        _assert_same(a[k], b[k], pair_list == "full" and not device.startswith("cuda"), k)
+    samples = [np.array([d for _, _, d in runs[m].solver.samples]) for m in ("inline", "apart")]
+    assert np.abs(samples[0][:, 0, 3]).max() > 0  # the projectile hit grains
+    _assert_same(samples[0], samples[1], pair_list == "full" and not device.startswith("cuda"), "projectile")
+    walls = runs["inline"].contacts.nbr_count.numpy() - runs["inline"].contacts.pair_counts()
+    assert walls.max() > 0  # grains listed a wall
 
 
 def test_compact_rows_first_build_lists_every_partner(impact, device, monkeypatch):

@@ -115,6 +115,7 @@ BROKEN = [
     ("block-steps-zero", _set("solver", {"block_steps": 0}), "solver.block_steps"),
     ("pair-list-unknown", _set("solver", {"pair_list": "halve"}), "solver.pair_list"),
     ("slot-layout-unknown", _set("solver", {"slot_layout": "columns"}), "solver.slot_layout"),
+    ("body-contacts-unknown", _set("solver", {"body_contacts": "separate"}), "solver.body_contacts"),
     # missing keys
     ("no-materials", _delete("materials"), "materials"),
     ("no-density", _delete("materials.sand.density"), "materials.sand.density"),

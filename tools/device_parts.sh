@@ -6,7 +6,6 @@
 #                              51 MB part leave too little of a call's 64 MiB (benchmarks/NOTES.md section 29)
 #   .device/base_refactor      demwarp before the kernel refactor (79e4b81), for tools/gpu_checks.sh issue36
 #   .device/base_fixed         demwarp before the graph-node reduction (e2e6322), the same
-#   .device/base_split         the branch split-body-contacts, for tools/gpu_checks.sh split
 # Usage: bash tools/device_parts.sh [--bases-only]
 # Then, on the device, three carrying calls: carry [".device/warp3/qN"], `mkdir -p /tmp/wp && cp .device/warp3/qN/*
 # /tmp/wp/`, the last one also running tools/gpu_study_slot.sh (which unpacks /tmp/wp into /tmp/site).
@@ -25,9 +24,6 @@ base() {  # base NAME COMMIT: the files tools/gpu_checks.sh needs from COMMIT, u
 }
 base base_refactor 79e4b81
 base base_fixed e2e6322
-# the branch that splits the force sum in two kernels (pairs; walls and projectiles), kept off main until a GPU
-# A/B decides it: `bash tools/gpu_checks.sh split OUT`
-if git rev-parse --verify -q split-body-contacts > /dev/null; then base base_split "$(git rev-parse --short split-body-contacts)"; fi
 [ "${1:-}" = "--bases-only" ] && exit 0
 bash "$root/../shared/tools/warp-device-parts.sh"
 w3=.device/warp3

@@ -39,9 +39,9 @@
 #                                                  # pool, 10^4 and 10^5 against .device/base_fixed (e2e6322); both
 #                                                  # bases made by tools/device_parts.sh (git archive copies), and
 #                                                  # carried; with a short SECONDS it runs what fits, in that order
-#   bash tools/gpu_checks.sh split OUT        # the branch split-body-contacts (.device/base_split: the force sum
-#                                                  # in two kernels) against this tree at 10^6, mixed and float32,
-#                                                  # two rounds (~6 min): "base" lines are the branch's
+#   bash tools/gpu_checks.sh split OUT        # solver.body_contacts inline against apart (the walls and the
+#                                                  # projectile in a second kernel) at 10^6, mixed and float32,
+#                                                  # alternately, two rounds, in one run (~4 min)
 #   bash tools/gpu_checks.sh scale OUT        # issue 36 item 4: compact rows, mixed, at 10^7 and 4·10^7 (~5 min)
 #   bash tools/gpu_checks.sh scale1e8 OUT     # the same at 10^8 grains, its own call (~9 min)
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
@@ -205,9 +205,9 @@ issue36)  # issue 36 items 2-5 within SECONDS (default 560), most needed first: 
   [ "$(left)" -gt 100 ] && [ -d .device/base_fixed ] && AB_SIZES="1e4 1e5" ab .device/base_fixed mixed | tail -4 \
     && mv "$out/ab.log" "$out/ab_fixed.log"
   ;;
-split)  # the split force kernels (the branch, as BASE) against this tree at 10^6, mixed and float32, two rounds
+split)  # solver.body_contacts: inline against apart at 10^6, mixed and float32, alternately, two rounds, one run
   gpu_info
-  AB_SIZES=1e6 ab .device/base_split mixed float32 | tail -8 && mv "$out/ab.log" "$out/ab_split.log"
+  tp _bodies 330 --sizes 1e6 --precision mixed float32 --body-contacts inline apart inline apart | grep "^N="
   ;;
 scale)  # issue 36 item 4 (~5 min): the default precision, compact rows (they fit 10^8 on an H100) at 10^7 and 4·10^7;
         # the build and warm-up take about 2.7 s per 10^6 grains on an H200 (2026-12-22: 27 s at 10^7, and 4·10^7

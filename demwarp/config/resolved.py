@@ -17,7 +17,7 @@ def scene_to_dict(scene: Scene, **resolved) -> dict:
     """The fully resolved scene as plain data (written to scene.yaml and /parameters).
 
     ``resolved`` fills values the model derived (e.g. ``time_step`` in s, ``skin`` in m, the ``pair_list`` and
-    ``slot_layout`` that ``auto`` chose on the device).
+    ``slot_layout`` and ``body_contacts`` that ``auto`` chose on the device).
     """
     def plain(obj):
         if dataclasses.is_dataclass(obj):
@@ -45,7 +45,7 @@ def scene_to_dict(scene: Scene, **resolved) -> dict:
     for key, value in resolved.items():
         if key == "time_step_seconds":
             out["time_step"] = value
-        elif key in ("skin", "pair_list", "slot_layout"):
+        elif key in ("skin", "pair_list", "slot_layout", "body_contacts"):
             out["solver"][key] = value
         elif key == "device":
             out["device"] = value

@@ -92,8 +92,10 @@ class SolverOptions:
     (half: the fastest on the CPU and on an H100), and ``slot_layout``: ``row`` (a grain's slots side by side), ``column``
     (slot k of every grain side by side: a GPU warp reads them in one sweep), ``compact`` (each row as wide as its own
     count plus 2 slots, laid out anew before every block: the least memory) or ``auto`` (row on the CPU, column on
-    CUDA), and ``contact_positions`` (the mixed precision only): ``compensated`` (contact distances from
-    x + x_lo, the positions with their residuals) or ``rounded`` (from the float32 positions alone)."""
+    CUDA), ``contact_positions`` (the mixed precision only): ``compensated`` (contact distances from
+    x + x_lo, the positions with their residuals) or ``rounded`` (from the float32 positions alone), and
+    ``body_contacts``: the walls' and projectiles' contacts ``inline`` in the grain force kernel, ``apart`` in a
+    second kernel (the same sums, see :func:`demwarp.core.list_settings.bodies_apart`), or ``auto`` (inline)."""
 
     skin: float | None = None
     reorder_every: int = 20
@@ -103,6 +105,7 @@ class SolverOptions:
     pair_list: str = "auto"
     slot_layout: str = "auto"
     contact_positions: str = "compensated"
+    body_contacts: str = "auto"
 
 
 @dataclass(frozen=True)

@@ -288,6 +288,7 @@ def read_solver(c, top) -> SolverOptions:
         slot_layout=c.choice(sd, "slot_layout", "solver", d("slot_layout"), ("auto", "row", "column", "compact")),
         contact_positions=c.choice(sd, "contact_positions", "solver", d("contact_positions"),
                                    ("compensated", "rounded")),
+        body_contacts=c.choice(sd, "body_contacts", "solver", d("body_contacts"), ("auto", "inline", "apart")),
     )
 
 

@@ -1,5 +1,6 @@
 """What the solver's neighbour-list keys mean on a device: the linked-cell grid's size, a half or a full list
-(``solver.pair_list``), the slot layout (``solver.slot_layout``; docs/design.md §4)."""
+(``solver.pair_list``), the slot layout (``solver.slot_layout``), the force kernels (``solver.body_contacts``;
+docs/design.md §4)."""
 
 from __future__ import annotations
 
@@ -65,3 +66,17 @@ def resolved_layout(slot_layout: str, device) -> str:
     if slot_layout == "auto":
         return "column" if wp.get_device(device).is_cuda else "row"
     return slot_layout
+
+
+def bodies_apart(body_contacts: str) -> bool:
+    """Whether ``solver.body_contacts`` (``inline``, ``apart`` or ``auto``) puts the walls' and projectiles'
+    contacts in a kernel of their own, after the pairs' (:func:`demwarp.kernels.forces.make_body_force_kernel`).
+
+    Few grains touch a wall or the projectile, but inline their code costs every thread of the force kernel on
+    CUDA: the values it keeps across the pair loop make the sm_90 stack frame 264 B in float32, against 24 B for
+    the pairs alone (benchmarks/NOTES.md §32). Apart, it costs a second launch and a pass over every row's last
+    slot (1-2 % on the CPU). The sums are the same: bit for bit with a full list, in the last bits with a half
+    list, whose atomic reactions then come before the walls' instead of after. ``auto``: inline, until a GPU has
+    measured the two (``benchmarks/throughput.py --body-contacts inline apart``).
+    """
+    return body_contacts == "apart"

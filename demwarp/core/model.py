@@ -132,6 +132,8 @@ class Model:
         contact_positions: ``solver.contact_positions`` (see :attr:`residual_contacts`).
         slot_layout: ``solver.slot_layout``: ``row``, ``column``, ``compact`` or ``auto`` (see
             :func:`demwarp.core.list_settings.resolved_layout`).
+        body_contacts: ``solver.body_contacts``: ``inline``, ``apart`` or ``auto`` (see
+            :func:`demwarp.core.list_settings.bodies_apart`).
     """
 
     precision: str
@@ -160,6 +162,7 @@ class Model:
     pair_list: str = "auto"
     slot_layout: str = "auto"
     contact_positions: str = "compensated"
+    body_contacts: str = "auto"
 
     @property
     def residual_contacts(self) -> bool:
@@ -259,6 +262,7 @@ def build_model(scene, grains, *, radius_max=None, needs=StageNeeds()) -> Model:
         pair_list=scene.solver.pair_list,
         slot_layout=scene.solver.slot_layout,
         contact_positions=scene.solver.contact_positions,
+        body_contacts=scene.solver.body_contacts,
     )
 
 

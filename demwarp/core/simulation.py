@@ -236,9 +236,11 @@ def assemble(scene, grains, device, *, model=None, grid=None, history=None, cloc
 def _resolved(scene, model, contacts, device) -> dict:
     """The scene with the values the model and the device chose for ``auto`` and null settings."""
     from ..config import scene_to_dict
+    from .list_settings import bodies_apart
 
     return scene_to_dict(scene, time_step_seconds=model.time_step, skin=model.skin, device=device,
-                         pair_list="half" if contacts.half else "full", slot_layout=contacts.layout)
+                         pair_list="half" if contacts.half else "full", slot_layout=contacts.layout,
+                         body_contacts="apart" if bodies_apart(model.body_contacts) else "inline")
 
 
 def domain_box(scene, grains, model):

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import warp as wp
 
-from demwarp.kernels.forces import make_grain_force_kernel
+from demwarp.kernels.forces import make_force_kernels
 from demwarp.kernels.integrate import make_integrators
 from demwarp.kernels.projectile import make_projectile_kernels
 from demwarp.kernels.reduce import make_reductions
@@ -33,6 +33,7 @@ from .control import Control
 from .glue import glue_grains, release_grains
 from .instability import diagnose, instability
 from .kernel_args import KernelArgs
+from .list_settings import bodies_apart
 from .observables import Observables
 from .projectile import Projectiles
 from .restore import RestorePoints
@@ -93,7 +94,7 @@ class Solver:
         self.integrate_final = integrators.integrate_final
         self.integrate_between = integrators.integrate_between
         self.reductions = make_reductions(s)
-        self.force_kernel = self._force_kernel(projectiles=False)
+        self.force_kernels = self._force_kernels(projectiles=False)
         self.projectile_kernels = None
         self.projectiles = Projectiles.empty(s, device)
         self.sampler = ProjectileSampler(self.projectiles, None, every=0, block_steps=block_steps, compensated=False,
@@ -117,10 +118,10 @@ class Solver:
             self.clock = clock
 
     # ---------------------------------------------------------------- setup
-    def _force_kernel(self, *, projectiles: bool):
-        m = self.model
-        return make_grain_force_kernel(self.scalar, int(m.rolling_model), m.friction, bool(m.walls), projectiles,
-                                       self.contacts.half, m.residual_contacts)
+    def _force_kernels(self, *, projectiles: bool) -> tuple:
+        m = self.model  # (the kernels a step launches in turn, with the same inputs: forces.make_force_kernels)
+        return make_force_kernels(self.scalar, int(m.rolling_model), m.friction, bool(m.walls), projectiles,
+                                  self.contacts.half, m.residual_contacts, bodies_apart(m.body_contacts))
 
     def _pair_tables(self):
         m, t = self.model, self.types.PairTables()
@@ -145,7 +146,7 @@ class Solver:
             projectiles.x_lo = wp.zeros_like(projectiles.x)
         self.projectiles = projectiles
         self.contacts.use_projectiles(projectiles)  # (the next build lists them: the setup's)
-        self.force_kernel = self._force_kernel(projectiles=True)
+        self.force_kernels = self._force_kernels(projectiles=True)
         self.projectile_kernels = make_projectile_kernels(self.scalar, int(m.rolling_model), m.friction,
                                                           self.state.compensated, m.residual_contacts)
         self.sampler = ProjectileSampler(projectiles, self.projectile_kernels.record_sample, every=sample_every,
@@ -312,12 +313,12 @@ class Solver:
                 st.f.zero_()
                 st.t.zero_()
         a = self.kernel_args
-        wp.launch(self.force_kernel, dim=st.grain_count, inputs=[
-            a.grains(st, m.residual_contacts), a.rows(c), self.walls, a.bodies(pj), self.tables, self.gravity, self.dt,
-            switches, int(m.keep_separated), a.springs("springs", c.spring_t, c.spring_r),
-            a.loads("body_loads", pj.f, pj.t), a.loads("loads", st.f, st.t),
-            a.checks(measure, self.max_overlap, self.contact_count, self.error, m.max_overlap_ratio),
-        ], device=self.device)
+        inputs = [a.grains(st, m.residual_contacts), a.rows(c), self.walls, a.bodies(pj), self.tables, self.gravity,
+                  self.dt, switches, int(m.keep_separated), a.springs("springs", c.spring_t, c.spring_r),
+                  a.loads("body_loads", pj.f, pj.t), a.loads("loads", st.f, st.t),
+                  a.checks(measure, self.max_overlap, self.contact_count, self.error, m.max_overlap_ratio)]
+        for kernel in self.force_kernels:
+            wp.launch(kernel, dim=st.grain_count, inputs=inputs, device=self.device)
         if pj.count:
             wp.launch(self.projectile_kernels.walls_gravity, dim=pj.count,
                       inputs=[a.bodies(pj), self.walls, self.tables, self.gravity, self.dt, switches],
@@ -336,7 +337,7 @@ class Solver:
 
     def _load_modules(self):
         """Load every kernel a block may launch before capturing it (a graph cannot load modules)."""
-        kernels = [self.integrate_initial, self.integrate_final, self.integrate_between, self.force_kernel,
+        kernels = [self.integrate_initial, self.integrate_final, self.integrate_between, *self.force_kernels,
                    *self.contacts.kernel_list()]
         if self.projectile_kernels:
             kernels += list(vars(self.projectile_kernels).values())
