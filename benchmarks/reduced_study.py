@@ -593,6 +593,57 @@ def late_rows(tables) -> list:
     return out
 
 
+#: the dense bed's campaign (scenarios/reduced/study_reduced_dense.yaml): demwarp's table, LIGGGHTS' table
+DENSE_TABLES = (ROOT / "docs" / "study" / "reduced" / "dense" / "demwarp.csv",
+                ROOT / "benchmarks" / "liggghts" / "reduced_dense" / "results.csv")
+
+
+def phi_rows(beds) -> list:
+    """D_c against φ at reduced scale: for each drop height both beds have, each engine's D_c on the loose and
+    the dense bed (mean ± sd over the points, mm), their ratio, the level diameter on the dense bed and δ on
+    each. ``beds``: {"loose"/"dense": {engine: rows}} of the plain runs (friction on, no spin, the default
+    bookkeeping)."""
+    out = []
+    heights = sorted({_num(r, "drop_height") for e in ENGINES for r in beds["dense"][e]})
+    for h in heights:
+        for e in ENGINES:
+            lo, de = (_group(beds[b][e], drop_height=h) for b in ("loose", "dense"))
+            (a, _, na), (b, _, nb) = _stat(lo, "crater_diameter"), _stat(de, "crater_diameter")
+            ratio = f"{b / a:.2f}" if na and nb else "–"
+            out.append((f"{h:g}", e, _fmt(_stat(lo, "crater_diameter", 1e3)), _fmt(_stat(de, "crater_diameter", 1e3)),
+                        ratio, _fmt(_stat(de, "crater_diameter_level", 1e3)), _fmt(_stat(lo, "penetration_depth", 1e3)),
+                        _fmt(_stat(de, "penetration_depth", 1e3))))
+    return out
+
+
+def cmd_phi(args):
+    """docs/study/reduced/phi.md: the crater's diameter on the loose and the dense reduced bed, in both engines,
+    at the heights the dense bed has (issue 35: is "D_c independent of φ" a property of the model?)."""
+    loose = {"demwarp": read_table(DOCS / "demwarp.csv"), "LIGGGHTS": read_table(LIG / "results.csv")}
+    dense = {e: read_table(path) for e, path in zip(ENGINES, DENSE_TABLES)}
+    beds = {}
+    for name, tables in (("loose", loose), ("dense", dense)):
+        beds[name] = {e: _group([r for r in rows if r.get("pair_history", "zero_at_separation") != "keep_until_rebuild"],
+                                **REFERENCE) for e, rows in tables.items()}
+    phi = {name: _stat(beds[name]["demwarp"] or beds[name]["LIGGGHTS"], "packing_fraction")[0] for name in beds}
+    core = {name: _stat(beds[name]["demwarp"] or beds[name]["LIGGGHTS"], "packing_fraction_core")[0] for name in beds}
+    lines = ["# D_c against the packing fraction at reduced scale, demwarp and LIGGGHTS 3.8", "",
+             ("Drawn by `python benchmarks/reduced_study.py phi` from the loose bed's tables ([demwarp.csv](demwarp.csv), "
+             "LIGGGHTS' `benchmarks/liggghts/reduced/results.csv`) and the dense bed's "
+             "([dense/demwarp.csv](dense/demwarp.csv), `benchmarks/liggghts/reduced_dense/results.csv`)."), "",
+             (f"The beds: loose `scenarios/reduced/bed.yaml` (settled at μ = 1.0, μ_r = 0.8; φ bulk {phi['loose']:.3f}, "
+             f"core {core['loose']:.3f}) and dense `scenarios/reduced/bed_dense.yaml` (μ = μ_r = 0.05; φ bulk "
+             f"{phi['dense']:.3f}, core {core['dense']:.3f}), the same grains, a 5 mm steel sphere, friction on, no "
+             "spin, points within 3 mm of the axis. D_c is the rim's (the ejecta's crest), the level diameter where "
+             "the surface comes back to its height (dense bed only: the loose runs were measured before it existed). "
+             "Values in mm, mean ± sd over the points."), "",
+             "| h [m] | engine | D_c loose | D_c dense | dense / loose | level diameter, dense | δ loose | δ dense |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines += ["| " + " | ".join(row) + " |" for row in phi_rows(beds)]
+    (DOCS / "phi.md").write_text("\n".join(lines) + "\n")
+    print(f"{DOCS / 'phi.md'}: {sum(len(v) for v in beds['dense'].values())} dense-bed runs")
+
+
 def cmd_claims(args):
     """docs/study/reduced/claims.md and its figures, from the two tables (demwarp's claims from its default
     bookkeeping; the late-time table has its keep_until_rebuild runs beside)."""
@@ -758,6 +809,8 @@ def main(argv=None):
     p.set_defaults(func=cmd_table)
     p = sub.add_parser("claims", help="the claims table and figures (docs/study/reduced/)")
     p.set_defaults(func=cmd_claims)
+    p = sub.add_parser("phi", help="D_c on the loose and the dense bed, both engines (docs/study/reduced/phi.md)")
+    p.set_defaults(func=cmd_phi)
     args = ap.parse_args(argv)
     SWEEP, LIG, DOCS = (pathlib.Path(p).resolve() for p in (args.sweep, args.keep, args.docs))
     DEMWARP_TABLE, LIGGGHTS_TABLE = DOCS / "demwarp.csv", LIG / "results.csv"
