@@ -616,6 +616,26 @@ def phi_rows(beds) -> list:
     return out
 
 
+def phi_spread(beds) -> dict:
+    """Per engine, the full-scale rule's numbers for "D_c independent of φ": each bed's mean D_c/H^{1/4}
+    [m^{3/4}] (H = h + δ) over the heights both beds have, and their spread (max − min)/mean; {} where a bed has
+    no run yet. What ``tools/study_campaign.py figures`` judges (``phi.json``)."""
+    out = {}
+    for e in ENGINES:
+        common = set.intersection(*({_num(r, "drop_height") for r in beds[b][e]} for b in ("loose", "dense")))
+        pref = {}
+        for b in ("loose", "dense"):
+            v = [_num(r, "crater_diameter") / (_num(r, "drop_height") + _num(r, "penetration_depth")) ** 0.25
+                 for r in beds[b][e] if _num(r, "drop_height") in common]
+            v = [x for x in v if math.isfinite(x)]
+            if v:
+                pref[b] = float(np.mean(v))
+        if len(pref) == 2:
+            out[e] = {"prefactor": pref, "spread": (max(pref.values()) - min(pref.values())) / np.mean(list(pref.values())),
+                      "heights": sorted(common)}
+    return out
+
+
 def cmd_phi(args):
     """docs/study/reduced/phi.md: the crater's diameter on the loose and the dense reduced bed, in both engines,
     at the heights the dense bed has (issue 35: is "D_c independent of φ" a property of the model?)."""
@@ -640,7 +660,12 @@ def cmd_phi(args):
              "| h [m] | engine | D_c loose | D_c dense | dense / loose | level diameter, dense | δ loose | δ dense |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     lines += ["| " + " | ".join(row) + " |" for row in phi_rows(beds)]
+    spread = phi_spread(beds)
+    lines += ["", "The full scale's rule (D_c/H^{1/4} of each bed over the heights both have, their spread within 10 %): "
+              + "; ".join(f"{e} {v['prefactor']['loose'] * 1e3:.1f} and {v['prefactor']['dense'] * 1e3:.1f} "
+                          f"mm·m^-1/4, spread {100 * v['spread']:.0f} %" for e, v in spread.items()) + "."]
     (DOCS / "phi.md").write_text("\n".join(lines) + "\n")
+    (DOCS / "phi.json").write_text(json.dumps(spread, indent=1) + "\n")
     print(f"{DOCS / 'phi.md'}: {sum(len(v) for v in beds['dense'].values())} dense-bed runs")
 
 

@@ -177,6 +177,13 @@ def test_the_scales_agree_where_the_same_rule_gives_the_same_verdict(tmp_path):
     assert agree["δ about 4× larger without friction (μ = 0)"] == "yes", agree
     assert agree["D_c about 1.5× larger without friction"] == "yes", agree
     assert agree["grain-grain friction decides: μ_gg = 0 ≈ μ = 0"] == "not yet", agree
+    assert not any(k.startswith("D_c independent of φ") for k in agree)  # (no phi.json yet)
+    # the dense reduced bed (reduced/phi.json): D_c spread 4 % in demwarp, no run in LIGGGHTS; the full scale's
+    # beds here share one D_c(H), so both scales say yes
+    (tmp_path / "reduced" / "phi.json").write_text(json.dumps({"demwarp": {"spread": 0.04}}))
+    study_campaign.figures(tmp_path)
+    (line,) = [x for x in (tmp_path / "claims.md").read_text().splitlines() if "D_c independent of φ ([" in x]
+    assert line.endswith("| yes | spread 4 % (yes) | no dense-bed run (not measured) | yes |"), line
 
 
 def test_too_few_runs_withhold_the_verdict(tmp_path):

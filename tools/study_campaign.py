@@ -646,6 +646,16 @@ def scale_agreement(table, reduced=REDUCED_CLAIMS) -> list:
         agree = "not yet" if "not measured" in (full, mine) else \
             ("yes" if full.removeprefix("so far ") == mine else "no")
         lines.append(f"| {claim} | {full} | " + " | ".join(f"{v} ({h})" for v, h in cells) + f" | {agree} |")
+    phi = reduced.with_name("phi.json")  # (benchmarks/reduced_study.py phi: the loose and the dense reduced bed)
+    if phi.is_file():
+        spread = json.loads(phi.read_text())
+        cells = [(f"spread {100 * spread[e]['spread']:.0f} %", _verdict(True, spread[e]["spread"] <= 0.10))
+                 if e in spread else ("no dense-bed run", "not measured") for e in ("demwarp", "LIGGGHTS")]
+        full = _full_verdict(table, "D_c independent of φ")
+        agree = "not yet" if "not measured" in (full, cells[0][1]) else \
+            ("yes" if full.removeprefix("so far ") == cells[0][1] else "no")
+        lines.append("| D_c independent of φ ([reduced/phi.md](reduced/phi.md)) | " + full + " | "
+                     + " | ".join(f"{v} ({h})" for v, h in cells) + f" | {agree} |")
     return lines
 
 
