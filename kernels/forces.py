@@ -417,6 +417,8 @@ def make_body_force_kernel(scalar, rolling_model: int, friction: bool, walls: bo
             me = grain_sphere(grains, i)
             worst = zero
             touching = int(0)
+            # (the grain force kernel's wall and projectile branches, as they are there: that kernel stays the
+            # measured baseline until a GPU A/B keeps one of the two layouts, and the other goes)
             for k in range(first, end):
                 s = row + k * rows.slot_stride
                 j = rows.index[s]
