@@ -700,7 +700,10 @@ def figures(study=STUDY):
                                          f"(asked: ≥ 3 φ × ≥ 4 h)\n{BARS}")
         fig = plot.depth_collapse(plain, group_by="packing_fraction_bed")
         save(fig, "fig3_depth_collapse.png", f"{len(plain)} runs, {len(beds)} φ\n{BARS}")
-    loose = sorted((r for r in loose_bed if _on_axis(r) and r["run"] in traj), key=lambda r: r["drop_height"])
+    # (Figs. 4a and 5a: one series per height, the newest run on the axis where a height has several)
+    newest = {r["drop_height"]: r for r in sorted((r for r in loose_bed if _on_axis(r) and r["run"] in traj),
+                                                  key=lambda r: str(r.get("date", "")))}
+    loose = [newest[h] for h in sorted(newest)]
     if loose:
         trs = [traj[r["run"]] for r in loose]
         on_axis = f"φ = {min(beds):.3f}, {len({r['drop_height'] for r in loose})} heights on the axis (asked: ≥ 3)"
