@@ -14,10 +14,11 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 
-def _sweep(tmp_path, heights):
+def _sweep(tmp_path, heights, **sets):
     s = yaml.safe_load((ROOT / "scenarios" / "sweep_small.yaml").read_text())
     s["base"] = str(ROOT / "scenarios" / "sweep_small_base.yaml")
     s["grid"] = {"stages.impact.projectile.drop_height": heights}
+    s.setdefault("set", {}).update(sets)
     s.pop("runs")
     path = tmp_path / "sweep.yaml"
     path.write_text(yaml.safe_dump(s))
@@ -77,10 +78,12 @@ def test_a_run_stopped_at_the_slot_end_resumes(tmp_path):
     its checkpoint when the scene had started stepping)."""
     from demwarp.sweep import load_sweep, plan, run_job
 
-    path = _sweep(tmp_path, [0.05])
+    # (the settle runs its whole 0.3 s: about 12 s on a CPU core of 2026-12-24, where the default bed's 4 s had
+    # ended before a 6 s limit; 4 s stops it whatever the machine, started or not)
+    path = _sweep(tmp_path, [0.05], **{"stages.settle.kinetic_energy_per_grain": 1e-15})
     beds, impacts = plan(load_sweep(path, out=tmp_path / "out"))
     bed = next(iter(beds.values()))
-    first = run_job(bed, "cpu", timeout=6.0)
+    first = run_job(bed, "cpu", timeout=4.0)
     assert first["status"] == "interrupted" and "resumable" in first["error"]
     t = time.perf_counter()
     again = run_job(bed, "cpu")
