@@ -617,22 +617,20 @@ def phi_rows(beds) -> list:
 
 
 def phi_spread(beds) -> dict:
-    """Per engine, the full-scale rule's numbers for "D_c independent of φ": each bed's mean D_c/H^{1/4}
-    [m^{3/4}] (H = h + δ) over the heights both beds have, and their spread (max − min)/mean; {} where a bed has
-    no run yet. What ``tools/study_campaign.py figures`` judges (``phi.json``)."""
+    """Per engine, the full-scale rule's numbers for "D_c independent of φ" (``tools/study_campaign.py``'s
+    :func:`phi_prefactors`): each bed's mean D_c/H^{1/4} [m^{3/4}] (H = h + δ) over the heights both beds have,
+    and their spread (max − min)/mean; no entry where a bed has no run yet. What ``tools/study_campaign.py
+    figures`` judges (``phi.json``)."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    from study_campaign import phi_prefactors
+
+    keys = ("drop_height", "penetration_depth", "crater_diameter")
     out = {}
     for e in ENGINES:
-        common = set.intersection(*({_num(r, "drop_height") for r in beds[b][e]} for b in ("loose", "dense")))
-        pref = {}
-        for b in ("loose", "dense"):
-            v = [_num(r, "crater_diameter") / (_num(r, "drop_height") + _num(r, "penetration_depth")) ** 0.25
-                 for r in beds[b][e] if _num(r, "drop_height") in common]
-            v = [x for x in v if math.isfinite(x)]
-            if v:
-                pref[b] = float(np.mean(v))
+        numeric = {b: [{k: _num(r, k) for k in keys} for r in beds[b][e]] for b in ("loose", "dense")}
+        pref, spread, heights = phi_prefactors(numeric)
         if len(pref) == 2:
-            out[e] = {"prefactor": pref, "spread": (max(pref.values()) - min(pref.values())) / np.mean(list(pref.values())),
-                      "heights": sorted(common)}
+            out[e] = {"prefactor": pref, "spread": spread, "heights": heights}
     return out
 
 

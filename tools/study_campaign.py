@@ -502,25 +502,33 @@ def claims(rows, traj) -> list:
     return out
 
 
-def _phi_independence(beds, key, claim):
-    """The claim that D_c (the measure ``key``) is one curve of H for every φ: the beds' D_c/H^{1/4}, compared at
-    the heights every bed has (were D_c ∝ H^b with b ≠ 1/4, a bed run only at low h would read a prefactor apart
-    from one run at every h), holds where their spread is within 10 %. "not measured" with fewer than two beds
-    having the measure."""
+def phi_prefactors(beds, key="crater_diameter") -> tuple:
+    """(each bed's mean D_c/H^{1/4} [m^{3/4}] by its label, their spread (max − min)/mean or NaN below two beds,
+    the drop heights compared) for the measure ``key`` (H = h + δ), at the heights every bed has: were D_c ∝ H^b
+    with b ≠ 1/4, a bed run only at low h would read a prefactor apart from one run at every h. ``beds``: {label:
+    rows with numbers as floats}. The rule of "D_c independent of φ" at both scales (benchmarks/reduced_study.py
+    phi uses it too)."""
     common = set.intersection(*({r["drop_height"] for r in rs} for rs in beds.values()))
     pref = {}
-    for phi, rs in beds.items():
+    for label, rs in beds.items():
         rs = [r for r in rs if r["drop_height"] in common] if common else rs
-        x = np.array([r["drop_height"] + r["penetration_depth"] for r in rs])
+        x = np.array([r["drop_height"] + r["penetration_depth"] for r in rs], dtype=float)
         y = np.array([r.get(key, np.nan) for r in rs], dtype=float)
         m = np.isfinite(x) & np.isfinite(y)
         if m.any():
-            pref[phi] = float(np.mean(y[m] / x[m] ** 0.25))
+            pref[label] = float(np.mean(y[m] / x[m] ** 0.25))
+    spread = (max(pref.values()) - min(pref.values())) / np.mean(list(pref.values())) if len(pref) >= 2 else np.nan
+    return pref, float(spread), sorted(common)
+
+
+def _phi_independence(beds, key, claim):
+    """The claim that D_c (the measure ``key``) is one curve of H for every φ (:func:`phi_prefactors`): holds where
+    the beds' spread is within 10 %. "not measured" with fewer than two beds having the measure."""
+    pref, spread, common = phi_prefactors(beds, key)
     if len(pref) < 2:
         return "2a", claim, "one curve for every φ", f"{len(pref)} packing fraction(s) with {key}", "not measured"
-    spread = (max(pref.values()) - min(pref.values())) / np.mean(list(pref.values()))
     value = ("D_c/H^{1/4} by φ: " + ", ".join(f"{p:.3f}: {v * 1e3:.1f} mm·m^-1/4" for p, v in pref.items())
-             + f" (spread {100 * spread:.0f} %; " + (f"h = {', '.join(f'{h:g}' for h in sorted(common))} m, "
+             + f" (spread {100 * spread:.0f} %; " + (f"h = {', '.join(f'{h:g}' for h in common)} m, "
                                                    "the heights every φ has)" if common else "every h)"))
     return "2a", claim, "one curve for every φ", value, _verdict(True, spread <= 0.10)
 
