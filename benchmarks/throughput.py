@@ -239,7 +239,7 @@ def phases(sim, repeat):
             s.force_kernels, s.projectiles = saved
         return run
 
-    rm, fr, apart = int(m.rolling_model), m.friction, bodies_apart(m.body_contacts)
+    rm, fr, apart = int(m.rolling_model), m.friction, bodies_apart(m.body_contacts, dev)
     bare = make_force_kernels(s.scalar, rm, fr, False, False, c.half, m.residual_contacts, apart)
     walls = make_force_kernels(s.scalar, rm, fr, True, False, c.half, m.residual_contacts, apart)
     for k in (*bare, *walls):
@@ -356,8 +356,8 @@ def main(argv=None):
     p.add_argument("--slot-layout", nargs="+", default=["auto"], choices=["auto", "row", "column", "compact"],
                    help="solver.slot_layout (auto: row on the CPU, column on CUDA)")
     p.add_argument("--body-contacts", nargs="+", default=["auto"], choices=["auto", "inline", "apart"],
-                   help="solver.body_contacts (auto: inline); repeat for alternating rounds of an A/B, e.g. "
-                        "inline apart inline apart")
+                   help="solver.body_contacts (auto: apart on CUDA, inline on the CPU); repeat for alternating "
+                        "rounds of an A/B, e.g. inline apart inline apart")
     p.add_argument("--steps", type=int, default=2000)
     p.add_argument("--block", type=int, default=500, help="solver.block_steps")
     p.add_argument("--skin", type=float, default=0.0003, help="solver.skin [m]")

@@ -28,6 +28,7 @@ _kernels = {}
 _wall_sums = {}
 _sphere_contacts = {}
 _spheres = {}
+_body_slots = {}
 
 # Registers per thread the CUDA compiler may give the grain force kernel: 3 blocks of 256 threads per SM in float32
 # (80), 2 in float64 (128). Unbounded, the kernel with walls and projectiles takes 92 (float32) and 156 (float64), so
@@ -259,6 +260,44 @@ def make_sphere_contacts(scalar, rolling_model: int, friction: bool, half: bool 
     return _sphere_contacts[key]
 
 
+def _body_slot(scalar, rolling_model: int, friction: bool, walls: bool, projectiles: bool, half: bool,
+               compensated: bool):
+    """The contact of a row's wall or projectile slot, shared by the grain force kernel (``inline``) and the body
+    force kernel (``apart``): ``(kind, F [N], T [N m], δ/R)``, kind 1 for a wall that touches, 2 for a projectile
+    that touches, 0 for none (or a slot of a kind the variant leaves out)."""
+    key = (scalar, int(rolling_model), bool(friction), bool(walls), bool(projectiles), bool(half), bool(compensated))
+    if key in _body_slots:
+        return _body_slots[key]
+    types = make_types(scalar)
+    vec3 = wp.types.vector(3, scalar)
+    wall_contact, _wall_sum = make_wall_sum(scalar, rolling_model, friction, compensated)
+    body_contact = make_sphere_contacts(scalar, rolling_model, friction, half, compensated).body_contact
+    has_walls, has_projectiles = bool(walls), bool(projectiles)
+
+    @wp.func
+    def body_slot(j: int, s: int, me: types.Sphere, walls: types.Walls, bodies: types.Bodies,
+                  tables: types.PairTables, dt: scalar, sw: ContactSwitches, keep_separated: int,
+                  springs: types.Springs, body_loads: types.Loads):
+        kind = int(0)
+        fc = vec3(scalar(0.0))
+        tc = vec3(scalar(0.0))
+        ratio = scalar(0.0)
+        if -1 - j < walls.count:
+            if wp.static(has_walls):
+                hit, fc, tc, ratio = wall_contact(-1 - j, s, me, walls, tables, dt, sw, springs)
+                if hit != 0:
+                    kind = 1
+        elif wp.static(has_projectiles):
+            hit, fc, tc, ratio = body_contact(-1 - j - walls.count, s, me, bodies, tables, dt, sw, springs,
+                                              body_loads, keep_separated)
+            if hit != 0:
+                kind = 2
+        return kind, fc, tc, ratio
+
+    _body_slots[key] = body_slot
+    return body_slot
+
+
 def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: bool, projectiles: bool = False,
                             half: bool = False, compensated: bool = False, bodies_apart: bool = False):
     """Return the grain force kernel specialised for one scene (docs/design.md §4).
@@ -286,13 +325,12 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
         return _kernels[key]
     vec3 = wp.types.vector(3, scalar)
     types = make_types(scalar)
-    wall_contact, _wall_sum = make_wall_sum(scalar, rolling_model, friction, compensated)
-    contacts = make_sphere_contacts(scalar, rolling_model, friction, half, compensated)
-    grain_pair, body_contact = contacts.grain_pair, contacts.body_contact
+    grain_pair = make_sphere_contacts(scalar, rolling_model, friction, half, compensated).grain_pair
     grain_sphere = make_spheres(scalar, compensated).grain
     report = _report(scalar)
     apart = bool(bodies_apart)
     has_walls, has_projectiles = bool(walls) and not apart, bool(projectiles) and not apart
+    body_slot = _body_slot(scalar, rolling_model, friction, has_walls, has_projectiles, half, compensated)
     has_residual, scatter = bool(compensated), bool(half)
 
     @wp.kernel(module="unique", enable_backward=False, cuda_max_registers=FORCE_KERNEL_REGISTERS[scalar])
@@ -338,20 +376,16 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                     worst = wp.max(worst, ratio)
                     if wp.static(scatter) or i < j:  # (a full list holds each pair twice: counted once)
                         touching += 1
-            elif -1 - j < walls.count:  # (a variant without walls or projectiles skips their slots: benchmarks time
-                if wp.static(has_walls):  # the pairs alone)
-                    hit, fc, tc, ratio = wall_contact(-1 - j, s, me, walls, tables, dt, sw, springs)
-                    if hit != 0:
-                        fw = fw + fc
-                        tw = tw + tc
-                        worst = wp.max(worst, ratio)
-                        touching += 1
-            elif wp.static(has_projectiles):
-                hit, fc, tc, ratio = body_contact(-1 - j - walls.count, s, me, bodies, tables, dt, sw, springs,
-                                                           body_loads, keep_separated)
-                if hit != 0:
+            elif wp.static(has_walls or has_projectiles):  # (a variant without walls or projectiles skips their
+                kind, fc, tc, ratio = body_slot(j, s, me, walls, bodies, tables, dt, sw, keep_separated,  # slots)
+                                                springs, body_loads)
+                if kind == 1:
+                    fw = fw + fc
+                    tw = tw + tc
+                elif kind == 2:
                     fp = fp + fc
                     tp = tp + tc
+                if kind != 0:
                     worst = wp.max(worst, ratio)
                     touching += 1
         if wp.static(has_walls):
@@ -388,11 +422,10 @@ def make_body_force_kernel(scalar, rolling_model: int, friction: bool, walls: bo
         return _kernels[key]
     vec3 = wp.types.vector(3, scalar)
     types = make_types(scalar)
-    wall_contact, _wall_sum = make_wall_sum(scalar, rolling_model, friction, compensated)
-    body_contact = make_sphere_contacts(scalar, rolling_model, friction, half, compensated).body_contact
     grain_sphere = make_spheres(scalar, compensated).grain
     report = _report(scalar)
     has_walls, has_projectiles = bool(walls), bool(projectiles)
+    body_slot = _body_slot(scalar, rolling_model, friction, has_walls, has_projectiles, half, compensated)
 
     @wp.kernel(module="unique", enable_backward=False, cuda_max_registers=FORCE_KERNEL_REGISTERS[scalar])
     def body_forces(grains: types.Grains, rows: types.Rows, walls: types.Walls, bodies: types.Bodies,
@@ -417,27 +450,19 @@ def make_body_force_kernel(scalar, rolling_model: int, friction: bool, walls: bo
             me = grain_sphere(grains, i)
             worst = zero
             touching = int(0)
-            # (the grain force kernel's wall and projectile branches, as they are there: that kernel stays the
-            # measured baseline until a GPU A/B keeps one of the two layouts, and the other goes)
             for k in range(first, end):
                 s = row + k * rows.slot_stride
-                j = rows.index[s]
-                if -1 - j < walls.count:
-                    if wp.static(has_walls):
-                        hit, fc, tc, ratio = wall_contact(-1 - j, s, me, walls, tables, dt, sw, springs)
-                        if hit != 0:
-                            fw = fw + fc
-                            tw = tw + tc
-                            worst = wp.max(worst, ratio)
-                            touching += 1
-                elif wp.static(has_projectiles):
-                    hit, fc, tc, ratio = body_contact(-1 - j - walls.count, s, me, bodies, tables, dt, sw, springs,
-                                                      body_loads, keep_separated)
-                    if hit != 0:
-                        fp = fp + fc
-                        tp = tp + tc
-                        worst = wp.max(worst, ratio)
-                        touching += 1
+                kind, fc, tc, ratio = body_slot(rows.index[s], s, me, walls, bodies, tables, dt, sw, keep_separated,
+                                                springs, body_loads)
+                if kind == 1:
+                    fw = fw + fc
+                    tw = tw + tc
+                elif kind == 2:
+                    fp = fp + fc
+                    tp = tp + tc
+                if kind != 0:
+                    worst = wp.max(worst, ratio)
+                    touching += 1
             report(checks, worst, touching)
         fi = loads.f[i]
         if wp.static(has_walls):

@@ -37,7 +37,7 @@ def impact(tmp_path, random_bed, bed_simulation):
 
 
 def _impact(tmp_path, random_bed, bed_simulation, device, graph, squeeze=0.0, pair_list="auto", slot_layout="auto",
-            block_steps=50, reorder_every=3, body_contacts="auto"):
+            block_steps=50, reorder_every=3, body_contacts="auto", fall_speed=None):
     g = random_bed(343, d_min=1.0e-3, d_max=1.4e-3, spacing=1.3, speed=0.4)
     g.velocity[:] -= squeeze * (g.position - g.position.mean(axis=0))
     sim = bed_simulation(tmp_path, g, device, reorder_every=reorder_every,
@@ -46,7 +46,9 @@ def _impact(tmp_path, random_bed, bed_simulation, device, graph, squeeze=0.0, pa
     sim.solver.use_graph = graph
     top = float((g.position[:, 2] + g.radius).max())
     moving = _moving(device)
-    pj = Projectiles([[0.0, 0.0, top + (0.004 if moving else 0.0031)]], [[0.0, 0.0, -2.0 if moving else 0.0]],
+    if fall_speed is None:  # [m/s] (on CUDA the projectile that cannot be moved sits just above the cloud)
+        fall_speed = 2.0 if moving else 0.0
+    pj = Projectiles([[0.0, 0.0, top + (0.004 if moving else 0.0031)]], [[0.0, 0.0, -fall_speed]],
                      [[0.0, 30.0 if moving else 0.0, 0.0]], [0.003], [1], [7865.0 if moving else 1.0e30],
                      len(sim.model.walls), sim.state.scalar, sim.device)
     sim.solver.add_projectiles(pj, sample_every=3)
@@ -106,8 +108,10 @@ def test_walls_and_projectiles_apart_give_the_same_run(impact, device, pair_list
     """``solver.body_contacts: apart`` (the walls' and projectiles' contacts in a kernel after the pairs') sums in
     the one kernel's order: with a full list the run is the same bit for bit, with grains on the floor and the
     projectile in the bed; with a half list the partners' atomic reactions come before the walls' instead of
-    after, which moves the last bits (and on CUDA the atomics' order moves them anyway)."""
-    runs = {mode: impact(device, True, squeeze=150.0, pair_list=pair_list, body_contacts=mode)
+    after, which moves the last bits (and on CUDA the atomics' order moves them anyway). On CUDA the projectile
+    that cannot be moved is driven into the squeezed cloud at 2 m/s (left still, it never reached the grains: the
+    H200 run of 2026-12-24)."""
+    runs = {mode: impact(device, True, squeeze=150.0, pair_list=pair_list, body_contacts=mode, fall_speed=2.0)
             for mode in ("inline", "apart")}
     assert [len(runs[m].solver.force_kernels) for m in ("inline", "apart")] == [1, 2]
     assert runs["apart"].resolved["solver"]["body_contacts"] == "apart"
@@ -122,6 +126,16 @@ def test_walls_and_projectiles_apart_give_the_same_run(impact, device, pair_list
     _assert_same(samples[0], samples[1], pair_list == "full" and not device.startswith("cuda"), "projectile")
     walls = runs["inline"].contacts.nbr_count.numpy() - runs["inline"].contacts.pair_counts()
     assert walls.max() > 0  # grains listed a wall
+
+
+def test_body_contacts_auto_is_apart_on_cuda_and_inline_on_the_cpu(impact, device):
+    """``solver.body_contacts: auto`` takes the layout each device ran faster (benchmarks/NOTES.md §34): the walls'
+    and projectiles' kernel apart on CUDA, inline in the grain force kernel on the CPU; the resolved scene says
+    which."""
+    sim = impact(device, True)
+    apart = str(device).startswith("cuda")
+    assert sim.resolved["solver"]["body_contacts"] == ("apart" if apart else "inline")
+    assert len(sim.solver.force_kernels) == (2 if apart else 1)
 
 
 def test_compact_rows_first_build_lists_every_partner(impact, device, monkeypatch):

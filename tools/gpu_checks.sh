@@ -42,12 +42,14 @@
 #   bash tools/gpu_checks.sh split OUT        # solver.body_contacts inline against apart (the walls and the
 #                                                  # projectile in a second kernel) at 10^6, mixed and float32,
 #                                                  # alternately, two rounds, in one run (~4 min)
+#   bash tools/gpu_checks.sh suite OUT        # the CUDA half of the test suite alone, at most 240 s (it took 164 s
+#                                                  # on an H200 on 2026-12-24: a shorter timeout's SIGTERM fails a test)
 #   bash tools/gpu_checks.sh scale OUT        # issue 36 item 4: compact rows, mixed, at 10^7 and 4·10^7 (~5 min)
 #   bash tools/gpu_checks.sh scale1e8 OUT     # the same at 10^8 grains, its own call (~9 min)
 # Logs and JSON go to OUT (the scenes write their result files under /tmp). Needs Warp with CUDA and demwarp
 # importable (pip install -e ., or this folder on PYTHONPATH: kernels/ is then linked to demwarp/kernels).
 set -u
-parts="throughput, tests, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick, split, scale or scale1e8"
+parts="throughput, tests, suite, precision, late, late_tests, beds, study, ab, paper, settle, pending, issue21, issue36, quick, split, scale or scale1e8"
 part=${1:?part: $parts}
 out=${2:?output directory}
 mkdir -p "$out" && out=$(cd "$out" && pwd)  # (absolute: the ab part runs from another folder too)
@@ -204,6 +206,10 @@ issue36)  # issue 36 items 2-5 within SECONDS (default 560), most needed first: 
     | grep "^N="
   [ "$(left)" -gt 100 ] && [ -d .device/base_fixed ] && AB_SIZES="1e4 1e5" ab .device/base_fixed mixed | tail -4 \
     && mv "$out/ab.log" "$out/ab_fixed.log"
+  ;;
+suite)  # the CUDA half of the suite (164 s on an H200, 2026-12-24)
+  gpu_info
+  cuda_tests 240
   ;;
 split)  # solver.body_contacts: inline against apart at 10^6, mixed and float32, alternately, two rounds, one run
   gpu_info

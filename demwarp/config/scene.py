@@ -95,7 +95,7 @@ class SolverOptions:
     CUDA), ``contact_positions`` (the mixed precision only): ``compensated`` (contact distances from
     x + x_lo, the positions with their residuals) or ``rounded`` (from the float32 positions alone), and
     ``body_contacts``: the walls' and projectiles' contacts ``inline`` in the grain force kernel, ``apart`` in a
-    second kernel (the same sums, see :func:`demwarp.core.list_settings.bodies_apart`), or ``auto`` (inline)."""
+    second kernel (the same sums, see :func:`demwarp.core.list_settings.bodies_apart`), or ``auto`` (apart on CUDA, inline on the CPU)."""
 
     skin: float | None = None
     reorder_every: int = 20

@@ -68,15 +68,18 @@ def resolved_layout(slot_layout: str, device) -> str:
     return slot_layout
 
 
-def bodies_apart(body_contacts: str) -> bool:
+def bodies_apart(body_contacts: str, device) -> bool:
     """Whether ``solver.body_contacts`` (``inline``, ``apart`` or ``auto``) puts the walls' and projectiles'
     contacts in a kernel of their own, after the pairs' (:func:`demwarp.kernels.forces.make_body_force_kernel`).
 
     Few grains touch a wall or the projectile, but inline their code costs every thread of the force kernel on
-    CUDA: the values it keeps across the pair loop make the sm_90 stack frame 264 B in float32, against 24 B for
-    the pairs alone (benchmarks/NOTES.md §32). Apart, it costs a second launch and a pass over every row's last
-    slot (1-2 % on the CPU). The sums are the same: bit for bit with a full list, in the last bits with a half
-    list, whose atomic reactions then come before the walls' instead of after. ``auto``: inline, until a GPU has
-    measured the two (``benchmarks/throughput.py --body-contacts inline apart``).
+    CUDA: the values it keeps across the pair loop make the sm_90 stack frame 232-240 B, against 24-32 B for the
+    pairs alone (``python benchmarks/cuda_frames.py``). Apart, it costs a second launch and a pass over every row's
+    last slot. The sums are the same: bit for bit with a full list, in the last bits with a half list, whose atomic
+    reactions then come before the walls' instead of after. ``auto``: apart on CUDA (10⁶ grains of the study's bed,
+    mixed, an NVIDIA H200: 0.576 ms per step against 0.737 inline, 2026-12-24), inline on the CPU (where apart costs
+    1.0-1.2 %; benchmarks/NOTES.md §33-34).
     """
+    if body_contacts == "auto":
+        return wp.get_device(device).is_cuda
     return body_contacts == "apart"

@@ -240,7 +240,7 @@ def _resolved(scene, model, contacts, device) -> dict:
 
     return scene_to_dict(scene, time_step_seconds=model.time_step, skin=model.skin, device=device,
                          pair_list="half" if contacts.half else "full", slot_layout=contacts.layout,
-                         body_contacts="apart" if bodies_apart(model.body_contacts) else "inline")
+                         body_contacts="apart" if bodies_apart(model.body_contacts, device) else "inline")
 
 
 def domain_box(scene, grains, model):

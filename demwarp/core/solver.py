@@ -121,7 +121,7 @@ class Solver:
     def _force_kernels(self, *, projectiles: bool) -> tuple:
         m = self.model  # (the kernels a step launches in turn, with the same inputs: forces.make_force_kernels)
         return make_force_kernels(self.scalar, int(m.rolling_model), m.friction, bool(m.walls), projectiles,
-                                  self.contacts.half, m.residual_contacts, bodies_apart(m.body_contacts))
+                                  self.contacts.half, m.residual_contacts, bodies_apart(m.body_contacts, self.device))
 
     def _pair_tables(self):
         m, t = self.model, self.types.PairTables()
