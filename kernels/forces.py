@@ -263,8 +263,10 @@ def make_sphere_contacts(scalar, rolling_model: int, friction: bool, half: bool 
 def _body_slot(scalar, rolling_model: int, friction: bool, walls: bool, projectiles: bool, half: bool,
                compensated: bool):
     """The contact of a row's wall or projectile slot, shared by the grain force kernel (``inline``) and the body
-    force kernel (``apart``): ``(kind, F [N], T [N m], δ/R)``, kind 1 for a wall that touches, 2 for a projectile
-    that touches, 0 for none (or a slot of a kind the variant leaves out)."""
+    force kernel (``apart``): its force [N] and torque [N m] added to the walls' sums (``fw``, ``tw``) or the
+    projectiles' (``fp``, ``tp``), kept apart until the pairs' are done (docs/physics.md §6.2), its δ/R to
+    ``worst`` and a touching contact to ``touching``; all six returned (a slot of a kind the variant leaves out
+    adds nothing)."""
     key = (scalar, int(rolling_model), bool(friction), bool(walls), bool(projectiles), bool(half), bool(compensated))
     if key in _body_slots:
         return _body_slots[key]
@@ -277,22 +279,25 @@ def _body_slot(scalar, rolling_model: int, friction: bool, walls: bool, projecti
     @wp.func
     def body_slot(j: int, s: int, me: types.Sphere, walls: types.Walls, bodies: types.Bodies,
                   tables: types.PairTables, dt: scalar, sw: ContactSwitches, keep_separated: int,
-                  springs: types.Springs, body_loads: types.Loads):
-        kind = int(0)
-        fc = vec3(scalar(0.0))
-        tc = vec3(scalar(0.0))
-        ratio = scalar(0.0)
+                  springs: types.Springs, body_loads: types.Loads, fw: vec3, tw: vec3, fp: vec3, tp: vec3,
+                  worst: scalar, touching: int):
         if -1 - j < walls.count:
             if wp.static(has_walls):
                 hit, fc, tc, ratio = wall_contact(-1 - j, s, me, walls, tables, dt, sw, springs)
                 if hit != 0:
-                    kind = 1
+                    fw = fw + fc
+                    tw = tw + tc
+                    worst = wp.max(worst, ratio)
+                    touching += 1
         elif wp.static(has_projectiles):
             hit, fc, tc, ratio = body_contact(-1 - j - walls.count, s, me, bodies, tables, dt, sw, springs,
                                               body_loads, keep_separated)
             if hit != 0:
-                kind = 2
-        return kind, fc, tc, ratio
+                fp = fp + fc
+                tp = tp + tc
+                worst = wp.max(worst, ratio)
+                touching += 1
+        return fw, tw, fp, tp, worst, touching
 
     _body_slots[key] = body_slot
     return body_slot
@@ -377,17 +382,9 @@ def make_grain_force_kernel(scalar, rolling_model: int, friction: bool, walls: b
                     if wp.static(scatter) or i < j:  # (a full list holds each pair twice: counted once)
                         touching += 1
             elif wp.static(has_walls or has_projectiles):  # (a variant without walls or projectiles skips their
-                kind, fc, tc, ratio = body_slot(j, s, me, walls, bodies, tables, dt, sw, keep_separated,  # slots)
-                                                springs, body_loads)
-                if kind == 1:
-                    fw = fw + fc
-                    tw = tw + tc
-                elif kind == 2:
-                    fp = fp + fc
-                    tp = tp + tc
-                if kind != 0:
-                    worst = wp.max(worst, ratio)
-                    touching += 1
+                fw, tw, fp, tp, worst, touching = body_slot(j, s, me, walls, bodies, tables, dt, sw,  # slots)
+                                                            keep_separated, springs, body_loads, fw, tw, fp, tp,
+                                                            worst, touching)
         if wp.static(has_walls):
             fi = fi + fw
             ti = ti + tw
@@ -452,17 +449,9 @@ def make_body_force_kernel(scalar, rolling_model: int, friction: bool, walls: bo
             touching = int(0)
             for k in range(first, end):
                 s = row + k * rows.slot_stride
-                kind, fc, tc, ratio = body_slot(rows.index[s], s, me, walls, bodies, tables, dt, sw, keep_separated,
-                                                springs, body_loads)
-                if kind == 1:
-                    fw = fw + fc
-                    tw = tw + tc
-                elif kind == 2:
-                    fp = fp + fc
-                    tp = tp + tc
-                if kind != 0:
-                    worst = wp.max(worst, ratio)
-                    touching += 1
+                fw, tw, fp, tp, worst, touching = body_slot(rows.index[s], s, me, walls, bodies, tables, dt, sw,
+                                                            keep_separated, springs, body_loads, fw, tw, fp, tp,
+                                                            worst, touching)
             report(checks, worst, touching)
         fi = loads.f[i]
         if wp.static(has_walls):

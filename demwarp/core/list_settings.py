@@ -73,7 +73,7 @@ def bodies_apart(body_contacts: str, device) -> bool:
     contacts in a kernel of their own, after the pairs' (:func:`demwarp.kernels.forces.make_body_force_kernel`).
 
     Few grains touch a wall or the projectile, but inline their code costs every thread of the force kernel on
-    CUDA: the values it keeps across the pair loop make the sm_90 stack frame 232-240 B, against 24-32 B for the
+    CUDA: the values it keeps across the pair loop make the sm_90 stack frame 184-208 B, against 24-32 B for the
     pairs alone (``python benchmarks/cuda_frames.py``). Apart, it costs a second launch and a pass over every row's
     last slot. The sums are the same: bit for bit with a full list, in the last bits with a half list, whose atomic
     reactions then come before the walls' instead of after. ``auto``: apart on CUDA (10⁶ grains of the study's bed,
