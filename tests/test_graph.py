@@ -138,6 +138,19 @@ def test_body_contacts_auto_is_apart_on_cuda_and_inline_on_the_cpu(impact, devic
     assert len(sim.solver.force_kernels) == (2 if apart else 1)
 
 
+def test_a_reordering_keeps_a_captured_blocks_key(impact, device):
+    """The buffers a reordering permutes through are not the step's scratch, so a reordering that allocates one
+    does not make the next block a new graph (at 10⁵ grains it did, before 2026-12-24: half the timed blocks of an
+    H200 run were captured again, not replayed)."""
+    sim = impact(device, True, pair_list="half")
+    sim.solver.advance(100)
+    key, capacity = sim.solver._layout_key(), sim.contacts.capacity
+    for _ in range(3):
+        sim.solver.reorder(rebuild=False)
+    assert sim.contacts.capacity == capacity
+    assert sim.solver._layout_key() == key
+
+
 def test_compact_rows_first_build_lists_every_partner(impact, device, monkeypatch):
     """The setup's build lays compact rows out from the counts before it (none yet): a row the first fill cut gets
     its true length, and one it did not cut but whose lay-out left it too narrow is filled again, not cut silently

@@ -170,11 +170,12 @@ def test_no_spring_sized_scratch_stays_allocated(bed_simulation, random_bed, dev
     c, n = sim.contacts, sim.state.grain_count
     assert c.rebuilds > 6
     spring_rows = n * c.capacity
-    assert not [b for b in c._scratch.values() if b.dtype == c.vec3 and b.shape[0] >= spring_rows]
+    scratch = [*c._scratch.values(), *c._between.values()]  # (the step's and the reorderings')
+    assert not [b for b in scratch if b.dtype == c.vec3 and b.shape[0] >= spring_rows]
     census = sim.device_memory()
     assert census["total"] == sum(v for k, v in census.items() if k not in ("total", "device_pool"))
     assert census["contacts"] >= 28 * spring_rows
-    assert census["scratch"] == sum(b.capacity for b in c._scratch.values())
+    assert census["scratch"] == sum(b.capacity for b in scratch)
     listed = int(c.nbr_count.numpy().sum())
     assert listed < 0.8 * spring_rows  # (rows with room to spare: a packed copy is smaller)
     packed = sum(b.capacity for b in sim.solver.restore_points.history.arrays())

@@ -85,6 +85,7 @@ class Contacts:
         self.slot_stride = n if self.layout == "column" else 1
         self.capacity = 0
         self._scratch = {}
+        self._between = {}  # the reordering's buffers (between blocks only: not in a captured block's key)
         self._rebuilds = wp.zeros(1, dtype=wp.int32, device=device)
         self._build_error = wp.zeros(4, dtype=wp.int32, device=device)  # error word of the growing rebuild()
         self.nbr_index = self.spring_t = self.spring_r = self.nbr_start = None
@@ -182,12 +183,13 @@ class Contacts:
     def rebuilds(self, value: int):
         self._rebuilds.fill_(int(value))
 
-    def scratch(self, dtype, length: int, slot: int = 0):
-        """A reusable device buffer of ``length`` elements (allocated once per dtype, length and slot)."""
+    def scratch(self, dtype, length: int, slot: int = 0, *, pool=None):
+        """A reusable device buffer of ``length`` elements (once per dtype, length, slot) from ``pool`` or the step's."""
+        pool = self._scratch if pool is None else pool
         key = (dtype, int(length), slot)
-        buffer = self._scratch.get(key)
+        buffer = pool.get(key)
         if buffer is None:
-            buffer = self._scratch[key] = wp.empty(int(length), dtype=dtype, device=self.device)
+            buffer = pool[key] = wp.empty(int(length), dtype=dtype, device=self.device)
         return buffer
 
     @property
@@ -337,8 +339,7 @@ class Contacts:
                   device=self.device)
 
     def refresh_buffers(self):
-        """The scratch rows :meth:`refresh` fills, partner indices and counts (allocated once per capacity; call it
-        before capturing a graph, so that no allocation happens inside one)."""
+        """The scratch rows and counts :meth:`refresh` fills (once per capacity: call it before a capture)."""
         return self.scratch(wp.int32, self.slots, 0), self.scratch(wp.int32, self.grain_count, 0)
 
     def grow(self, capacity: int, packed=None):
@@ -363,12 +364,12 @@ class Contacts:
 
     def reorder_buffers(self, spare=None):
         """The buffers a reordering permutes per-grain arrays through, as ``through(dtype, length)``: one that
-        ``spare(dtype, length)`` lends (the solver lends its restore point's, idle between blocks), else
-        :meth:`scratch`. (The rows move through a packed copy, :meth:`permute`.)"""
+        ``spare(dtype, length)`` lends (the solver lends its restore point's, idle between blocks), else one kept
+        outside the step's scratch, so not in a captured block's key. (The rows: a packed copy, :meth:`permute`.)"""
 
         def through(dtype, length):
             lent = spare(dtype, length) if spare is not None else None
-            return lent if lent is not None else self.scratch(dtype, length)
+            return lent if lent is not None else self.scratch(dtype, length, pool=self._between)
 
         return through
 
@@ -390,7 +391,7 @@ class Contacts:
         if self.compact:
             self.need.zero_()  # (no block ran on a cut row since: its rebuild finds the true lengths again)
             self._lay_out_compact()  # (the rows' widths follow their counts into the new order)
-        inverse = self.scratch(wp.int32, n, 2)
+        inverse = self.scratch(wp.int32, n, 2, pool=self._between)
         wp.launch(self.kernels.invert_permutation, dim=n, inputs=[perm], outputs=[inverse], device=self.device)
         PackedHistory.unpack(copy, self, perm=perm, inverse=inverse)
 
@@ -486,9 +487,8 @@ class Contacts:
 
         def total(arrays):
             return int(sum(a.capacity for a in arrays if a is not None and a.capacity))
-
         return {"contacts": total([*self.arrays().values(), *self.wall_state.arrays(), self.flag, self._count_max, self._lengths]),
-                "scratch": total(self._scratch.values()), "cell_grid": total([self.cell_head, self.cell_next])}
+                "scratch": total([*self._scratch.values(), *self._between.values()]), "cell_grid": total([self.cell_head, self.cell_next])}
 
     def layout_arrays(self) -> list:
         """Every device array a step may touch (history, flags, the rebuild's scratch), for a captured block's
