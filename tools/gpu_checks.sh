@@ -34,11 +34,12 @@
 #                                                  # against .device/base_fixed, the CUDA tests
 #   bash tools/gpu_checks.sh quick OUT [SECONDS] # a short slot (default 300 s): the CUDA tests, 10^6 against
 #                                                  # .device/base_walls (one round), compact against column rows
-#   bash tools/gpu_checks.sh issue36 OUT [SECONDS] # issue 36 items 2-5 (default 560 s): the precision decision's
-#                                                  # runs, 10^6 against .device/base_refactor (79e4b81), the CUDA
-#                                                  # pool, 10^4 and 10^5 against .device/base_fixed (e2e6322); both
-#                                                  # bases made by tools/device_parts.sh (git archive copies), and
-#                                                  # carried; with a short SECONDS it runs what fits, in that order
+#   bash tools/gpu_checks.sh issue36 OUT [SECONDS] # issue 36 items 2-5 (default 560 s): the late-time runs of
+#                                                  # the precision decision, 10^4 and 10^5 against .device/base_fixed
+#                                                  # (e2e6322), 10^6 against .device/base_refactor (79e4b81), float32
+#                                                  # against mixed, the CUDA pool; both bases made by
+#                                                  # tools/device_parts.sh (git archive copies), and carried; with a
+#                                                  # short SECONDS it runs what fits, in that order
 #   bash tools/gpu_checks.sh split OUT        # solver.body_contacts inline against apart (the walls and the
 #                                                  # projectile in a second kernel) at 10^6, mixed and float32,
 #                                                  # alternately, two rounds, in one run (~4 min)
@@ -189,9 +190,10 @@ quick)  # issue 21 in a short slot (SECONDS, default 300): the CUDA tests, then 
   [ "$(left)" -gt 60 ] && tp _compact 55 --sizes 1e6 --precision float32 --slot-layout column compact | grep "^N="
   ;;
 issue36)  # issue 36 items 2-5 within SECONDS (default 560), most needed first: late-time impacts in float64 and both
-          # mixed variants (8 realisations), 10^6 in float32 against mixed, 10^6 against .device/base_refactor
-          # (79e4b81, before the kernel refactor), compact rows against column slots (the CUDA pool), 10^4 and 10^5
-          # against .device/base_fixed (e2e6322, before the graph-node cut); the sizes 10^7-10^8 are the part scale
+          # mixed variants (8 realisations), 10^4 and 10^5 against .device/base_fixed (e2e6322, before the graph-node
+          # cut), 10^6 against .device/base_refactor (79e4b81, before the kernel refactor), 10^6 in float32 against
+          # mixed, compact rows against column slots (the last two measured on 2026-12-24, NOTES §34); the sizes
+          # 10^7-10^8 are the part scale
   budget=${3:-560}; start=$SECONDS
   left() { echo $(( budget - (SECONDS - start) )); }
   share() { local l; l=$(left); [ "$l" -gt "$1" ] && echo "$1" || echo $(( l > 1 ? l : 1 )); }
@@ -199,13 +201,13 @@ issue36)  # issue 36 items 2-5 within SECONDS (default 560), most needed first: 
   timeout "$(share 170)" python3 benchmarks/late_time.py --device cuda:0 --out "$out" --parts impact \
     --realisations 8 --precision float64 mixed mixed-rounded 2>&1 | quiet > "$out/late.log"
   tail -3 "$out/late.log"
-  [ "$(left)" -gt 60 ] && tp _precision "$(share 90)" --sizes 1e6 --precision float32 mixed float32 mixed | grep "^N="
-  [ "$(left)" -gt 150 ] && [ -d .device/base_refactor ] && AB_SIZES=1e6 ab .device/base_refactor mixed | tail -4 \
-    && mv "$out/ab.log" "$out/ab_refactor.log"
-  [ "$(left)" -gt 60 ] && tp _compact "$(share 60)" --sizes 1e6 --precision mixed --slot-layout column compact \
-    | grep "^N="
   [ "$(left)" -gt 100 ] && [ -d .device/base_fixed ] && AB_SIZES="1e4 1e5" ab .device/base_fixed mixed | tail -4 \
     && mv "$out/ab.log" "$out/ab_fixed.log"
+  [ "$(left)" -gt 150 ] && [ -d .device/base_refactor ] && AB_SIZES=1e6 ab .device/base_refactor mixed | tail -4 \
+    && mv "$out/ab.log" "$out/ab_refactor.log"
+  [ "$(left)" -gt 60 ] && tp _precision "$(share 90)" --sizes 1e6 --precision float32 mixed float32 mixed | grep "^N="
+  [ "$(left)" -gt 60 ] && tp _compact "$(share 60)" --sizes 1e6 --precision mixed --slot-layout column compact \
+    | grep "^N="
   ;;
 suite)  # the CUDA half of the suite (164 s on an H200, 2026-12-24)
   gpu_info
