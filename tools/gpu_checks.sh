@@ -157,7 +157,7 @@ pending)  # each step gets at most its share, and never more than what is left o
   left() { echo $(( budget - (SECONDS - start) )); }
   share() { local l; l=$(left); [ "$l" -gt "$1" ] && echo "$1" || echo $(( l > 1 ? l : 1 )); }  # (timeout 0: none)
   gpu_info
-  timeout "$(share 170)" python3 benchmarks/late_time.py --device cuda:0 --out "$out" --parts impact \
+  timeout "$(share 240)" python3 benchmarks/late_time.py --device cuda:0 --out "$out" --parts impact \
     --realisations 8 --precision float64 mixed mixed-rounded 2>&1 | quiet > "$out/late.log"
   tail -3 "$out/late.log"
   [ "$(left)" -gt 30 ] && tp _precision "$(share 100)" --sizes 1e6 --precision float32 mixed float32 mixed | grep "^N="
@@ -198,7 +198,7 @@ issue36)  # issue 36 items 2-5 within SECONDS (default 560), most needed first: 
   left() { echo $(( budget - (SECONDS - start) )); }
   share() { local l; l=$(left); [ "$l" -gt "$1" ] && echo "$1" || echo $(( l > 1 ? l : 1 )); }
   gpu_info
-  timeout "$(share 170)" python3 benchmarks/late_time.py --device cuda:0 --out "$out" --parts impact \
+  timeout "$(share 240)" python3 benchmarks/late_time.py --device cuda:0 --out "$out" --parts impact \
     --realisations 8 --precision float64 mixed mixed-rounded 2>&1 | quiet > "$out/late.log"
   tail -3 "$out/late.log"
   [ "$(left)" -gt 100 ] && [ -d .device/base_fixed ] && AB_SIZES="1e4 1e5" ab .device/base_fixed mixed | tail -4 \
