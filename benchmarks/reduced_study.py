@@ -621,7 +621,8 @@ def phi_spread(beds) -> dict:
     :func:`phi_prefactors`): each bed's mean D_c/H^{1/4} [m^{3/4}] (H = h + δ) over the heights both beds have,
     and their spread (max − min)/mean; no entry where a bed has no run yet. What ``tools/study_campaign.py
     figures`` judges (``phi.json``)."""
-    sys.path.insert(0, str(ROOT / "tools"))
+    if str(ROOT / "tools") not in sys.path:
+        sys.path.insert(0, str(ROOT / "tools"))
     from study_campaign import phi_prefactors
 
     keys = ("drop_height", "penetration_depth", "crater_diameter")

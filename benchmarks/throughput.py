@@ -216,8 +216,6 @@ def phases(sim, repeat):
     import warp as wp
     from demwarp.kernels.forces import make_force_kernels
 
-    from demwarp.core.list_settings import bodies_apart
-
     s, st, c, m = sim.solver, sim.state, sim.contacts, sim.model
     dev = s.device
     pj = s.projectiles
@@ -239,7 +237,7 @@ def phases(sim, repeat):
             s.force_kernels, s.projectiles = saved
         return run
 
-    rm, fr, apart = int(m.rolling_model), m.friction, bodies_apart(m.body_contacts, dev)
+    rm, fr, apart = int(m.rolling_model), m.friction, s.bodies_apart
     bare = make_force_kernels(s.scalar, rm, fr, False, False, c.half, m.residual_contacts, apart)
     walls = make_force_kernels(s.scalar, rm, fr, True, False, c.half, m.residual_contacts, apart)
     for k in (*bare, *walls):

@@ -628,6 +628,14 @@ def _full_verdict(table, claim) -> str:
     return "not measured"
 
 
+def _agreement(full, mine) -> str:
+    """Whether a full-scale verdict (:func:`_full_verdict`) and demwarp's reduced-scale one agree: "yes", "no", or
+    "not yet" while either is not measured."""
+    if "not measured" in (full, mine):
+        return "not yet"
+    return "yes" if full.removeprefix("so far ") == mine else "no"
+
+
 def scale_agreement(table, reduced=REDUCED_CLAIMS) -> list:
     """Markdown lines: each claim both scales judge, by the same rule (:func:`side_exponent` and the rest; the
     rebound's floor scaled by the projectile's diameter), at full scale (``table``, :func:`claims`) and at reduced
@@ -650,20 +658,16 @@ def scale_agreement(table, reduced=REDUCED_CLAIMS) -> list:
     for claim, key, rule in SCALE_CLAIMS:
         full = _full_verdict(table, claim)
         cells = [_reduced_verdict(numbers[e], key, rule, t_o) for e in ("demwarp", "LIGGGHTS")]
-        mine = cells[0][1]
-        agree = "not yet" if "not measured" in (full, mine) else \
-            ("yes" if full.removeprefix("so far ") == mine else "no")
-        lines.append(f"| {claim} | {full} | " + " | ".join(f"{v} ({h})" for v, h in cells) + f" | {agree} |")
+        lines.append(f"| {claim} | {full} | " + " | ".join(f"{v} ({h})" for v, h in cells)
+                     + f" | {_agreement(full, cells[0][1])} |")
     phi = reduced.with_name("phi.json")  # (benchmarks/reduced_study.py phi: the loose and the dense reduced bed)
     if phi.is_file():
         spread = json.loads(phi.read_text())
         cells = [(f"spread {100 * spread[e]['spread']:.0f} %", _verdict(True, spread[e]["spread"] <= 0.10))
                  if e in spread else ("no dense-bed run", "not measured") for e in ("demwarp", "LIGGGHTS")]
         full = _full_verdict(table, "D_c independent of φ")
-        agree = "not yet" if "not measured" in (full, cells[0][1]) else \
-            ("yes" if full.removeprefix("so far ") == cells[0][1] else "no")
         lines.append("| D_c independent of φ ([reduced/phi.md](reduced/phi.md)) | " + full + " | "
-                     + " | ".join(f"{v} ({h})" for v, h in cells) + f" | {agree} |")
+                     + " | ".join(f"{v} ({h})" for v, h in cells) + f" | {_agreement(full, cells[0][1])} |")
     return lines
 
 

@@ -224,7 +224,7 @@ def assemble(scene, grains, device, *, model=None, grid=None, history=None, cloc
     solver = Solver(model, state, contacts, dev, reorder_every=scene.solver.reorder_every,
                     block_steps=scene.solver.block_steps, clock=clock, friction=friction, projectiles=pj,
                     sample_every=every)
-    sim = Simulation(scene, dev, grains, model, state, contacts, solver, resolved=_resolved(scene, model, contacts,
+    sim = Simulation(scene, dev, grains, model, state, contacts, solver, resolved=_resolved(scene, model, solver,
                                                                                             dev))
     if check_overlaps:
         check_initial_overlaps(sim)
@@ -233,14 +233,14 @@ def assemble(scene, grains, device, *, model=None, grid=None, history=None, cloc
     return sim
 
 
-def _resolved(scene, model, contacts, device) -> dict:
-    """The scene with the values the model and the device chose for ``auto`` and null settings."""
+def _resolved(scene, model, solver, device) -> dict:
+    """The scene with the values the model, the solver and the device chose for ``auto`` and null settings."""
     from ..config import scene_to_dict
-    from .list_settings import bodies_apart
 
+    contacts = solver.contacts
     return scene_to_dict(scene, time_step_seconds=model.time_step, skin=model.skin, device=device,
                          pair_list="half" if contacts.half else "full", slot_layout=contacts.layout,
-                         body_contacts="apart" if bodies_apart(model.body_contacts, device) else "inline")
+                         body_contacts="apart" if solver.bodies_apart else "inline")
 
 
 def domain_box(scene, grains, model):

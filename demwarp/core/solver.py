@@ -94,6 +94,7 @@ class Solver:
         self.integrate_final = integrators.integrate_final
         self.integrate_between = integrators.integrate_between
         self.reductions = make_reductions(s)
+        self.bodies_apart = bodies_apart(model.body_contacts, self.device)  # (solver.body_contacts on this device)
         self.force_kernels = self._force_kernels(projectiles=False)
         self.projectile_kernels = None
         self.projectiles = Projectiles.empty(s, device)
@@ -121,7 +122,7 @@ class Solver:
     def _force_kernels(self, *, projectiles: bool) -> tuple:
         m = self.model  # (the kernels a step launches in turn, with the same inputs: forces.make_force_kernels)
         return make_force_kernels(self.scalar, int(m.rolling_model), m.friction, bool(m.walls), projectiles,
-                                  self.contacts.half, m.residual_contacts, bodies_apart(m.body_contacts, self.device))
+                                  self.contacts.half, m.residual_contacts, self.bodies_apart)
 
     def _pair_tables(self):
         m, t = self.model, self.types.PairTables()
@@ -243,8 +244,7 @@ class Solver:
         st, c, pj = self.state, self.contacts, self.projectiles
         n, dev = st.grain_count, self.device
         adds = int(c.half)  # the half list's force kernel adds into f, t: the kick that reads them zeroes them
-        # 1-2. initial_integrate: kick and drift (grains, then projectiles); for the grains the neighbour decision on
-        # the device (flag[0] = 1 when some grain moved more than skin/2: rebuild)
+        # 1-2. initial_integrate: kick and drift (grains, then projectiles), the neighbour decision on the device
         if first:
             c.flag.zero_()
             wp.launch(self.integrate_initial, dim=n,
